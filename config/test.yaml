@@ -1,0 +1,55 @@
+# Tiny end-to-end test: 8 x 1 x 1 = 8 cubes, 2 x 1 x 1 = 2 profiles, 16 pushes; well under
+# 3 minutes on 2 cores. Same keys as config/config.yaml (the schema requires all of them);
+# values not mentioned in config/README.md's test notes are the paper-scale defaults.
+# Run: snakemake --cores 2 --configfile config/test.yaml
+datasets: [sim]
+seed: 20190701
+
+cube_grid:
+  mass_kg: {min: 0.5, max: 5.0, n: 8}
+  friction: {min: 0.4, max: 0.4, n: 1}
+  edge_m: {min: 0.15, max: 0.15, n: 1}
+
+push_profiles:
+  start_fraction: [-0.25, 0.25]
+  end_fraction: [0.0]
+  speed_mps: [0.06]
+  length_m: 0.05
+
+simulate:
+  shards: 2
+  timestep_s: 0.01
+  solver_iterations: 20
+  sample_rate_hz: 100
+  pusher_radius_m: 0.005
+  pusher_friction: 0.5
+  pusher_height_fraction: 0.25
+  pusher_max_force_n: 500.0
+  approach_gap_m: 0.002
+  table_half_extent_m: 1.0
+  max_tilt_rad: 0.2
+  max_contact_loss_fraction: 0.05
+
+signals:
+  savgol_window: 11
+  savgol_polyorder: 2
+  contact_force_n: 0.05
+
+noise:
+  levels: [0.05, 0.12]
+
+features:
+  windows: 3
+  statistics: [mean, std, rms]
+
+split:
+  test_fraction: 0.10
+  extreme_levels: 3
+  extreme_fraction_per_level: 0.01
+  folds: 3
+
+model:
+  n_estimators: 20
+  max_features: 0.33
+  min_samples_leaf: 1
+  max_depth: null

@@ -1,0 +1,85 @@
+"""Window statistics of the eight signals: by default 8 signals × 3 windows × (mean, std, RMS) = 72."""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+import pandas as pd
+
+from .noise import add_noise, noise_rng
+from .signals import SIGNALS, derive_signals
+from .store import PushStore
+
+log = logging.getLogger(__name__)
+
+STATISTICS = {
+    "mean": np.mean,
+    "std": np.std,
+    "rms": lambda x: np.sqrt(np.mean(np.square(x))),
+    "min": np.min,
+    "max": np.max,
+}
+
+
+def feature_names(windows: int, statistics: list[str]) -> list[str]:
+    """Names in feature order: <signal>_w<window>_<statistic>, windows counted from 1."""
+    return [f"{s}_w{w + 1}_{stat}" for s in SIGNALS for w in range(windows) for stat in statistics]
+
+
+def window_features(signals: dict[str, np.ndarray], windows: int, statistics: list[str]) -> np.ndarray:
+    """The feature vector of one push: each signal cut into `windows` near-equal time windows."""
+    unknown = sorted(set(statistics) - set(STATISTICS))
+    if unknown:
+        raise ValueError(f"unknown feature statistic(s) {unknown}; known: {sorted(STATISTICS)}")
+    n = len(signals[SIGNALS[0]])
+    if n < windows:
+        raise ValueError(f"{n} samples cannot fill {windows} windows")
+    bounds = np.linspace(0, n, windows + 1).round().astype(int)
+    out = []
+    for name in SIGNALS:
+        values = signals[name]
+        for lo, hi in zip(bounds[:-1], bounds[1:]):
+            part = values[lo:hi]
+            out.extend(STATISTICS[stat](part) for stat in statistics)
+    return np.asarray(out, dtype=float)
+
+
+def store_features(
+    store: PushStore,
+    noise_level: float,
+    windows: int = 3,
+    statistics: tuple[str, ...] = ("mean", "std", "rms"),
+    savgol_window: int = 11,
+    savgol_polyorder: int = 2,
+) -> pd.DataFrame:
+    """Features of every usable push (status "ok") of a store, with noise applied to the signals.
+
+    Returns a frame indexed by push_id with one column per feature name. Noise is drawn per push
+    from its stored seed, so a push's features do not depend on the other pushes in the store.
+    """
+    names = feature_names(windows, list(statistics))
+    rows, ids = [], []
+    began = time.perf_counter()
+    pushes = store.pushes
+    for row in np.flatnonzero(pushes["status"].to_numpy() == "ok"):
+        signals = derive_signals(
+            store.recording(row), float(pushes["face_angle_rad"].iat[row]), savgol_window, savgol_polyorder
+        )
+        signals = add_noise(signals, noise_level, noise_rng(int(pushes["seed"].iat[row]), noise_level))
+        rows.append(window_features(signals, windows, list(statistics)))
+        ids.append(int(pushes["push_id"].iat[row]))
+    log.info("features of %d pushes in %.1f s", len(ids), time.perf_counter() - began)
+    frame = pd.DataFrame(np.asarray(rows).reshape(len(ids), len(names)), columns=names)
+    frame.insert(0, "push_id", np.asarray(ids, dtype=np.int64))
+    return frame
+
+
+def check_finite(features: pd.DataFrame) -> None:
+    """Raise, naming the push ids, if any feature is NaN or infinite: none may reach the model."""
+    values = features.drop(columns="push_id").to_numpy()
+    bad = ~np.isfinite(values).all(axis=1)
+    if bad.any():
+        ids = features.loc[bad, "push_id"].tolist()
+        raise ValueError(f"{len(ids)} push(es) have non-finite features, push ids: {ids[:20]}")

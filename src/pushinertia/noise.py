@@ -1,0 +1,26 @@
+"""Multiplicative Gaussian sensor noise: σ = (level / 3) · |sample|, so ±level is the 3σ spread."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def noise_rng(push_seed: int, level: float) -> np.random.Generator:
+    """The generator of one push at one noise level: seeded by the push alone, never its neighbours."""
+    return np.random.default_rng([int(push_seed), int(round(level * 1e6))])
+
+
+def add_noise(signals: dict[str, np.ndarray], level: float, rng: np.random.Generator) -> dict:
+    """Every sample of every signal plus zero-mean Gaussian noise with σ = (level/3)·|sample|.
+
+    Signals are drawn in their dict order, so a push's noise is fixed by its seed and the level.
+    """
+    if not 0 <= level < 1:
+        raise ValueError(f"noise level {level} must lie in [0, 1)")
+    if level == 0:
+        return dict(signals)
+    sigma = level / 3.0
+    return {
+        name: values + sigma * np.abs(values) * rng.standard_normal(values.shape)
+        for name, values in signals.items()
+    }

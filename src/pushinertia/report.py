@@ -1,0 +1,476 @@
+"""One self-contained HTML report: results vs the paper, cross-validation, figures, run health.
+
+Everything shown is read from the workflow's output files (and the paper's numbers from
+resources/paper_results.csv); nothing is typed in here. Images are embedded as base64 data
+URIs and the CSS is inline, so the file can be mailed or archived on its own.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import importlib.metadata
+import mimetypes
+import platform
+import re
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from pushinertia.metrics import LABELS, PARAMETERS
+from pushinertia.tables import HEADERS, comparison_with_paper, fixed2, format_value
+
+#: distributions whose versions the report lists
+PACKAGES = [
+    "snakemake",
+    "pybullet",
+    "numpy",
+    "scipy",
+    "scikit-learn",
+    "h5py",
+    "pandas",
+    "seaborn",
+    "matplotlib",
+    "dvc",
+]
+
+_CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em;
+       color: #222; line-height: 1.4; }
+h1 { border-bottom: 2px solid #446; } h2 { border-bottom: 1px solid #ccd; margin-top: 2em; }
+table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.92em; }
+th, td { border: 1px solid #ccd; padding: 0.25em 0.6em; }
+th { background: #eef; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
+td.worse { background: #fde0dc; } tr.total td { font-weight: bold; }
+.warn { color: #a00; } pre { background: #f6f6f9; padding: 0.8em; overflow-x: auto; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-style: italic; }
+"""
+
+
+def esc(value) -> str:
+    """HTML-escaped text of any value."""
+    return html.escape(str(value), quote=True)
+
+
+def _table(
+    header: list[str],
+    body: list[list[str]],
+    *,
+    group_header: list[tuple[str, int]] | None = None,
+    numeric: list[bool] | None = None,
+    cell_classes: list[list[str]] | None = None,
+    row_classes: list[str] | None = None,
+) -> str:
+    """HTML table from plain-text cells (escaped here); optional spanning header row above."""
+    out = ["<table>"]
+    if group_header:
+        spans = "".join(f'<th colspan="{span}">{esc(text)}</th>' for text, span in group_header)
+        out.append(f"<tr>{spans}</tr>")
+    out.append("<tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr>")
+    for i, row in enumerate(body):
+        row_class = f' class="{row_classes[i]}"' if row_classes and row_classes[i] else ""
+        cells = []
+        for j, text in enumerate(row):
+            classes = []
+            if numeric and numeric[j]:
+                classes.append("num")
+            if cell_classes and cell_classes[i][j]:
+                classes.append(cell_classes[i][j])
+            attr = f' class="{" ".join(classes)}"' if classes else ""
+            cells.append(f"<td{attr}>{esc(text)}</td>")
+        out.append(f"<tr{row_class}>" + "".join(cells) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def _frame_table(frame: pd.DataFrame) -> str:
+    """HTML table of a CSV-like frame with the number formats of `tables.format_value`."""
+    header = [HEADERS.get(c, c) for c in frame.columns]
+    body = [
+        [format_value(c, v) for c, v in zip(frame.columns, row, strict=True)]
+        for row in frame.itertuples(index=False, name=None)
+    ]
+    numeric = [pd.api.types.is_numeric_dtype(frame[c]) for c in frame.columns]
+    return _table(header, body, numeric=numeric)
+
+
+def _noise(value) -> str:
+    return format_value("noise_level", value)
+
+
+def paper_table_name(key: str, available) -> str | None:
+    """Paper table matching a report heading: "table1", "Table 1" or "Table I" -> "table1"."""
+    available = list(available)
+    if key in available:
+        return key
+    match = re.search(r"table\s*([0-9]+|[ivx]+)\b", key, flags=re.IGNORECASE)
+    if not match:
+        return None
+    number = match.group(1).lower()
+    roman = {"i": 1, "ii": 2, "iii": 3, "iv": 4, "v": 5, "vi": 6}
+    number = str(roman.get(number, number))
+    name = f"table{number}"
+    return name if name in available else None
+
+
+# --------------------------------------------------------------------------- sections
+
+
+def _overview(statuses: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> str:
+    """Datasets, pushes per status, exclusions and test-set sizes."""
+    parts = ["<h2>Overview</h2>"]
+    datasets = list(dict.fromkeys(statuses["dataset"].tolist() if len(statuses) else []))
+    for frame in tables.values():
+        datasets += [d for d in dict.fromkeys(frame["dataset"]) if d not in datasets]
+    parts.append(f"<p>Datasets: {esc(', '.join(map(str, datasets)) or 'none')}.</p>")
+    for dataset in datasets:
+        parts.append(f"<h3>Dataset {esc(dataset)}</h3>")
+        sub = statuses[statuses["dataset"] == dataset] if len(statuses) else statuses
+        n_ok = None
+        if len(sub):
+            keys = ["status", "reason"] if "reason" in sub else ["status"]
+            counts = sub.groupby(keys, sort=False, dropna=False)["n_pushes"].sum().reset_index()
+            total = int(counts["n_pushes"].sum())
+            n_ok = int(counts.loc[counts["status"] == "ok", "n_pushes"].sum())
+            excluded = counts[counts["status"] != "ok"]
+            text = (
+                f"Pushes simulated or loaded (all statuses): {total}. "
+                f"Used (status ok): {n_ok}. Excluded: {total - n_ok}"
+            )
+            if len(excluded):
+                why = ", ".join(f"{r.status}: {int(r.n_pushes)}" for r in excluded.itertuples())
+                text += f" ({why})"
+            parts.append(f"<p>{esc(text)}.</p>")
+            body = [
+                [str(r[k]) for k in keys]
+                + [str(int(r["n_pushes"])), "used" if r["status"] == "ok" else "excluded"]
+                for _, r in counts.iterrows()
+            ]
+            body.append(["total"] + [""] * (len(keys) - 1) + [str(total), ""])
+            header = [k.capitalize() for k in keys] + ["Pushes", "Role"]
+            numeric = [False] * len(keys) + [True, False]
+            row_classes = [""] * (len(body) - 1) + ["total"]
+            parts.append(_table(header, body, numeric=numeric, row_classes=row_classes))
+        else:
+            parts.append("<p>No status summary was given for this dataset.</p>")
+        parts.append(_test_sizes(dataset, tables, n_ok))
+    return "\n".join(parts)
+
+
+def _test_sizes(dataset, tables: dict[str, pd.DataFrame], n_ok: int | None) -> str:
+    """Test-set size per table and noise level (from n_test), and ok pushes not in it."""
+    body = []
+    for name, frame in tables.items():
+        sub = frame[frame["dataset"] == dataset]
+        if "n_test" not in sub or not len(sub):
+            continue
+        for level, group in sub.groupby("noise_level", sort=True):
+            # n_test is per parameter; they are equal unless a parameter had missing values.
+            n_test = int(group["n_test"].max())
+            rest = str(n_ok - n_test) if n_ok is not None else ""
+            body.append([name, _noise(level), str(n_test), rest])
+    if not body:
+        return ""
+    header = ["Table", "Noise level", "Test pushes (n_test)", "Used pushes not in the test set"]
+    return _table(header, body, numeric=[False, True, True, True])
+
+
+def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame) -> str:
+    """Measured |APD|, bias and MAE per noise level side by side with the paper's numbers."""
+    paper_name = paper_table_name(name, paper["table"].unique())
+    compared = comparison_with_paper(table, paper, paper_name or "")
+    parts = [f"<h2>{esc(name)}</h2>"]
+    if paper_name:
+        source = paper.loc[paper["table"] == paper_name, "source"]
+        ref = f" Source: {source.iloc[0]}." if "source" in paper and len(source) else ""
+        parts.append(f"<p>Compared with the paper's {esc(paper_name)}.{esc(ref)}</p>")
+    else:
+        parts.append("<p>No paper table matches this heading; measured values only.</p>")
+    parts.append(
+        "<p>|APD|: absolute average percent difference per test push, mean ± std (ddof 0) "
+        "over the test pushes. Bias: mean signed APD (positive = under-estimation). "
+        "Δ: measured − paper mean |APD| in percentage points; red cells are worse than "
+        "the paper.</p>"
+    )
+    flags = []
+    for dataset, by_dataset in compared.groupby("dataset", sort=False):
+        levels = sorted(by_dataset["noise_level"].unique())
+        group_header = [("", 1)] + [(f"Noise level {_noise(lv)}", 4) for lv in levels]
+        group_header.append(("Paper", 1))
+        header = ["Parameter"] + ["|APD| (%)", "Bias (%)", "MAE", "Δ (pp)"] * len(levels)
+        header.append("|APD| (%)")
+        body, classes = [], []
+        for parameter in PARAMETERS:
+            rows = by_dataset[by_dataset["parameter"] == parameter]
+            if not len(rows):
+                continue
+            row, cls = [LABELS[parameter]], [""]
+            for level in levels:
+                hit = rows[rows["noise_level"] == level]
+                if not len(hit):
+                    row += [""] * 4
+                    cls += [""] * 4
+                    continue
+                r = hit.iloc[0]
+                worse = bool(r["worse_than_paper"])
+                row += [
+                    f"{r['mean_abs_apd_pct']:.2f} ± {r['std_abs_apd_pct']:.2f}",
+                    fixed2(r["bias_apd_pct"]),
+                    f"{format_value('mae', r['mae'])} {r['mae_unit']}",
+                    "" if pd.isna(r["difference_pp"]) else f"{r['difference_pp']:+.2f}",
+                ]
+                cls += ["worse" if worse else "", "", "", "worse" if worse else ""]
+                if worse:
+                    flags.append(
+                        f"{LABELS[parameter]} ({dataset}, noise level {_noise(level)}): "
+                        f"measured mean |APD| {r['mean_abs_apd_pct']:.2f} % is worse than "
+                        f"the paper's {r['paper_mean_abs_apd_pct']:.2f} % "
+                        f"(+{r['difference_pp']:.2f} percentage points)."
+                    )
+            first = rows.iloc[0]
+            has_paper = not pd.isna(first["paper_mean_abs_apd_pct"])
+            row.append(
+                f"{first['paper_mean_abs_apd_pct']:.2f} ± {first['paper_std_abs_apd_pct']:.2f}"
+                if has_paper
+                else "—"
+            )
+            cls.append("")
+            body.append(row)
+            classes.append(cls)
+        parts.append(f"<h3>Dataset {esc(dataset)}</h3>")
+        numeric = [False] + [True] * (len(header) - 1)
+        parts.append(
+            _table(header, body, group_header=group_header, numeric=numeric, cell_classes=classes)
+        )
+    if flags:
+        parts.append('<p class="warn"><strong>Worse than the paper:</strong></p>')
+        parts.append("<ul>" + "".join(f'<li class="warn">{esc(f)}</li>' for f in flags) + "</ul>")
+    elif paper_name:
+        parts.append("<p>No parameter is worse than the paper at any noise level.</p>")
+    return "\n".join(parts)
+
+
+def cv_summary(cv: pd.DataFrame) -> pd.DataFrame:
+    """Mean, std (ddof 1) over folds of the fold mean |APD| (%) per noise level, parameter."""
+    grouped = cv.groupby(["dataset", "noise_level", "parameter"], sort=True)
+    summary = grouped.agg(
+        folds=("fold", "nunique"),
+        n_validation=("n_validation", "sum"),
+        fold_mean_abs_apd_pct=("mean_abs_apd_pct", "mean"),
+        fold_std_abs_apd_pct=("mean_abs_apd_pct", lambda s: s.std(ddof=1)),
+        fold_mean_bias_apd_pct=("bias_apd_pct", "mean"),
+    ).reset_index()
+    order = {name: i for i, name in enumerate(PARAMETERS)}
+    summary["_o"] = summary["parameter"].map(order)
+    return summary.sort_values(["dataset", "noise_level", "_o"]).drop(columns="_o")
+
+
+def _cv_section(cv_csvs: list[str]) -> str:
+    parts = ["<h2>Cross-validation</h2>"]
+    if not cv_csvs:
+        return parts[0] + "\n<p>No cross-validation results were given.</p>"
+    summary = cv_summary(pd.concat([pd.read_csv(p) for p in cv_csvs], ignore_index=True))
+    parts.append(
+        "<p>k-fold cross-validation on the training pushes: for each fold the mean |APD| over "
+        "its validation pushes; shown is the mean and the standard deviation (ddof 1) of that "
+        "value over the folds. n validation: validation pushes summed over folds.</p>"
+    )
+    header = [
+        "Dataset",
+        "Noise level",
+        "Parameter",
+        "Folds",
+        "n validation",
+        "Mean over folds of mean |APD| (%)",
+        "Std over folds (%)",
+        "Mean bias APD (%)",
+    ]
+    body = [
+        [
+            str(r.dataset),
+            _noise(r.noise_level),
+            LABELS.get(r.parameter, r.parameter),
+            str(int(r.folds)),
+            str(int(r.n_validation)),
+            f"{r.fold_mean_abs_apd_pct:.2f}",
+            "" if pd.isna(r.fold_std_abs_apd_pct) else f"{r.fold_std_abs_apd_pct:.2f}",
+            fixed2(r.fold_mean_bias_apd_pct),
+        ]
+        for r in summary.itertuples()
+    ]
+    parts.append(_table(header, body, numeric=[False, True, False] + [True] * 5))
+    return "\n".join(parts)
+
+
+def _extra_section(extra_tables: dict[str, str]) -> str:
+    parts = []
+    for heading, path in extra_tables.items():
+        parts.append(f"<h2>{esc(heading)}</h2>")
+        parts.append(_frame_table(pd.read_csv(path)))
+    return "\n".join(parts)
+
+
+def _figure_section(figures: dict[str, str]) -> str:
+    if not figures:
+        return ""
+    parts = ["<h2>Figures</h2>"]
+    for caption, path in figures.items():
+        mime = mimetypes.guess_type(str(path))[0] or "image/png"
+        data = base64.b64encode(Path(path).read_bytes()).decode("ascii")
+        parts.append(
+            f'<figure><img src="data:{mime};base64,{data}" alt="{esc(caption)}">'
+            f"<figcaption>{esc(caption)}</figcaption></figure>"
+        )
+    return "\n".join(parts)
+
+
+def benchmark_rule(path) -> str:
+    """Rule of a benchmark file: the directory right under results/benchmarks."""
+    parts = Path(path).parts
+    if "benchmarks" in parts[:-1]:
+        index = len(parts) - 1 - parts[::-1].index("benchmarks")
+        if index + 1 < len(parts) - 1:
+            return parts[index + 1]
+    return Path(path).parent.name
+
+
+def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
+    """Per rule: jobs (files), total wall time (s), summed cpu_time (s), max max_rss (MB)."""
+    rows = []
+    for path in benchmarks:
+        frame = pd.read_csv(path, sep="\t")
+        numbers = frame[["s", "cpu_time", "max_rss"]].apply(pd.to_numeric, errors="coerce")
+        # A file holds one row per benchmark repeat; average repeats so they count as one job.
+        rows.append(
+            {
+                "rule": benchmark_rule(path),
+                "s": numbers["s"].mean(),
+                "cpu_time": numbers["cpu_time"].mean(),
+                "max_rss": numbers["max_rss"].max(),
+            }
+        )
+    if not rows:
+        return pd.DataFrame(columns=["rule", "jobs", "wall_s", "cpu_time_s", "max_rss_mb"])
+    frame = pd.DataFrame(rows)
+    return (
+        frame.groupby("rule", sort=True)
+        .agg(
+            jobs=("s", "size"),
+            wall_s=("s", "sum"),
+            cpu_time_s=("cpu_time", "sum"),
+            max_rss_mb=("max_rss", "max"),
+        )
+        .reset_index()
+    )
+
+
+def _health_section(benchmarks: list[str]) -> str:
+    parts = ["<h2>Run health (Snakemake benchmarks)</h2>"]
+    summary = benchmark_summary(benchmarks)
+    if not len(summary):
+        return parts[0] + "\n<p>No benchmark files were given.</p>"
+    header = ["Rule", "Jobs", "Total wall time (s)", "Summed CPU time (s)", "Max RSS (MB)"]
+    body = [
+        [
+            str(r.rule),
+            str(int(r.jobs)),
+            f"{r.wall_s:.2f}",
+            "" if pd.isna(r.cpu_time_s) else f"{r.cpu_time_s:.2f}",
+            "" if pd.isna(r.max_rss_mb) else f"{r.max_rss_mb:.2f}",
+        ]
+        for r in summary.itertuples()
+    ]
+    parts.append(_table(header, body, numeric=[False, True, True, True, True]))
+    return "\n".join(parts)
+
+
+def _plain(value):
+    """Config as plain Python types so yaml.safe_dump accepts it (numpy scalars, Mappings)."""
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def software_versions() -> dict[str, str]:
+    """Python and package versions; "not installed" where a distribution is missing."""
+    versions = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
+
+
+# --------------------------------------------------------------------------- entry point
+
+
+def build_report(
+    out_html,
+    *,
+    title: str,
+    tables: dict[str, str],
+    paper_csv,
+    figures: dict[str, str] | None = None,
+    status_csvs: list[str] | None = None,
+    cv_csvs: list[str] | None = None,
+    extra_tables: dict[str, str] | None = None,
+    benchmarks: list[str] | None = None,
+    config: dict | None = None,
+    notes: list[str] | None = None,
+) -> None:
+    """Write one self-contained HTML report.
+
+    Parameters
+    ----------
+    out_html : output file.
+    title : page title.
+    tables : heading -> summary CSV (``metrics.summarize`` by dataset, noise_level). A heading
+        naming a paper table ("table1", "Table 1", "Table I") is compared with that table.
+    paper_csv : resources/paper_results.csv.
+    figures : caption -> PNG, embedded as base64.
+    status_csvs : per-dataset push status summaries (dataset, status, n_pushes[, reason]).
+    cv_csvs : per-fold cross-validation summaries.
+    extra_tables : heading -> CSV shown as is (numbers formatted).
+    benchmarks : Snakemake benchmark TSVs under results/benchmarks/<rule>/.
+    config : the Snakemake config, shown as YAML.
+    notes : free-text remarks, listed at the top.
+    """
+    paper = pd.read_csv(paper_csv)
+    table_frames = {name: pd.read_csv(path) for name, path in tables.items()}
+    status_list = [pd.read_csv(p) for p in status_csvs or []]
+    statuses = (
+        pd.concat(status_list, ignore_index=True)
+        if status_list
+        else pd.DataFrame(columns=["dataset", "status", "n_pushes"])
+    )
+    body = [f"<h1>{esc(title)}</h1>"]
+    if notes:
+        body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>")
+    body.append(_overview(statuses, table_frames))
+    body += [_comparison_section(name, frame, paper) for name, frame in table_frames.items()]
+    body.append(_cv_section(list(cv_csvs or [])))
+    body.append(_extra_section(dict(extra_tables or {})))
+    body.append(_figure_section(dict(figures or {})))
+    body.append(_health_section(list(benchmarks or [])))
+    config_yaml = yaml.safe_dump(_plain(config or {}), sort_keys=False, allow_unicode=True)
+    body.append(f"<h2>Configuration</h2>\n<pre>{esc(config_yaml)}</pre>")
+    versions = software_versions()
+    body.append("<h2>Software versions</h2>")
+    body.append(_table(["Package", "Version"], [[k, v] for k, v in versions.items()]))
+    page = (
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        f"<title>{esc(title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
+        + "\n".join(part for part in body if part)
+        + "\n</body>\n</html>\n"
+    )
+    Path(out_html).parent.mkdir(parents=True, exist_ok=True)
+    Path(out_html).write_text(page, encoding="utf-8")

@@ -1,0 +1,256 @@
+"""Headless pybullet simulation of one quasi-static cube push, recorded as real instruments would.
+
+The world: a finite table (lateral friction 1.0, so Bullet's product rule makes the cube–table
+friction equal the cube's μ), a uniform cube at the origin with yaw 0, and a small rigid sphere tip
+held by a stiff fixed constraint, i.e. position-controlled like a stiff robot. The tip pushes the
+cube's -x face, so the face frame (x = inward normal, y along the face) starts aligned with the
+world frame and the face angle in the object frame is 0.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import pybullet as pb
+
+from .signals import rotate
+
+log = logging.getLogger(__name__)
+
+FACE_ANGLE_RAD = 0.0  # the pushed face's inward normal is the cube's +x axis
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """Simulation settings (config `simulate`); lengths m, times s, forces N."""
+
+    timestep_s: float = 0.01
+    solver_iterations: int = 20
+    sample_rate_hz: float = 100.0
+    pusher_radius_m: float = 0.005
+    pusher_friction: float = 0.5
+    pusher_height_fraction: float = 0.25
+    pusher_max_force_n: float = 500.0
+    approach_gap_m: float = 0.002
+    table_half_extent_m: float = 1.0
+    max_tilt_rad: float = 0.2
+    max_contact_loss_fraction: float = 0.05
+    contact_force_n: float = 0.05
+    gravity_mps2: float = 9.81
+
+    @classmethod
+    def from_config(cls, simulate: dict, contact_force_n: float) -> SimParams:
+        keys = {k: v for k, v in simulate.items() if k in cls.__dataclass_fields__}
+        return cls(**keys, contact_force_n=contact_force_n)
+
+    @property
+    def steps_per_sample(self) -> int:
+        steps = 1.0 / (self.sample_rate_hz * self.timestep_s)
+        if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
+            raise ValueError(
+                "simulate.sample_rate_hz × simulate.timestep_s must be 1/k for a whole k "
+                f"(got rate {self.sample_rate_hz} Hz, step {self.timestep_s} s)"
+            )
+        return int(round(steps))
+
+
+class World:
+    """One pybullet DIRECT client, reset before every push so no push depends on the one before."""
+
+    def __init__(self, params: SimParams):
+        self.params = params
+        self.client = pb.connect(pb.DIRECT)
+
+    def close(self) -> None:
+        pb.disconnect(self.client)
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def build(self, mass_kg: float, friction: float, edge_m: float, tip_xyz: np.ndarray):
+        """Reset the world and add table, cube and tip; returns (cube, tip, constraint) ids."""
+        p, c = self.params, self.client
+        pb.resetSimulation(physicsClientId=c)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=p.timestep_s,
+            numSolverIterations=p.solver_iterations,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
+        pb.setGravity(0, 0, -p.gravity_mps2, physicsClientId=c)
+        half = p.table_half_extent_m
+        table_shape = pb.createCollisionShape(
+            pb.GEOM_BOX, halfExtents=[half, half, 0.05], physicsClientId=c
+        )
+        table = pb.createMultiBody(0, table_shape, basePosition=[0, 0, -0.05], physicsClientId=c)
+        pb.changeDynamics(table, -1, lateralFriction=1.0, physicsClientId=c)
+        cube_shape = pb.createCollisionShape(
+            pb.GEOM_BOX, halfExtents=[edge_m / 2] * 3, physicsClientId=c
+        )
+        # Bullet derives the inertia of a box from its shape and mass: uniform density.
+        cube = pb.createMultiBody(mass_kg, cube_shape, basePosition=[0, 0, edge_m / 2], physicsClientId=c)
+        pb.changeDynamics(cube, -1, lateralFriction=friction, physicsClientId=c)
+        tip_shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=p.pusher_radius_m, physicsClientId=c)
+        tip = pb.createMultiBody(0.05, tip_shape, basePosition=tip_xyz.tolist(), physicsClientId=c)
+        # Bullet multiplies the two bodies' coefficients: divide by the cube's so that the
+        # tip–cube friction is pusher_friction whatever the cube–table μ.
+        tip_friction = p.pusher_friction / friction
+        pb.changeDynamics(tip, -1, lateralFriction=tip_friction, physicsClientId=c)
+        pb.setCollisionFilterPair(tip, table, -1, -1, 0, physicsClientId=c)
+        constraint = pb.createConstraint(
+            tip, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], tip_xyz.tolist(), physicsClientId=c
+        )
+        return cube, tip, constraint
+
+    def inertia_diagonal(self, body: int) -> tuple[float, float, float]:
+        """The body's principal inertia, kg·m², as the engine uses it."""
+        return pb.getDynamicsInfo(body, -1, physicsClientId=self.client)[2]
+
+
+def _wrench(client: int, cube: int, tip: int, tip_x: float, tip_y: float):
+    """Force of the tip on the cube (world, N), z-moment about the tip axis (N·m), contact point.
+
+    Plain floats rather than numpy: this runs at every sample, and numpy's per-call overhead
+    would cost more than the physics step.
+    """
+    fx = fy = moment = 0.0
+    point = None
+    for cp in pb.getContactPoints(cube, tip, physicsClientId=client):
+        # contactNormalOnB points from the tip (B) into the cube (A): positive force pushes the cube.
+        n, d1, d2 = cp[7], cp[11], cp[13]
+        cx = cp[9] * n[0] + cp[10] * d1[0] + cp[12] * d2[0]
+        cy = cp[9] * n[1] + cp[10] * d1[1] + cp[12] * d2[1]
+        fx += cx
+        fy += cy
+        moment += (cp[5][0] - tip_x) * cy - (cp[5][1] - tip_y) * cx
+        point = cp[5][:2]
+    return fx, fy, moment, point
+
+
+def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray], dict]:
+    """Simulate one push of the plan; returns the recording (store sample columns) and its info.
+
+    info holds the status, the targets rx_m, ry_m (r = CoM − first contact, face frame) and t0_s.
+    The recording starts at the first sample whose F/T force exceeds contact_force_n, as a robot
+    that starts logging on contact would.
+    """
+    p, c = world.params, world.client
+    a = float(push["edge_m"])
+    height = p.pusher_height_fraction * a
+    start = np.array([-a / 2 - p.pusher_radius_m - p.approach_gap_m, push["start_m"], height])
+    lateral = float(push["end_m"] - push["start_m"])
+    direction = np.array([np.sqrt(push["length_m"] ** 2 - lateral**2), lateral, 0.0]) / push["length_m"]
+    cube, tip, constraint = world.build(push["mass_kg"], push["friction"], a, start)
+
+    k = p.steps_per_sample
+    n_steps = int(np.ceil(push["length_m"] / push["speed_mps"] / p.timestep_s))
+    n_steps -= n_steps % k
+    rows, contact_points, tilts = [], [], []
+    sx, sy, sz = (float(v) for v in start)
+    step_x, step_y = (float(v) * push["speed_mps"] * p.timestep_s for v in direction[:2])
+    table = p.table_half_extent_m
+    for step in range(1, n_steps + 1):
+        target = [sx + step_x * step, sy + step_y * step, sz]
+        pb.changeConstraint(constraint, target, maxForce=p.pusher_max_force_n, physicsClientId=c)
+        pb.stepSimulation(physicsClientId=c)
+        if step % k:
+            continue
+        tip_pos, tip_orn = pb.getBasePositionAndOrientation(tip, physicsClientId=c)
+        obj_pos, obj_orn = pb.getBasePositionAndOrientation(cube, physicsClientId=c)
+        roll, pitch, yaw = pb.getEulerFromQuaternion(obj_orn)
+        fx, fy, moment, point = _wrench(c, cube, tip, tip_pos[0], tip_pos[1])
+        rows.append(
+            (step * p.timestep_s, tip_pos[0], tip_pos[1], pb.getEulerFromQuaternion(tip_orn)[2])
+            + (obj_pos[0], obj_pos[1], yaw, fx, fy, moment)
+        )
+        contact_points.append(point)
+        tilts.append(max(abs(roll), abs(pitch)))
+        if abs(obj_pos[0]) > table or abs(obj_pos[1]) > table:
+            break  # off the table: nothing more to learn from this push
+
+    data = np.asarray(rows, dtype=float)
+    in_contact = np.hypot(data[:, 7], data[:, 8]) > p.contact_force_n if len(data) else np.zeros(0, bool)
+    info = {"status": "ok", "rx_m": np.nan, "ry_m": np.nan, "t0_s": np.nan, "face_angle_rad": FACE_ANGLE_RAD}
+    if not in_contact.any():
+        info["status"] = "no_contact"
+        return _recording(data[:0]), info
+    first = int(np.argmax(in_contact))
+    info["t0_s"] = float(data[first, 0])
+    # r = CoM − first contact point, in the face frame at that instant (the CoM is the centroid).
+    com = data[first, 4:6]
+    r_world = com - np.asarray(contact_points[first])
+    rx, ry = rotate(r_world[0], r_world[1], -(data[first, 6] + FACE_ANGLE_RAD))
+    info["rx_m"], info["ry_m"] = float(rx), float(ry)
+
+    after = in_contact[first:]
+    obj_xy = data[:, 4:6]
+    if np.abs(obj_xy).max() > p.table_half_extent_m - a / 2:
+        info["status"] = "left_table"
+    elif max(tilts[first:]) > p.max_tilt_rad:
+        info["status"] = "tilted"
+    elif 1.0 - after.mean() > p.max_contact_loss_fraction:
+        info["status"] = "lost_contact"
+    recording = _recording(data[first:])
+    recording["t_s"] = recording["t_s"] - recording["t_s"][0]
+    return recording, info
+
+
+def _recording(data: np.ndarray) -> dict[str, np.ndarray]:
+    names = ("t_s", "tip_x_m", "tip_y_m", "tip_yaw_rad", "object_x_m", "object_y_m", "object_yaw_rad")
+    names += ("fx_n", "fy_n", "mz_nm")
+    return {name: data[:, i].copy() for i, name in enumerate(names)}
+
+
+def push_seed(seed: int, push_id: int) -> int:
+    """A push's own seed, from the run seed and its id only (never its shard)."""
+    return int(np.random.SeedSequence([seed, push_id]).generate_state(1)[0])
+
+
+def simulate_pushes(plan: pd.DataFrame, params: SimParams, seed: int, dataset: str = "sim"):
+    """Simulate every push of `plan`; returns (metadata frame in store schema, recordings).
+
+    Logs progress (pushes done of total, and the rate) about every 10% of the shard.
+    """
+    recordings, infos = [], []
+    began = time.perf_counter()
+    every = max(1, len(plan) // 10)
+    with World(params) as world:
+        for i, (_, push) in enumerate(plan.iterrows(), start=1):
+            recording, info = simulate_push(world, push)
+            recordings.append(recording)
+            infos.append(info)
+            if i % every == 0 or i == len(plan):
+                elapsed = time.perf_counter() - began
+                log.info("simulated %d/%d pushes, %.1f pushes/s", i, len(plan), i / max(elapsed, 1e-9))
+    info = pd.DataFrame(infos)
+    pushes = pd.DataFrame(
+        {
+            "push_id": plan["push_id"].to_numpy(),
+            "dataset": dataset,
+            "object": [f"cube{int(c):03d}" for c in plan["cube_id"]],
+            "shape": "cube",
+            "surface": [f"μ={m:.2f}" for m in plan["friction"]],
+            "friction": plan["friction"].to_numpy(),
+            "mass_kg": plan["mass_kg"].to_numpy(),
+            "izz_kgm2": plan["izz_kgm2"].to_numpy(),
+            "rx_m": info["rx_m"].to_numpy(),
+            "ry_m": info["ry_m"].to_numpy(),
+            "size_m": plan["edge_m"].to_numpy(),
+            "speed_mps": plan["speed_mps"].to_numpy(),
+            "start_m": plan["start_m"].to_numpy(),
+            "end_m": plan["end_m"].to_numpy(),
+            "push_angle_rad": plan["push_angle_rad"].to_numpy(),
+            "face_angle_rad": info["face_angle_rad"].to_numpy(),
+            "t0_s": info["t0_s"].to_numpy(),
+            "seed": [push_seed(seed, int(i)) for i in plan["push_id"]],
+            "status": info["status"].to_numpy(),
+        }
+    )
+    return pushes, recordings

@@ -1,0 +1,198 @@
+"""The HTML report is self-contained and every number in it comes from the input files."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pushinertia import figures, metrics, report, tables
+
+PAPER_CSV = Path(__file__).resolve().parents[1] / "resources" / "paper_results.csv"
+
+
+def synthetic_predictions(seed: int = 2) -> pd.DataFrame:
+    """Predictions where CoM y is deliberately poor (~40 % |APD|) and mass is near-perfect."""
+    rng = np.random.default_rng(seed)
+    parts = []
+    for level in (0.05, 0.12):
+        n = 80
+        mass = rng.choice([0.5, 2.0, 5.0], n)
+        frame = pd.DataFrame(
+            {
+                "push_id": np.arange(n),
+                "dataset": "sim",
+                "noise_level": level,
+                "object": "cube",
+                "surface": rng.choice(["μ=0.20", "μ=0.60"], n),
+                "friction": 0.2,
+                "mass_kg": mass,
+                "start_m": rng.choice([-0.05, 0.0, 0.05], n),
+            }
+        )
+        spread = {"mass": 0.01, "inertia": 0.1, "com_x": 0.1, "com_y": 0.6}
+        truth = {
+            "mass": mass,
+            "inertia": mass * 0.01 / 6,
+            "com_x": rng.uniform(0.01, 0.03, n),
+            "com_y": rng.uniform(0.01, 0.03, n),
+        }
+        for name, values in truth.items():
+            frame[f"gt_{name}"] = values
+            frame[f"pred_{name}"] = values * np.abs(rng.normal(1.0, spread[name], n))
+        parts.append(frame)
+    return pd.concat(parts, ignore_index=True)
+
+
+@pytest.fixture
+def inputs(tmp_path):
+    preds = synthetic_predictions()
+    table = metrics.summarize(preds, by=["dataset", "noise_level"])
+    table_csv = tmp_path / "table1.csv"
+    table.to_csv(table_csv, index=False)
+
+    status_csv = tmp_path / "status.csv"
+    pd.DataFrame(
+        {"dataset": "sim", "status": ["ok", "lost_contact", "tilted"], "n_pushes": [1600, 37, 5]}
+    ).to_csv(status_csv, index=False)
+
+    cv_rows = []
+    rng = np.random.default_rng(3)
+    for level in (0.05, 0.12):
+        for fold in range(4):
+            for parameter in metrics.PARAMETERS:
+                cv_rows.append(
+                    {
+                        "dataset": "sim",
+                        "noise_level": level,
+                        "fold": fold,
+                        "parameter": parameter,
+                        "n_validation": 100,
+                        "mean_abs_apd_pct": rng.uniform(5, 25),
+                        "std_abs_apd_pct": rng.uniform(5, 10),
+                        "bias_apd_pct": rng.normal(0, 1),
+                        "mae": 0.1,
+                        "mae_unit": metrics.PARAMETERS[parameter][1],
+                    }
+                )
+    cv = pd.DataFrame(cv_rows)
+    cv_csv = tmp_path / "cv.csv"
+    cv.to_csv(cv_csv, index=False)
+
+    by_start = metrics.summarize(preds, by=["noise_level", "start_m"])
+    by_start = by_start[by_start["parameter"] == "com_y"]
+    start_csv = tmp_path / "com_y_by_start.csv"
+    by_start.to_csv(start_csv, index=False)
+
+    png = tmp_path / "fig.png"
+    figures.plot_by_group(preds[preds["noise_level"] == 0.05], png, tmp_path / "fig.pdf")
+
+    bench = []
+    columns = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time"
+    for i, (rule, s, rss, cpu) in enumerate(
+        [("simulate", 10.5, 120.0, 9.0), ("simulate", 20.25, 300.5, 18.0), ("train", 3.0, 50, 2)]
+    ):
+        path = tmp_path / "results" / "benchmarks" / rule / f"job{i}.tsv"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(f"{columns}\n{s}\t0:00:10\t{rss}\t1\t1\t1\t0\t0\t50\t{cpu}\n")
+        bench.append(str(path))
+
+    return {
+        "preds": preds,
+        "table": table,
+        "cv": cv,
+        "kwargs": dict(
+            title="Test report",
+            tables={"Table I": str(table_csv)},
+            paper_csv=str(PAPER_CSV),
+            figures={"Error by surface": str(png)},
+            status_csvs=[str(status_csv)],
+            cv_csvs=[str(cv_csv)],
+            extra_tables={"CoM y error by start point": str(start_csv)},
+            benchmarks=bench,
+            config={"seed": np.int64(7), "noise": {"levels": [0.05, 0.12]}},
+            notes=["Synthetic <data> & test"],
+        ),
+    }
+
+
+@pytest.fixture
+def page(tmp_path, inputs):
+    out = tmp_path / "out" / "report.html"
+    report.build_report(out, **inputs["kwargs"])
+    return out.read_text(encoding="utf-8")
+
+
+def test_self_contained(page):
+    assert page.startswith("<!DOCTYPE html>")
+    assert 'src="http' not in page and "href=" not in page
+    assert re.search(r'src="data:image/png;base64,[A-Za-z0-9+/=]{1000,}"', page)
+    assert "Synthetic &lt;data&gt; &amp; test" in page  # text is escaped
+
+
+def test_parameters_and_numbers_from_inputs(page, inputs):
+    for label in metrics.LABELS.values():
+        assert f"<td>{label}</td>" in page
+    table = inputs["table"]
+    for row in table.itertuples():
+        assert f"{row.mean_abs_apd_pct:.2f} ± {row.std_abs_apd_pct:.2f}" in page
+        assert tables.fixed2(row.bias_apd_pct) in page
+    inertia_mae = table.loc[table["parameter"] == "inertia", "mae"].iloc[0]
+    assert f"{inertia_mae:.3g} kg·m²" in page
+    assert "7.59 ± 11.04" in page  # paper's mass, from the paper CSV
+
+
+def test_overview_counts(page):
+    assert "Pushes simulated or loaded (all statuses): 1642" in page
+    assert "Excluded: 42 (lost_contact: 37, tilted: 5)" in page
+    assert '<td class="num">80</td>' in page
+    assert '<td class="num">1520</td>' in page  # ok pushes not in the test set
+
+
+def test_flags_worse_than_paper(page, inputs):
+    table = inputs["table"]
+    com_y = table[(table["parameter"] == "com_y") & (table["noise_level"] == 0.05)].iloc[0]
+    assert com_y["mean_abs_apd_pct"] > 20.61  # the fixture makes CoM y poor
+    expected = (
+        f"CoM y (sim, noise level 0.05): measured mean |APD| {com_y['mean_abs_apd_pct']:.2f} % "
+        "is worse than the paper&#x27;s 20.61 %"
+    )
+    assert expected in page
+    assert "Mass (sim, noise level 0.05): measured" not in page  # mass is near-perfect
+    assert 'class="num worse"' in page
+
+
+def test_cv_summary(page, inputs):
+    cv = inputs["cv"]
+    sub = cv[(cv["noise_level"] == 0.12) & (cv["parameter"] == "com_x")]["mean_abs_apd_pct"]
+    assert f"{sub.mean():.2f}" in page and f"{sub.std(ddof=1):.2f}" in page
+    summary = report.cv_summary(cv)
+    assert len(summary) == 8 and set(summary["folds"]) == {4}
+
+
+def test_benchmarks(page, inputs):
+    summary = report.benchmark_summary(inputs["kwargs"]["benchmarks"])
+    simulate = summary.set_index("rule").loc["simulate"]
+    assert simulate["jobs"] == 2
+    assert simulate["wall_s"] == pytest.approx(30.75)
+    assert simulate["cpu_time_s"] == pytest.approx(27.0)
+    assert simulate["max_rss_mb"] == pytest.approx(300.5)
+    assert "<td>simulate</td>" in page and "30.75" in page and "300.50" in page
+
+
+def test_extra_tables_config_versions(page):
+    assert "CoM y error by start point" in page
+    assert "seed: 7" in page and "levels:" in page
+    assert "numpy" in page and "snakemake" in page
+    assert "<td>python</td>" in page
+
+
+def test_paper_table_name():
+    available = ["table1", "table2"]
+    assert report.paper_table_name("table2", available) == "table2"
+    assert report.paper_table_name("Table I — simulated", available) == "table1"
+    assert report.paper_table_name("Table 2 (M-Cube)", available) == "table2"
+    assert report.paper_table_name("By start point", available) is None

@@ -1,0 +1,99 @@
+"""Table writers (CSV, Markdown, LaTeX) and the comparison with the paper."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pushinertia import metrics, tables
+
+PAPER_CSV = Path(__file__).resolve().parents[1] / "resources" / "paper_results.csv"
+
+
+def synthetic_predictions(seed: int = 1) -> pd.DataFrame:
+    rng = np.random.default_rng(seed)
+    rows = []
+    for level in (0.05, 0.12):
+        n = 50
+        frame = pd.DataFrame({"dataset": "sim", "noise_level": level, "push_id": np.arange(n)})
+        for name, scale in [("mass", 2.0), ("inertia", 1e-3), ("com_x", 0.02), ("com_y", 0.02)]:
+            truth = rng.uniform(0.5, 1.5, n) * scale
+            frame[f"gt_{name}"] = truth
+            frame[f"pred_{name}"] = truth * rng.normal(1.0, 0.1 + level, n)
+        rows.append(frame)
+    return pd.concat(rows, ignore_index=True)
+
+
+@pytest.fixture
+def table():
+    return metrics.summarize(synthetic_predictions(), by=["dataset", "noise_level"])
+
+
+@pytest.fixture
+def paper():
+    return pd.read_csv(PAPER_CSV)
+
+
+def test_write_table_formats(tmp_path, table):
+    csv, md, tex = tmp_path / "t.csv", tmp_path / "t.md", tmp_path / "t.tex"
+    tables.write_table(table, csv, md, tex)
+    assert len(pd.read_csv(csv)) == len(table) == 8
+
+    md_lines = md.read_text(encoding="utf-8").strip().splitlines()
+    assert len(md_lines) == 2 + len(table)  # header, separator, one line per row
+    assert all(line.startswith("| ") and line.endswith(" |") for line in md_lines)
+    assert r"Mean \|APD\| (%)" in md_lines[0]
+    assert "| Inertia |" in md.read_text(encoding="utf-8")
+    first = table.iloc[0]
+    assert f"{first['mean_abs_apd_pct']:.2f}" in md_lines[2]
+
+    tex_text = tex.read_text(encoding="utf-8")
+    body = [line for line in tex_text.splitlines() if line.endswith(r"\\")]
+    assert len(body) == 1 + len(table)  # header + rows
+    assert r"\%" in tex_text
+    assert "%" not in tex_text.replace(r"\%", "")  # no unescaped comment characters
+    assert r"kg$\cdot$m$^{2}$" in tex_text and "·" not in tex_text
+    assert tex_text.startswith(r"\begin{tabular}") and tex_text.rstrip().endswith(r"\end{tabular}")
+
+
+def test_mae_keeps_small_inertia_errors(table):
+    inertia = table[table["parameter"] == "inertia"].iloc[0]
+    text = tables.format_value("mae", inertia["mae"])
+    assert float(text) != 0.0 and text == f"{inertia['mae']:.3g}"
+    assert tables.format_value("mean_abs_apd_pct", 12.3456) == "12.35"
+    assert tables.format_value("noise_level", 0.05) == "0.05"
+
+
+def test_latex_escape_specials():
+    assert tables.latex_escape("a_b & 5% #1") == r"a\_b \& 5\% \#1"
+    assert tables.latex_escape("μ=0.20") == r"$\mu$=0.20"
+
+
+def test_comparison_with_paper(table, paper):
+    compared = tables.comparison_with_paper(table, paper, "table1")
+    assert len(compared) == len(table)
+    mass = compared[(compared["parameter"] == "mass") & (compared["noise_level"] == 0.05)].iloc[0]
+    assert mass["paper_mean_abs_apd_pct"] == pytest.approx(7.59)
+    assert mass["paper_std_abs_apd_pct"] == pytest.approx(11.04)
+    assert mass["difference_pp"] == pytest.approx(mass["mean_abs_apd_pct"] - 7.59)
+    assert mass["worse_than_paper"] == (mass["mean_abs_apd_pct"] > 7.59)
+    # parameters come in the paper's order within each noise level
+    assert compared["parameter"].tolist()[:4] == list(metrics.PARAMETERS)
+    other = tables.comparison_with_paper(table, paper, "table2")
+    com_y = other[other["parameter"] == "com_y"].iloc[0]
+    assert com_y["paper_mean_abs_apd_pct"] == pytest.approx(13.32)
+
+
+def test_paper_csv_has_both_tables(paper):
+    assert paper.groupby("table").size().to_dict() == {"table1": 4, "table2": 4}
+    assert set(paper["parameter"]) == set(metrics.PARAMETERS)
+
+
+def test_small_values_keep_their_digits():
+    assert tables.format_value("bias_apd_pct", -0.001) == "0.00"
+    assert tables.format_value("start_m", 0.0125) == "0.0125"
+    assert tables.format_value("n_test", np.int64(360)) == "360"
+    assert tables.format_value("parameter", "com_y") == "CoM y"

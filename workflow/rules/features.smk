@@ -1,0 +1,66 @@
+# From any push store to features and the train/test split; `dataset` is a wildcard throughout.
+
+
+rule push_status:
+    input:
+        "results/{dataset}/pushes.h5",
+    output:
+        report(
+            "results/{dataset}/status.csv",
+            caption="../report/status.rst",
+            category="Dataset",
+            labels={"dataset": "{dataset}", "table": "push status counts"},
+        ),
+    log:
+        "results/logs/push_status/{dataset}.log",
+    benchmark:
+        "results/benchmarks/push_status/{dataset}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/push_status.py"
+
+
+rule features:
+    input:
+        "results/{dataset}/pushes.h5",
+    output:
+        "results/features/{dataset}/noise{noise}.h5",
+    params:
+        noise_level=noise_level,
+        windows=config["features"]["windows"],
+        statistics=config["features"]["statistics"],
+        savgol_window=config["signals"]["savgol_window"],
+        savgol_polyorder=config["signals"]["savgol_polyorder"],
+    log:
+        "results/logs/features/{dataset}_noise{noise}.log",
+    benchmark:
+        "results/benchmarks/features/{dataset}_noise{noise}.tsv"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    script:
+        "../scripts/features.py"
+
+
+rule split:
+    input:
+        "results/{dataset}/pushes.h5",
+    output:
+        "results/{dataset}/split.csv",
+    params:
+        cfg=config["split"],
+        seed=config["seed"],
+    log:
+        "results/logs/split/{dataset}.log",
+    benchmark:
+        "results/benchmarks/split/{dataset}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/split.py"

@@ -1,0 +1,129 @@
+# Tables, figures and the self-contained HTML report.
+
+
+rule results_table:
+    input:
+        table_predictions,
+    output:
+        csv=report(
+            "results/tables/{table}.csv",
+            caption="../report/table.rst",
+            category="Tables",
+            labels={"table": "{table}", "format": "csv"},
+        ),
+        md="results/tables/{table}.md",
+        tex="results/tables/{table}.tex",
+    log:
+        "results/logs/results_table/{table}.log",
+    benchmark:
+        "results/benchmarks/results_table/{table}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/results_table.py"
+
+
+rule error_by_start:
+    input:
+        predictions_of_dataset,
+    output:
+        report(
+            "results/tables/{dataset}_com_y_by_start.csv",
+            caption="../report/table.rst",
+            category="Tables",
+            labels={"table": "CoM y by start point", "dataset": "{dataset}"},
+        ),
+    log:
+        "results/logs/error_by_start/{dataset}.log",
+    benchmark:
+        "results/benchmarks/error_by_start/{dataset}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/error_by_start.py"
+
+
+rule figure_by_group:
+    input:
+        figure_predictions,
+    output:
+        png=report(
+            "results/figures/{figure}a_noise{noise}.png",
+            caption="../report/fig_by_group.rst",
+            category="Figures",
+            labels={"figure": "{figure}a", "noise": "{noise}"},
+        ),
+        pdf="results/figures/{figure}a_noise{noise}.pdf",
+    params:
+        title=figure_title,
+        group_label=figure_group_label,
+    log:
+        "results/logs/figure_by_group/{figure}_noise{noise}.log",
+    benchmark:
+        "results/benchmarks/figure_by_group/{figure}_noise{noise}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/figure_by_group.py"
+
+
+rule figure_by_mass:
+    input:
+        figure_predictions,
+    output:
+        png=report(
+            "results/figures/{figure}b_noise{noise}.png",
+            caption="../report/fig_by_mass.rst",
+            category="Figures",
+            labels={"figure": "{figure}b", "noise": "{noise}"},
+        ),
+        pdf="results/figures/{figure}b_noise{noise}.pdf",
+    params:
+        title=figure_title,
+    log:
+        "results/logs/figure_by_mass/{figure}_noise{noise}.log",
+    benchmark:
+        "results/benchmarks/figure_by_mass/{figure}_noise{noise}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/figure_by_mass.py"
+
+
+rule report:
+    input:
+        tables=report_table_files,
+        paper="resources/paper_results.csv",
+        figures=report_figure_files,
+        status=status_files(),
+        cv=cv_files(),
+        by_start=error_by_start_file_list,
+        benchmarks=benchmark_files(),
+    output:
+        report(
+            "results/report.html",
+            caption="../report/report.rst",
+            category="Report",
+            labels={"report": "pushinertia"},
+        ),
+    params:
+        tables=report_tables(),
+        figures=report_figures(),
+        by_start=error_by_start_files(),
+        config=config,
+    log:
+        "results/logs/report/report.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/report.py"

@@ -1,0 +1,79 @@
+# The simulated dataset: cube grid x push profiles, simulated in independent shards, then merged
+# into the push store results/sim/pushes.h5.
+
+
+rule cube_grid:
+    output:
+        "results/sim/cubes.csv",
+    params:
+        mass_kg=config["cube_grid"]["mass_kg"],
+        friction=config["cube_grid"]["friction"],
+        edge_m=config["cube_grid"]["edge_m"],
+    log:
+        "results/logs/cube_grid/sim.log",
+    benchmark:
+        "results/benchmarks/cube_grid/sim.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/cube_grid.py"
+
+
+rule push_profiles:
+    output:
+        "results/sim/profiles.csv",
+    params:
+        cfg=config["push_profiles"],
+    log:
+        "results/logs/push_profiles/sim.log",
+    benchmark:
+        "results/benchmarks/push_profiles/sim.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/push_profiles.py"
+
+
+rule simulate:
+    input:
+        cubes="results/sim/cubes.csv",
+        profiles="results/sim/profiles.csv",
+    output:
+        temp("results/sim/shards/{scatteritem}.h5"),
+    params:
+        shard=shard_index,
+        n_shards=config["simulate"]["shards"],
+        simulate=config["simulate"],
+        contact_force_n=config["signals"]["contact_force_n"],
+        seed=config["seed"],
+    log:
+        "results/logs/simulate/{scatteritem}.log",
+    benchmark:
+        "results/benchmarks/simulate/{scatteritem}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=120,
+    script:
+        "../scripts/simulate.py"
+
+
+rule merge_shards:
+    input:
+        gather.shard("results/sim/shards/{scatteritem}.h5"),
+    output:
+        "results/sim/pushes.h5",
+    log:
+        "results/logs/merge_shards/sim.log",
+    benchmark:
+        "results/benchmarks/merge_shards/sim.tsv"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    script:
+        "../scripts/merge_shards.py"

@@ -1,0 +1,406 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: pushinertia workflow configuration
+description: >-
+  Configuration of the pushinertia workflow (config/config.yaml, config/test.yaml).
+  Every key is documented, with its reason, in config/README.md.
+  Note on keyword order: in every object `required` is listed BEFORE `properties`.
+  snakemake.utils.validate fills in `default` values while it evaluates `properties`,
+  and jsonschema evaluates keywords in the order they appear, so putting `required`
+  first makes a missing key an error instead of being silently filled with the
+  paper-scale default. The `default` values below document config/config.yaml.
+  Relations between keys (grid min <= max, savgol_polyorder < savgol_window,
+  savgol_window odd, length_m > lateral travel) cannot be expressed here and are
+  checked by the code that uses them.
+type: object
+additionalProperties: false
+required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model]
+properties:
+  datasets:
+    description: >-
+      Data sets to run the pipeline on: "sim" (pybullet simulation) and/or "mcube"
+      (M-Cube real pushes). Unit: none (names).
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items:
+      type: string
+      enum: [sim, mcube]
+    default: [sim]
+
+  seed:
+    description: >-
+      Root seed of every random draw (noise, split, forest); per-push seeds derive from it
+      and the push id. Unit: none (integer).
+    type: integer
+    minimum: 0
+    maximum: 4294967295
+    default: 20190701
+
+  cube_grid:
+    description: >-
+      Full-factorial grid of simulated cubes: every mass x friction x edge combination.
+      Each factor is n evenly spaced levels from min to max (n = 1 gives min).
+    type: object
+    additionalProperties: false
+    required: [mass_kg, friction, edge_m]
+    properties:
+      mass_kg:
+        description: "Cube mass levels. Unit of min/max: kg."
+        type: object
+        additionalProperties: false
+        required: [min, max, n]
+        properties:
+          min:
+            description: "Lightest cube mass. Unit: kg."
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 0.5
+          max:
+            description: "Heaviest cube mass. Unit: kg."
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 5.0
+          n:
+            description: "Number of mass levels. Unit: none (count)."
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 20
+      friction:
+        description: >-
+          Cube-table Coulomb friction coefficient levels (the table's lateral friction is
+          1.0, so Bullet's product rule makes the contact friction equal to this value).
+          Unit: none (coefficient).
+        type: object
+        additionalProperties: false
+        required: [min, max, n]
+        properties:
+          min:
+            description: "Lowest cube-table friction coefficient. Unit: none."
+            type: number
+            exclusiveMinimum: 0
+            maximum: 2
+            default: 0.2
+          max:
+            description: "Highest cube-table friction coefficient. Unit: none."
+            type: number
+            exclusiveMinimum: 0
+            maximum: 2
+            default: 0.6
+          n:
+            description: "Number of friction levels. Unit: none (count)."
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 6
+      edge_m:
+        description: "Cube edge length levels. Unit of min/max: m."
+        type: object
+        additionalProperties: false
+        required: [min, max, n]
+        properties:
+          min:
+            description: "Smallest cube edge length a. Unit: m."
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.5
+            default: 0.1
+          max:
+            description: "Largest cube edge length a. Unit: m."
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.5
+            default: 0.2
+          n:
+            description: "Number of edge-length levels. Unit: none (count)."
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 3
+
+  push_profiles:
+    description: >-
+      Full-factorial grid of straight constant-speed pushes: every start x end x speed
+      combination, each of length length_m.
+    type: object
+    additionalProperties: false
+    required: [start_fraction, end_fraction, speed_mps, length_m]
+    properties:
+      start_fraction:
+        description: >-
+          Lateral contact offset of the pusher at the start of the push, along the pushed
+          face, as a fraction of the half-edge a/2 (0 = face centre, +-0.5 = half way to
+          the corners). Unit: none (fraction of a/2).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: -0.9
+          maximum: 0.9
+        default: [-0.5, -0.25, 0.0, 0.25, 0.5]
+      end_fraction:
+        description: >-
+          Lateral offset of the pusher at the end of the push, same convention as
+          start_fraction. Unit: none (fraction of a/2).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: -0.9
+          maximum: 0.9
+        default: [-0.5, -0.25, 0.0, 0.25, 0.5]
+      speed_mps:
+        description: "Constant pusher speed along its path. Unit: m/s."
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1.0
+        default: [0.01, 0.02, 0.04, 0.06]
+      length_m:
+        description: >-
+          Length of every push path (must exceed the lateral travel |end - start| * a/2).
+          Unit: m.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.15
+
+  simulate:
+    description: "pybullet quasi-static push simulation settings."
+    type: object
+    additionalProperties: false
+    required:
+      - shards
+      - timestep_s
+      - solver_iterations
+      - sample_rate_hz
+      - pusher_radius_m
+      - pusher_friction
+      - pusher_height_fraction
+      - pusher_max_force_n
+      - approach_gap_m
+      - table_half_extent_m
+      - max_tilt_rad
+      - max_contact_loss_fraction
+    properties:
+      shards:
+        description: >-
+          Number of simulation jobs the push plan is split into (contiguous blocks of
+          push ids). Unit: none (count).
+        type: integer
+        minimum: 1
+        default: 24
+      timestep_s:
+        description: "Physics time step of the Bullet engine. Unit: s."
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 0.01
+      solver_iterations:
+        description: "Bullet constraint-solver iterations per time step. Unit: none (count)."
+        type: integer
+        minimum: 1
+        default: 20
+      sample_rate_hz:
+        description: >-
+          Rate at which pusher pose, F/T and cube pose are recorded. Unit: Hz.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 100
+      pusher_radius_m:
+        description: "Radius of the spherical pusher tip. Unit: m."
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.05
+        default: 0.005
+      pusher_friction:
+        description: "Lateral friction coefficient of the pusher tip. Unit: none (coefficient)."
+        type: number
+        minimum: 0
+        maximum: 2
+        default: 0.5
+      pusher_height_fraction:
+        description: >-
+          Height of the pusher tip above the table as a fraction of the cube edge a.
+          Unit: none (fraction of a).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.25
+      pusher_max_force_n:
+        description: >-
+          Maximum force of the stiff fixed constraint that moves the pusher. Unit: N.
+        type: number
+        exclusiveMinimum: 0
+        default: 500.0
+      approach_gap_m:
+        description: >-
+          Distance between pusher tip surface and the pushed face at the start of the
+          push. Unit: m.
+        type: number
+        minimum: 0
+        maximum: 0.05
+        default: 0.002
+      table_half_extent_m:
+        description: "Half the side length of the square table. Unit: m."
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+      max_tilt_rad:
+        description: >-
+          Cube tilt (roll/pitch) above which a push is flagged and excluded. Unit: rad.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.5707963267948966
+        default: 0.2
+      max_contact_loss_fraction:
+        description: >-
+          Largest fraction of samples after first contact that may have no pusher-cube
+          contact before the push is flagged and excluded. Unit: none (fraction).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.05
+
+  signals:
+    description: "Signal processing of the recorded pushes."
+    type: object
+    additionalProperties: false
+    required: [savgol_window, savgol_polyorder, contact_force_n]
+    properties:
+      savgol_window:
+        description: >-
+          Savitzky-Golay window length of the velocity/acceleration differentiator; must
+          be odd and > savgol_polyorder (checked by the code). Unit: samples.
+        type: integer
+        minimum: 3
+        default: 11
+      savgol_polyorder:
+        description: >-
+          Savitzky-Golay polynomial order; must be < savgol_window. Unit: none (order).
+        type: integer
+        minimum: 1
+        default: 2
+      contact_force_n:
+        description: >-
+          F/T force magnitude threshold that marks the first contact sample. Unit: N.
+        type: number
+        exclusiveMinimum: 0
+        default: 0.05
+
+  noise:
+    description: "Multiplicative measurement noise added to the clean signals."
+    type: object
+    additionalProperties: false
+    required: [levels]
+    properties:
+      levels:
+        description: >-
+          Noise levels; sigma = (level / 3) * |sample|, so +-level is the 3-sigma spread.
+          One data set per level. Unit: none (fraction of the sample).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: 0
+          exclusiveMaximum: 1
+        default: [0.05, 0.08, 0.12]
+
+  features:
+    description: "Feature extraction from the processed signals."
+    type: object
+    additionalProperties: false
+    required: [windows, statistics]
+    properties:
+      windows:
+        description: >-
+          Number of equal time windows the post-contact push is cut into; statistics
+          are computed per window. Unit: none (count).
+        type: integer
+        minimum: 1
+        default: 3
+      statistics:
+        description: "Per-window statistics of each signal. Unit: none (names)."
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: string
+          enum: [mean, std, rms, min, max]
+        default: [mean, std, rms]
+
+  split:
+    description: "Held-out test set and cross-validation folds."
+    type: object
+    additionalProperties: false
+    required: [test_fraction, extreme_levels, extreme_fraction_per_level, folds]
+    properties:
+      test_fraction:
+        description: "Fraction of the pushes held out for testing. Unit: none (fraction)."
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.10
+      extreme_levels:
+        description: >-
+          Number of lightest and of heaviest mass levels that each contribute
+          extreme_fraction_per_level of the pushes to the test set. Unit: none (count).
+        type: integer
+        minimum: 1
+        default: 3
+      extreme_fraction_per_level:
+        description: >-
+          Fraction of all pushes taken for testing from each extreme mass level.
+          Unit: none (fraction).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.01
+      folds:
+        description: "Number of cross-validation folds on the training set. Unit: none (count)."
+        type: integer
+        minimum: 2
+        default: 10
+
+  model:
+    description: "scikit-learn RandomForestRegressor hyperparameters."
+    type: object
+    additionalProperties: false
+    required: [n_estimators, max_features, min_samples_leaf, max_depth]
+    properties:
+      n_estimators:
+        description: "Number of trees. Unit: none (count)."
+        type: integer
+        minimum: 1
+        default: 100
+      max_features:
+        description: >-
+          Fraction of the features considered at each split. Unit: none (fraction).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.33
+      min_samples_leaf:
+        description: "Minimum number of samples in a leaf. Unit: none (count)."
+        type: integer
+        minimum: 1
+        default: 1
+      max_depth:
+        description: "Maximum tree depth; null grows trees until leaves are pure. Unit: none (levels)."
+        type: [integer, "null"]
+        minimum: 1
+        default: null
+
+  mcube:
+    description: "M-Cube real-data settings; completed by the M-Cube issue. Optional."
+    type: object
+    additionalProperties: true

@@ -1,0 +1,18 @@
+"""Snakemake glue for rule report."""
+
+from pushinertia import stages
+
+if __name__ == "__main__":
+    stages.run(
+        stages.build_report,
+        snakemake.log[0],
+        out_html=snakemake.output[0],
+        tables=dict(snakemake.params.tables),
+        paper_csv=snakemake.input.paper,
+        figures=dict(snakemake.params.figures),
+        status_csvs=list(snakemake.input.status),
+        cv_csvs=list(snakemake.input.cv),
+        extra_tables=dict(snakemake.params.by_start),
+        benchmarks=list(snakemake.input.benchmarks),
+        config=dict(snakemake.params.config),
+    )

@@ -1,0 +1,13 @@
+"""Snakemake glue for rule split."""
+
+from pushinertia import stages
+
+if __name__ == "__main__":
+    stages.run(
+        stages.split_pushes,
+        snakemake.log[0],
+        store_h5=snakemake.input[0],
+        out_csv=snakemake.output[0],
+        seed=snakemake.params.seed,
+        **snakemake.params.cfg,
+    )
