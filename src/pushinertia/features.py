@@ -40,7 +40,7 @@ def window_features(signals: dict[str, np.ndarray], windows: int, statistics: li
     out = []
     for name in SIGNALS:
         values = signals[name]
-        for lo, hi in zip(bounds[:-1], bounds[1:]):
+        for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
             part = values[lo:hi]
             out.extend(STATISTICS[stat](part) for stat in statistics)
     return np.asarray(out, dtype=float)
@@ -65,7 +65,10 @@ def store_features(
     pushes = store.pushes
     for row in np.flatnonzero(pushes["status"].to_numpy() == "ok"):
         signals = derive_signals(
-            store.recording(row), float(pushes["face_angle_rad"].iat[row]), savgol_window, savgol_polyorder
+            store.recording(row),
+            float(pushes["face_angle_rad"].iat[row]),
+            savgol_window,
+            savgol_polyorder,
         )
         signals = add_noise(signals, noise_level, noise_rng(int(pushes["seed"].iat[row]), noise_level))
         rows.append(window_features(signals, windows, list(statistics)))

@@ -243,9 +243,7 @@ def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame) -> 
             classes.append(cls)
         parts.append(f"<h3>Dataset {esc(dataset)}</h3>")
         numeric = [False] + [True] * (len(header) - 1)
-        parts.append(
-            _table(header, body, group_header=group_header, numeric=numeric, cell_classes=classes)
-        )
+        parts.append(_table(header, body, group_header=group_header, numeric=numeric, cell_classes=classes))
     if flags:
         parts.append('<p class="warn"><strong>Worse than the paper:</strong></p>')
         parts.append("<ul>" + "".join(f'<li class="warn">{esc(f)}</li>' for f in flags) + "</ul>")

@@ -22,6 +22,15 @@ from .signals import rotate
 log = logging.getLogger(__name__)
 
 FACE_ANGLE_RAD = 0.0  # the pushed face's inward normal is the cube's +x axis
+# A light tip lags its constraint target under load (15 mm at 29 N with 0.05 kg): the solver
+# converges poorly across a large mass ratio. 1 kg keeps the lag well under a millimetre.
+TIP_MASS_KG = 1.0
+# Planar pushing: the tip's friction acts in the table plane. With full vertical friction the
+# solver leaves a sticking tip pressing the cube down by 5-10% of Mg, so |f| exceeds μMg; scaling
+# it to exactly 0 degenerates in Bullet (the tip then creeps ~7 mm along the face), 5% does not.
+TIP_ANISOTROPY = [1.0, 1.0, 0.05]
+# The cube spawns resting on the table but settles ~1 mm; pushing before that biases |f| by ~5%.
+SETTLE_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -86,26 +95,32 @@ class World:
         )
         pb.setGravity(0, 0, -p.gravity_mps2, physicsClientId=c)
         half = p.table_half_extent_m
-        table_shape = pb.createCollisionShape(
-            pb.GEOM_BOX, halfExtents=[half, half, 0.05], physicsClientId=c
-        )
+        table_shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[half, half, 0.05], physicsClientId=c)
         table = pb.createMultiBody(0, table_shape, basePosition=[0, 0, -0.05], physicsClientId=c)
         pb.changeDynamics(table, -1, lateralFriction=1.0, physicsClientId=c)
-        cube_shape = pb.createCollisionShape(
-            pb.GEOM_BOX, halfExtents=[edge_m / 2] * 3, physicsClientId=c
-        )
+        cube_shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[edge_m / 2] * 3, physicsClientId=c)
         # Bullet derives the inertia of a box from its shape and mass: uniform density.
         cube = pb.createMultiBody(mass_kg, cube_shape, basePosition=[0, 0, edge_m / 2], physicsClientId=c)
         pb.changeDynamics(cube, -1, lateralFriction=friction, physicsClientId=c)
         tip_shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=p.pusher_radius_m, physicsClientId=c)
-        tip = pb.createMultiBody(0.05, tip_shape, basePosition=tip_xyz.tolist(), physicsClientId=c)
+        tip = pb.createMultiBody(TIP_MASS_KG, tip_shape, basePosition=tip_xyz.tolist(), physicsClientId=c)
         # Bullet multiplies the two bodies' coefficients: divide by the cube's so that the
         # tip–cube friction is pusher_friction whatever the cube–table μ.
         tip_friction = p.pusher_friction / friction
-        pb.changeDynamics(tip, -1, lateralFriction=tip_friction, physicsClientId=c)
+        pb.changeDynamics(
+            tip, -1, lateralFriction=tip_friction, anisotropicFriction=TIP_ANISOTROPY, physicsClientId=c
+        )
         pb.setCollisionFilterPair(tip, table, -1, -1, 0, physicsClientId=c)
         constraint = pb.createConstraint(
-            tip, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], tip_xyz.tolist(), physicsClientId=c
+            tip,
+            -1,
+            -1,
+            -1,
+            pb.JOINT_FIXED,
+            [0, 0, 0],
+            [0, 0, 0],
+            tip_xyz.tolist(),
+            physicsClientId=c,
         )
         return cube, tip, constraint
 
@@ -175,9 +190,15 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
         if abs(obj_pos[0]) > table or abs(obj_pos[1]) > table:
             break  # off the table: nothing more to learn from this push
 
-    data = np.asarray(rows, dtype=float)
+    data = np.asarray(rows, dtype=float).reshape(len(rows), 10)
     in_contact = np.hypot(data[:, 7], data[:, 8]) > p.contact_force_n if len(data) else np.zeros(0, bool)
-    info = {"status": "ok", "rx_m": np.nan, "ry_m": np.nan, "t0_s": np.nan, "face_angle_rad": FACE_ANGLE_RAD}
+    info = {
+        "status": "ok",
+        "rx_m": np.nan,
+        "ry_m": np.nan,
+        "t0_s": np.nan,
+        "face_angle_rad": FACE_ANGLE_RAD,
+    }
     if not in_contact.any():
         info["status"] = "no_contact"
         return _recording(data[:0]), info
@@ -203,7 +224,15 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
 
 
 def _recording(data: np.ndarray) -> dict[str, np.ndarray]:
-    names = ("t_s", "tip_x_m", "tip_y_m", "tip_yaw_rad", "object_x_m", "object_y_m", "object_yaw_rad")
+    names = (
+        "t_s",
+        "tip_x_m",
+        "tip_y_m",
+        "tip_yaw_rad",
+        "object_x_m",
+        "object_y_m",
+        "object_yaw_rad",
+    )
     names += ("fx_n", "fy_n", "mz_nm")
     return {name: data[:, i].copy() for i, name in enumerate(names)}
 

@@ -40,7 +40,9 @@ def split_pushes(
     per_middle[: n_middle % len(middle)] += 1  # the remainder goes to the lighter middle levels
 
     rng = np.random.default_rng(seed)
-    quota = dict(zip(extremes, [n_extreme] * len(extremes))) | dict(zip(middle, per_middle))
+    quota = dict(zip(extremes, [n_extreme] * len(extremes), strict=True)) | dict(
+        zip(middle, per_middle, strict=True)
+    )
     test_ids = []
     for level in levels:
         ids = usable.loc[usable["mass_kg"] == level, "push_id"].to_numpy()

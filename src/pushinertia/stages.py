@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import logging
 import sys
-from pathlib import Path
 
 import joblib
 import pandas as pd
@@ -24,7 +23,10 @@ def run(stage, log_path: str, **kwargs):
     handle = open(log_path, "w")  # noqa: SIM115 - stays open for the life of the job
     sys.stderr = handle
     logging.basicConfig(
-        stream=handle, level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s", force=True
+        stream=handle,
+        level=logging.INFO,
+        format="%(asctime)s %(levelname)s %(message)s",
+        force=True,
     )
     try:
         return stage(**kwargs)
@@ -53,8 +55,14 @@ def push_profiles(out_csv: str, start_fraction, end_fraction, speed_mps, length_
 
 
 def simulate_shard(
-    cubes_csv: str, profiles_csv: str, out_h5: str, shard: int, n_shards: int, simulate_cfg: dict,
-    contact_force_n: float, seed: int,
+    cubes_csv: str,
+    profiles_csv: str,
+    out_h5: str,
+    shard: int,
+    n_shards: int,
+    simulate_cfg: dict,
+    contact_force_n: float,
+    seed: int,
 ) -> None:
     plan = profiles.push_plan(_read_csv(cubes_csv, "cube grid"), _read_csv(profiles_csv, "push profiles"))
     part = profiles.shard_pushes(plan, shard, n_shards)
@@ -77,17 +85,36 @@ def push_status(store_h5: str, out_csv: str) -> None:
     counts.to_csv(out_csv, index=False)
 
 
-def features(store_h5: str, out_h5: str, noise_level: float, windows: int, statistics: list[str],
-             savgol_window: int, savgol_polyorder: int) -> None:
+def features(
+    store_h5: str,
+    out_h5: str,
+    noise_level: float,
+    windows: int,
+    statistics: list[str],
+    savgol_window: int,
+    savgol_polyorder: int,
+) -> None:
     frame = feats.store_features(
-        store.read_store(store_h5), noise_level, windows, tuple(statistics), savgol_window, savgol_polyorder
+        store.read_store(store_h5),
+        noise_level,
+        windows,
+        tuple(statistics),
+        savgol_window,
+        savgol_polyorder,
     )
     feats.check_finite(frame)
     store.write_frame(out_h5, frame)
 
 
-def split_pushes(store_h5: str, out_csv: str, test_fraction: float, extreme_levels: int,
-                 extreme_fraction_per_level: float, folds: int, seed: int) -> None:
+def split_pushes(
+    store_h5: str,
+    out_csv: str,
+    test_fraction: float,
+    extreme_levels: int,
+    extreme_fraction_per_level: float,
+    folds: int,
+    seed: int,
+) -> None:
     pushes = store.read_store(store_h5, samples=False).pushes
     table = split.split_pushes(pushes, test_fraction, extreme_levels, extreme_fraction_per_level, folds, seed)
     table.to_csv(out_csv, index=False)
@@ -102,8 +129,16 @@ def _model_inputs(features_h5: str, store_h5: str, split_csv: str):
     )
 
 
-def cross_validate(features_h5: str, store_h5: str, split_csv: str, out_csv: str, model_params: dict,
-                   threads: int, seed: int, noise_level: float) -> None:
+def cross_validate(
+    features_h5: str,
+    store_h5: str,
+    split_csv: str,
+    out_csv: str,
+    model_params: dict,
+    threads: int,
+    seed: int,
+    noise_level: float,
+) -> None:
     frame, pushes, table = _model_inputs(features_h5, store_h5, split_csv)
     feats.check_finite(frame)
     result = model.cross_validate(frame, pushes, table, model_params, threads, seed)
@@ -112,8 +147,15 @@ def cross_validate(features_h5: str, store_h5: str, split_csv: str, out_csv: str
     result.to_csv(out_csv, index=False)
 
 
-def train(features_h5: str, store_h5: str, split_csv: str, out_model: str, model_params: dict,
-          threads: int, seed: int) -> None:
+def train(
+    features_h5: str,
+    store_h5: str,
+    split_csv: str,
+    out_model: str,
+    model_params: dict,
+    threads: int,
+    seed: int,
+) -> None:
     frame, pushes, table = _model_inputs(features_h5, store_h5, split_csv)
     feats.check_finite(frame)
     forest = model.fit(frame, pushes, table, model_params, threads, seed)
@@ -121,8 +163,14 @@ def train(features_h5: str, store_h5: str, split_csv: str, out_model: str, model
     joblib.dump(forest, out_model, compress=3)
 
 
-def evaluate(model_file: str, features_h5: str, store_h5: str, split_csv: str, out_csv: str,
-             noise_level: float) -> None:
+def evaluate(
+    model_file: str,
+    features_h5: str,
+    store_h5: str,
+    split_csv: str,
+    out_csv: str,
+    noise_level: float,
+) -> None:
     frame, pushes, table = _model_inputs(features_h5, store_h5, split_csv)
     try:
         forest = joblib.load(model_file)
@@ -152,8 +200,14 @@ def error_by_start(prediction_csvs: list[str], out_csv: str) -> None:
 
 
 def figure_by_group(prediction_csv: str, out_png: str, out_pdf: str, title: str, group_label: str) -> None:
-    figures.plot_by_group(_read_csv(prediction_csv, "predictions"), out_png, out_pdf,
-                          group="surface", group_label=group_label, title=title)
+    figures.plot_by_group(
+        _read_csv(prediction_csv, "predictions"),
+        out_png,
+        out_pdf,
+        group="surface",
+        group_label=group_label,
+        title=title,
+    )
 
 
 def figure_by_mass(prediction_csv: str, out_png: str, out_pdf: str, title: str) -> None:

@@ -154,9 +154,7 @@ def write_table(table: pd.DataFrame, csv_path, md_path, tex_path) -> None:
     Path(tex_path).write_text(to_latex(table), encoding="utf-8")
 
 
-def comparison_with_paper(
-    table: pd.DataFrame, paper: pd.DataFrame, table_name: str
-) -> pd.DataFrame:
+def comparison_with_paper(table: pd.DataFrame, paper: pd.DataFrame, table_name: str) -> pd.DataFrame:
     """Measured |APD| next to the paper's, per dataset, noise level and parameter.
 
     Parameters

@@ -1,7 +1,6 @@
 # Shared helpers: config validation, wildcard constraints and the input functions the rules use.
 from snakemake.utils import validate
 
-
 validate(config, schema="../schemas/config.schema.yaml")
 
 # Table and figure numbers follow the paper: the simulated set is Table I / Fig. 5,
@@ -36,7 +35,9 @@ def shard_index(wildcards):
 
 
 def predictions_of(dataset):
-    return expand("results/predictions/{dataset}/noise{noise}.csv", dataset=dataset, noise=NOISE)
+    return expand(
+        "results/predictions/{dataset}/noise{noise}.csv", dataset=dataset, noise=NOISE
+    )
 
 
 def table_predictions(wildcards):
@@ -67,12 +68,16 @@ def figure_files(dataset, ext="png"):
 
 
 def report_tables():
-    return {f"{TITLE_OF[d]} ({d})": f"results/tables/{TABLE_OF[d]}.csv" for d in DATASETS}
+    return {
+        f"{TITLE_OF[d]} ({d})": f"results/tables/{TABLE_OF[d]}.csv" for d in DATASETS
+    }
 
 
 def report_figures():
-    captions = {"a": "mean |APD| per surface / friction coefficient (bars: mean, whiskers: std)",
-                "b": "mean |APD| across the test masses"}
+    captions = {
+        "a": "mean |APD| per surface / friction coefficient (bars: mean, whiskers: std)",
+        "b": "mean |APD| across the test masses",
+    }
     out = {}
     for dataset in DATASETS:
         for noise in NOISE:
@@ -91,15 +96,24 @@ def benchmark_files():
         files += gather.shard("results/benchmarks/simulate/{scatteritem}.tsv")
         files += ["results/benchmarks/merge_shards/sim.tsv"]
     for rule_name in ("features", "cross_validate", "train", "evaluate"):
-        files += expand(f"results/benchmarks/{rule_name}/{{dataset}}_noise{{noise}}.tsv", dataset=DATASETS, noise=NOISE)
+        files += expand(
+            f"results/benchmarks/{rule_name}/{{dataset}}_noise{{noise}}.tsv",
+            dataset=DATASETS,
+            noise=NOISE,
+        )
     files += expand("results/benchmarks/split/{dataset}.tsv", dataset=DATASETS)
     files += expand("results/benchmarks/push_status/{dataset}.tsv", dataset=DATASETS)
-    files += expand("results/benchmarks/results_table/{table}.tsv", table=[TABLE_OF[d] for d in DATASETS])
+    files += expand(
+        "results/benchmarks/results_table/{table}.tsv",
+        table=[TABLE_OF[d] for d in DATASETS],
+    )
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
     for dataset in DATASETS:
         files += expand(
             "results/benchmarks/figure_{panel}/{figure}_noise{noise}.tsv",
-            panel=["by_group", "by_mass"], figure=FIGURE_OF[dataset], noise=NOISE,
+            panel=["by_group", "by_mass"],
+            figure=FIGURE_OF[dataset],
+            noise=NOISE,
         )
     return files
 
@@ -108,10 +122,14 @@ def final_outputs():
     outputs = ["results/report.html"]
     for dataset in DATASETS:
         table = TABLE_OF[dataset]
-        outputs += expand("results/tables/{table}.{ext}", table=table, ext=["csv", "md", "tex"])
+        outputs += expand(
+            "results/tables/{table}.{ext}", table=table, ext=["csv", "md", "tex"]
+        )
         outputs += [f"results/tables/{dataset}_com_y_by_start.csv"]
         outputs += figure_files(dataset, "png") + figure_files(dataset, "pdf")
-        outputs += expand("results/models/{dataset}/noise{noise}.joblib", dataset=dataset, noise=NOISE)
+        outputs += expand(
+            "results/models/{dataset}/noise{noise}.joblib", dataset=dataset, noise=NOISE
+        )
     return outputs
 
 
@@ -124,7 +142,9 @@ def status_files():
 
 
 def cv_files():
-    return expand("results/cv/{dataset}/noise{noise}.csv", dataset=DATASETS, noise=NOISE)
+    return expand(
+        "results/cv/{dataset}/noise{noise}.csv", dataset=DATASETS, noise=NOISE
+    )
 
 
 def error_by_start_files():

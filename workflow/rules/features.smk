@@ -15,6 +15,8 @@ rule push_status:
         "results/logs/push_status/{dataset}.log",
     benchmark:
         "results/benchmarks/push_status/{dataset}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -28,20 +30,22 @@ rule features:
         "results/{dataset}/pushes.h5",
     output:
         "results/features/{dataset}/noise{noise}.h5",
+    log:
+        "results/logs/features/{dataset}_noise{noise}.log",
+    benchmark:
+        "results/benchmarks/features/{dataset}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
     params:
         noise_level=noise_level,
         windows=config["features"]["windows"],
         statistics=config["features"]["statistics"],
         savgol_window=config["signals"]["savgol_window"],
         savgol_polyorder=config["signals"]["savgol_polyorder"],
-    log:
-        "results/logs/features/{dataset}_noise{noise}.log",
-    benchmark:
-        "results/benchmarks/features/{dataset}_noise{noise}.tsv"
-    threads: 1
-    resources:
-        mem_mb=4000,
-        runtime=30,
     script:
         "../scripts/features.py"
 
@@ -51,16 +55,18 @@ rule split:
         "results/{dataset}/pushes.h5",
     output:
         "results/{dataset}/split.csv",
-    params:
-        cfg=config["split"],
-        seed=config["seed"],
     log:
         "results/logs/split/{dataset}.log",
     benchmark:
         "results/benchmarks/split/{dataset}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        cfg=config["split"],
+        seed=config["seed"],
     script:
         "../scripts/split.py"

@@ -13,18 +13,20 @@ rule cross_validate:
             category="Cross-validation",
             labels={"dataset": "{dataset}", "noise": "{noise}"},
         ),
-    params:
-        model=config["model"],
-        seed=config["seed"],
-        noise_level=noise_level,
     log:
         "results/logs/cross_validate/{dataset}_noise{noise}.log",
     benchmark:
         "results/benchmarks/cross_validate/{dataset}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 2
     resources:
         mem_mb=4000,
         runtime=60,
+    params:
+        model=config["model"],
+        seed=config["seed"],
+        noise_level=noise_level,
     script:
         "../scripts/cross_validate.py"
 
@@ -36,17 +38,19 @@ rule train:
         split="results/{dataset}/split.csv",
     output:
         "results/models/{dataset}/noise{noise}.joblib",
-    params:
-        model=config["model"],
-        seed=config["seed"],
     log:
         "results/logs/train/{dataset}_noise{noise}.log",
     benchmark:
         "results/benchmarks/train/{dataset}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 2
     resources:
         mem_mb=4000,
         runtime=30,
+    params:
+        model=config["model"],
+        seed=config["seed"],
     script:
         "../scripts/train.py"
 
@@ -64,15 +68,17 @@ rule evaluate:
             category="Predictions",
             labels={"dataset": "{dataset}", "noise": "{noise}"},
         ),
-    params:
-        noise_level=noise_level,
     log:
         "results/logs/evaluate/{dataset}_noise{noise}.log",
     benchmark:
         "results/benchmarks/evaluate/{dataset}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        noise_level=noise_level,
     script:
         "../scripts/evaluate.py"

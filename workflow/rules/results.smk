@@ -17,6 +17,8 @@ rule results_table:
         "results/logs/results_table/{table}.log",
     benchmark:
         "results/benchmarks/results_table/{table}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -39,6 +41,8 @@ rule error_by_start:
         "results/logs/error_by_start/{dataset}.log",
     benchmark:
         "results/benchmarks/error_by_start/{dataset}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -58,17 +62,19 @@ rule figure_by_group:
             labels={"figure": "{figure}a", "noise": "{noise}"},
         ),
         pdf="results/figures/{figure}a_noise{noise}.pdf",
-    params:
-        title=figure_title,
-        group_label=figure_group_label,
     log:
         "results/logs/figure_by_group/{figure}_noise{noise}.log",
     benchmark:
         "results/benchmarks/figure_by_group/{figure}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        title=figure_title,
+        group_label=figure_group_label,
     script:
         "../scripts/figure_by_group.py"
 
@@ -84,16 +90,18 @@ rule figure_by_mass:
             labels={"figure": "{figure}b", "noise": "{noise}"},
         ),
         pdf="results/figures/{figure}b_noise{noise}.pdf",
-    params:
-        title=figure_title,
     log:
         "results/logs/figure_by_mass/{figure}_noise{noise}.log",
     benchmark:
         "results/benchmarks/figure_by_mass/{figure}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        title=figure_title,
     script:
         "../scripts/figure_by_mass.py"
 
@@ -114,16 +122,18 @@ rule report:
             category="Report",
             labels={"report": "pushinertia"},
         ),
+    log:
+        "results/logs/report/report.log",
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
     params:
         tables=report_tables(),
         figures=report_figures(),
         by_start=error_by_start_files(),
         config=config,
-    log:
-        "results/logs/report/report.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     script:
         "../scripts/report.py"

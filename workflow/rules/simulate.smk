@@ -5,18 +5,20 @@
 rule cube_grid:
     output:
         "results/sim/cubes.csv",
-    params:
-        mass_kg=config["cube_grid"]["mass_kg"],
-        friction=config["cube_grid"]["friction"],
-        edge_m=config["cube_grid"]["edge_m"],
     log:
         "results/logs/cube_grid/sim.log",
     benchmark:
         "results/benchmarks/cube_grid/sim.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        mass_kg=config["cube_grid"]["mass_kg"],
+        friction=config["cube_grid"]["friction"],
+        edge_m=config["cube_grid"]["edge_m"],
     script:
         "../scripts/cube_grid.py"
 
@@ -24,16 +26,18 @@ rule cube_grid:
 rule push_profiles:
     output:
         "results/sim/profiles.csv",
-    params:
-        cfg=config["push_profiles"],
     log:
         "results/logs/push_profiles/sim.log",
     benchmark:
         "results/benchmarks/push_profiles/sim.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        cfg=config["push_profiles"],
     script:
         "../scripts/push_profiles.py"
 
@@ -44,20 +48,22 @@ rule simulate:
         profiles="results/sim/profiles.csv",
     output:
         temp("results/sim/shards/{scatteritem}.h5"),
+    log:
+        "results/logs/simulate/{scatteritem}.log",
+    benchmark:
+        "results/benchmarks/simulate/{scatteritem}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=120,
     params:
         shard=shard_index,
         n_shards=config["simulate"]["shards"],
         simulate=config["simulate"],
         contact_force_n=config["signals"]["contact_force_n"],
         seed=config["seed"],
-    log:
-        "results/logs/simulate/{scatteritem}.log",
-    benchmark:
-        "results/benchmarks/simulate/{scatteritem}.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=120,
     script:
         "../scripts/simulate.py"
 
@@ -71,6 +77,8 @@ rule merge_shards:
         "results/logs/merge_shards/sim.log",
     benchmark:
         "results/benchmarks/merge_shards/sim.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
     threads: 1
     resources:
         mem_mb=4000,

@@ -3,4 +3,9 @@
 from pushinertia import stages
 
 if __name__ == "__main__":
-    stages.run(stages.merge_shards, snakemake.log[0], shard_h5s=list(snakemake.input), out_h5=snakemake.output[0])
+    stages.run(
+        stages.merge_shards,
+        snakemake.log[0],
+        shard_h5s=list(snakemake.input),
+        out_h5=snakemake.output[0],
+    )

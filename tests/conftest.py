@@ -1,0 +1,69 @@
+"""Shared fixtures: one-row push plans and cached short simulated pushes."""
+
+from __future__ import annotations
+
+import functools
+
+import pandas as pd
+import pytest
+
+from pushinertia import signals, simulate
+
+
+def make_push(
+    mass_kg: float = 1.0,
+    friction: float = 0.4,
+    edge_m: float = 0.1,
+    start_m: float = 0.0,
+    end_m: float | None = None,
+    length_m: float = 0.05,
+    speed_mps: float = 0.05,
+) -> pd.Series:
+    """One plan row for simulate.simulate_push; a straight push along +x unless end_m differs."""
+    return pd.Series(
+        {
+            "edge_m": edge_m,
+            "mass_kg": mass_kg,
+            "friction": friction,
+            "start_m": start_m,
+            "end_m": start_m if end_m is None else end_m,
+            "length_m": length_m,
+            "speed_mps": speed_mps,
+        }
+    )
+
+
+@functools.cache
+def _simulated(params: simulate.SimParams, push_items: tuple):
+    push = pd.Series(dict(push_items))
+    with simulate.World(params) as world:
+        recording, info = simulate.simulate_push(world, push)
+    for values in recording.values():
+        values.setflags(write=False)  # cached and shared between tests: read-only
+    derived = (
+        signals.derive_signals(recording, face_angle_rad=info["face_angle_rad"])
+        if len(recording["t_s"])
+        else None
+    )
+    return recording, info, derived
+
+
+@pytest.fixture(scope="session")
+def simulated():
+    """simulated(params=None, **push) -> (recording, info, signals or None), cached per push.
+
+    The arrays are read-only: copy before changing them.
+    """
+
+    def run(params: simulate.SimParams | None = None, **push):
+        row = make_push(**push)
+        recording, info, derived = _simulated(params or simulate.SimParams(), tuple(row.items()))
+        return recording, dict(info), derived
+
+    return run
+
+
+@pytest.fixture
+def push_row():
+    """The make_push factory, for tests that call simulate_push themselves."""
+    return make_push

@@ -1,0 +1,134 @@
+"""Rule entry points on tiny files: the CSVs and HDF5 files they write, and errors naming inputs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from _factories import make_store
+
+from pushinertia import stages, store
+from pushinertia.store import StoreError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+MASSES = np.linspace(0.5, 5.0, 8)
+
+
+def load_config(name: str) -> dict:
+    with open(ROOT / "config" / name) as fh:
+        return yaml.safe_load(fh)
+
+
+@pytest.fixture
+def tiny_store(tmp_path) -> Path:
+    """32 ok pushes (8 mass levels × 4) and 3 failed ones, written to disk."""
+    ids = list(range(35))
+    masses = [*np.repeat(MASSES, 4), MASSES[0], MASSES[3], MASSES[7]]
+    statuses = ["ok"] * 32 + ["tilted", "no_contact", "tilted"]
+    lengths = [40] * 32 + [20, 0, 25]
+    path = tmp_path / "results" / "sim" / "pushes.h5"
+    store.write_store(path, make_store(ids, masses=masses, statuses=statuses, lengths=lengths))
+    return path
+
+
+def test_planned_pushes_of_default_config_is_36000():
+    assert stages.planned_pushes(load_config("config.yaml")) == 36_000
+
+
+def test_planned_pushes_of_test_config_is_16():
+    assert stages.planned_pushes(load_config("test.yaml")) == 16
+
+
+def test_cube_grid_and_profiles_stages_write_the_default_tables(tmp_path):
+    config = load_config("config.yaml")
+    cubes_csv, profiles_csv = tmp_path / "cubes.csv", tmp_path / "profiles.csv"
+    stages.cube_grid(str(cubes_csv), **config["cube_grid"])
+    stages.push_profiles(str(profiles_csv), **config["push_profiles"])
+    cubes, table = pd.read_csv(cubes_csv), pd.read_csv(profiles_csv)
+    assert len(cubes) * len(table) == stages.planned_pushes(config)
+    assert list(cubes.columns) == ["cube_id", "mass_kg", "friction", "edge_m", "izz_kgm2"]
+    assert (table["length_m"] == config["push_profiles"]["length_m"]).all()
+
+
+def test_push_status_counts_pushes_per_status(tiny_store, tmp_path):
+    out = tmp_path / "status.csv"
+    stages.push_status(str(tiny_store), str(out))
+    counts = pd.read_csv(out)
+    assert list(counts.columns) == ["dataset", "status", "n_pushes"]
+    assert counts.to_dict("records") == [
+        {"dataset": "sim", "status": "no_contact", "n_pushes": 1},
+        {"dataset": "sim", "status": "ok", "n_pushes": 32},
+        {"dataset": "sim", "status": "tilted", "n_pushes": 2},
+    ]
+
+
+def test_split_stage_writes_the_split_of_ok_pushes(tiny_store, tmp_path):
+    out = tmp_path / "split.csv"
+    cfg = load_config("test.yaml")["split"]
+    stages.split_pushes(str(tiny_store), str(out), seed=5, **cfg)
+    table = pd.read_csv(out)
+    assert list(table.columns) == ["push_id", "mass_kg", "split", "fold"]
+    assert table["push_id"].tolist() == list(range(32))  # failed pushes 32..34 left out
+    test = table["split"] == "test"
+    # 1 push from each of the 3 lightest and 3 heaviest levels, 1 from each of the 2 middle ones.
+    assert test.sum() == 8
+    assert table.loc[test].groupby("mass_kg").size().tolist() == [1] * 8
+    assert (table.loc[test, "fold"] == -1).all()
+    assert table.loc[~test, "fold"].value_counts().sort_index().tolist() == [8, 8, 8]
+    # Rerunning gives the same file.
+    again = tmp_path / "again.csv"
+    stages.split_pushes(str(tiny_store), str(again), seed=5, **cfg)
+    assert again.read_text() == out.read_text()
+
+
+def _feature_args(config: dict) -> dict:
+    return {
+        "windows": config["features"]["windows"],
+        "statistics": config["features"]["statistics"],
+        "savgol_window": config["signals"]["savgol_window"],
+        "savgol_polyorder": config["signals"]["savgol_polyorder"],
+    }
+
+
+def test_features_stage_writes_one_row_per_ok_push(tiny_store, tmp_path):
+    out = tmp_path / "features" / "noise0.05.h5"
+    stages.features(str(tiny_store), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml")))
+    frame = store.read_frame(out)
+    assert frame.shape == (32, 73)
+    assert frame["push_id"].tolist() == list(range(32))
+    assert np.isfinite(frame.drop(columns="push_id").to_numpy()).all()
+
+
+def test_features_stage_on_corrupt_store_names_the_store(tmp_path):
+    bad = tmp_path / "results" / "sim" / "pushes.h5"
+    bad.parent.mkdir(parents=True)
+    bad.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\x00garbage" * 64)
+    out = tmp_path / "features.h5"
+    with pytest.raises(StoreError) as err:
+        stages.features(str(bad), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml")))
+    assert str(bad) in str(err.value)
+    assert not out.exists()
+
+
+def test_features_stage_on_missing_store_names_the_store(tmp_path):
+    missing = tmp_path / "pushes.h5"
+    with pytest.raises(StoreError, match="does not exist") as err:
+        stages.features(
+            str(missing), str(tmp_path / "f.h5"), 0.05, **_feature_args(load_config("config.yaml"))
+        )
+    assert str(missing) in str(err.value)
+
+
+def test_merge_shards_stage_writes_one_sorted_store(tmp_path):
+    a, b = tmp_path / "shard1.h5", tmp_path / "shard0.h5"
+    store.write_store(a, make_store([3, 4, 5]))
+    store.write_store(b, make_store([0, 1, 2]))
+    out = tmp_path / "pushes.h5"
+    stages.merge_shards([str(a), str(b)], str(out))
+    merged = store.read_store(out)
+    assert merged.pushes["push_id"].tolist() == [0, 1, 2, 3, 4, 5]
+    assert len(merged.samples["t_s"]) == merged.pushes["n_samples"].sum()

@@ -1,0 +1,106 @@
+"""The workflow as a user runs it: lint, formatting, and a tiny end-to-end run."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources")
+
+
+def _snakemake(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "snakemake", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory) -> Path:
+    """A copy of the workflow run on config/test.yaml, as `snakemake --cores 2` would run it."""
+    work = tmp_path_factory.mktemp("tiny")
+    for name in WORKFLOW_FILES:
+        source = ROOT / name
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, work / name)
+    result = _snakemake("--cores", "2", "--configfile", "config/test.yaml", cwd=work)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return work
+
+
+def test_lint_is_clean():
+    result = _snakemake("--lint", "--cores", "1", cwd=ROOT)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "Congratulations" in result.stdout + result.stderr, result.stdout + result.stderr
+
+
+def test_snakemake_files_are_snakefmt_formatted():
+    files = ["Snakefile", *map(str, sorted((ROOT / "workflow/rules").glob("*.smk")))]
+    result = subprocess.run(
+        [sys.executable, "-m", "snakefmt", "--check", *files],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_python_is_ruff_clean():
+    for args in (["check"], ["format", "--check"]):
+        result = subprocess.run(
+            [sys.executable, "-m", "ruff", *args, "src", "tests", "workflow/scripts", "bench"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        )
+        assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_tiny_run_produces_every_final_output(tiny_run):
+    dry = _snakemake("--cores", "2", "--configfile", "config/test.yaml", "-n", cwd=tiny_run)
+    assert "Nothing to be done" in dry.stdout + dry.stderr
+    for name in ("table1.csv", "table1.md", "table1.tex", "sim_com_y_by_start.csv"):
+        assert (tiny_run / "results/tables" / name).stat().st_size > 0
+    for panel in ("fig5a", "fig5b"):
+        for noise in ("0.05", "0.12"):
+            for ext in ("png", "pdf"):
+                assert (tiny_run / f"results/figures/{panel}_noise{noise}.{ext}").stat().st_size > 0
+
+
+def test_tiny_run_table_has_a_row_per_noise_level_and_parameter(tiny_run):
+    table = pd.read_csv(tiny_run / "results/tables/table1.csv")
+    assert len(table) == 2 * 4
+    assert set(table["parameter"]) == {"mass", "inertia", "com_x", "com_y"}
+    assert set(table["noise_level"]) == {0.05, 0.12}
+    assert table["mean_abs_apd_pct"].between(0, 200).all()
+
+
+def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
+    html = (tiny_run / "results/report.html").read_text()
+    for name in ("Mass", "Inertia", "CoM x", "CoM y"):
+        assert name in html
+    status = pd.read_csv(tiny_run / "results/sim/status.csv")
+    assert status["n_pushes"].sum() == 16
+    assert 'src="http' not in html
+
+
+def test_tiny_run_snakemake_report_builds(tiny_run):
+    result = _snakemake(
+        "--cores",
+        "1",
+        "--configfile",
+        "config/test.yaml",
+        "--report",
+        "snakemake-report.zip",
+        cwd=tiny_run,
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    assert (tiny_run / "snakemake-report.zip").stat().st_size > 0
