@@ -17,7 +17,7 @@ push_profiles:
 simulate:
   shards: 24
   timestep_s: 0.01
-  solver_iterations: 20
+  solver_iterations: 10
   sample_rate_hz: 100
   pusher_radius_m: 0.005
   pusher_friction: 0.5

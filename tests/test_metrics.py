@@ -115,3 +115,11 @@ def test_parameters_map_to_store_columns_and_display_units():
     assert metrics.PARAMETERS["com_x"][1:] == ("mm", 1000.0)
     assert metrics.PARAMETERS["com_y"][1:] == ("mm", 1000.0)
     assert metrics.PARAMETERS["mass"][1:] == ("kg", 1.0)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_apd_refuses_non_finite_values_rather_than_scoring_them_zero(bad):
+    with pytest.raises(ValueError, match="non-finite"):
+        apd([1.0, bad], [1.0, 1.0])
+    with pytest.raises(ValueError, match="non-finite"):
+        apd([1.0, 1.0], [bad, 1.0])

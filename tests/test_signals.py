@@ -205,3 +205,12 @@ def test_derive_signals_ignores_columns_it_does_not_need():
     b = signals.derive_signals(with_truth, face_angle_rad=0.0)
     for name in signals.SIGNALS:
         np.testing.assert_array_equal(a[name], b[name])
+
+
+@pytest.mark.parametrize(("window", "polyorder", "n"), [(11, 2, 200), (7, 3, 40), (5, 1, 5)])
+def test_savgol_derivative_equals_scipy_interp_mode(window, polyorder, n):
+    from scipy.signal import savgol_filter
+
+    values = np.cumsum(np.random.default_rng(window).standard_normal((3, n)), axis=1)
+    expected = savgol_filter(values, window, polyorder, deriv=1, delta=0.01, axis=-1, mode="interp")
+    assert np.allclose(signals.savgol_derivative(values, window, polyorder, 0.01), expected, atol=1e-9)

@@ -132,3 +132,55 @@ def test_merge_shards_stage_writes_one_sorted_store(tmp_path):
     merged = store.read_store(out)
     assert merged.pushes["push_id"].tolist() == [0, 1, 2, 3, 4, 5]
     assert len(merged.samples["t_s"]) == merged.pushes["n_samples"].sum()
+
+
+def _prediction_csv(path: Path, noise: float, start_m: list[float], ry_pred: list[float]) -> str:
+    n = len(start_m)
+    frame = pd.DataFrame(
+        {
+            "push_id": np.arange(n),
+            "dataset": "sim",
+            "noise_level": noise,
+            "object": "cube000",
+            "surface": "μ=0.40",
+            "friction": 0.4,
+            "mass_kg": 1.0,
+            "start_m": start_m,
+            "gt_mass": 1.0,
+            "pred_mass": 1.1,
+            "gt_inertia": 1e-3,
+            "pred_inertia": 1e-3,
+            "gt_com_x": 0.05,
+            "pred_com_x": 0.05,
+            "gt_com_y": [-s for s in start_m],
+            "pred_com_y": ry_pred,
+        }
+    )
+    frame.to_csv(path, index=False)
+    return str(path)
+
+
+def test_results_table_has_one_row_per_noise_level_and_parameter_in_order(tmp_path):
+    csvs = [_prediction_csv(tmp_path / f"p{n}.csv", n, [0.0, 0.01], [0.0, -0.01]) for n in (0.12, 0.05)]
+    out = {k: str(tmp_path / f"table1.{k}") for k in ("csv", "md", "tex")}
+    stages.results_table(csvs, out["csv"], out["md"], out["tex"])
+    table = pd.read_csv(out["csv"])
+    assert table[["noise_level", "parameter"]].values.tolist() == [
+        [level, p] for level in (0.05, 0.12) for p in ("mass", "inertia", "com_x", "com_y")
+    ]
+    # mass is 10% over: APD = 2(1 - 1.1)/2.1 = -9.52%
+    assert table.loc[table["parameter"] == "mass", "bias_apd_pct"].to_numpy() == pytest.approx(
+        -200 * 0.1 / 2.1
+    )
+
+
+def test_error_by_start_shows_the_face_centre_start_at_200_percent(tmp_path):
+    # A centre start has ry = 0: any non-zero estimate is a 200% APD; the absolute error stays small.
+    csv = _prediction_csv(tmp_path / "p.csv", 0.05, [0.0, 0.0, 0.02, 0.02], [0.001, -0.001, -0.02, -0.02])
+    out = tmp_path / "by_start.csv"
+    stages.error_by_start([csv], str(out))
+    table = pd.read_csv(out).set_index("start_mm")
+    assert table.loc[0.0, "mean_abs_apd_pct"] == pytest.approx(200.0)
+    assert table.loc[0.0, "mae"] == pytest.approx(1.0)  # mm
+    assert table.loc[20.0, "mean_abs_apd_pct"] == pytest.approx(0.0)
+    assert set(table["parameter"]) == {"com_y"}

@@ -260,3 +260,27 @@ def test_read_frame_of_missing_or_corrupt_file_names_it(tmp_path, content):
     with pytest.raises(StoreError) as err:
         store.read_frame(path)
     assert str(path) in str(err.value)
+
+
+def test_read_file_whose_offsets_are_not_the_running_sum_names_it(written):
+    with h5py.File(written, "a") as h5:
+        h5["pushes/offset"][1] += 1
+    with pytest.raises(StoreError, match="offsets") as err:
+        store.read_store(written)
+    assert str(written) in str(err.value)
+
+
+def test_store_of_no_pushes_has_no_rows_and_round_trips(tmp_path):
+    empty = store.from_recordings(make_store([0]).pushes.iloc[:0], [], ATTRS)
+    assert len(empty) == 0
+    path = tmp_path / "empty.h5"
+    store.write_store(path, empty)
+    assert len(store.read_store(path)) == 0
+
+
+def test_failed_write_leaves_neither_store_nor_part_file(tmp_path, small):
+    broken = store.PushStore(small.pushes, {"t_s": small.samples["t_s"]}, ATTRS)
+    path = tmp_path / "pushes.h5"
+    with pytest.raises(StoreError, match="fx_n"):
+        store.write_store(path, broken)
+    assert list(tmp_path.iterdir()) == []

@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources")
+WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs")
 
 
 def _snakemake(*args: str, cwd: Path) -> subprocess.CompletedProcess:

@@ -17,7 +17,7 @@ log = logging.getLogger(__name__)
 STATISTICS = {
     "mean": np.mean,
     "std": np.std,
-    "rms": lambda x: np.sqrt(np.mean(np.square(x))),
+    "rms": lambda x, axis: np.sqrt(np.mean(np.square(x), axis=axis)),
     "min": np.min,
     "max": np.max,
 }
@@ -29,21 +29,24 @@ def feature_names(windows: int, statistics: list[str]) -> list[str]:
 
 
 def window_features(signals: dict[str, np.ndarray], windows: int, statistics: list[str]) -> np.ndarray:
-    """The feature vector of one push: each signal cut into `windows` near-equal time windows."""
+    """The feature vector of one push: each signal cut into `windows` near-equal time windows.
+
+    Ordered as feature_names: signal, then window, then statistic.
+    """
     unknown = sorted(set(statistics) - set(STATISTICS))
     if unknown:
         raise ValueError(f"unknown feature statistic(s) {unknown}; known: {sorted(STATISTICS)}")
-    n = len(signals[SIGNALS[0]])
+    stacked = np.stack([np.asarray(signals[name], dtype=float) for name in SIGNALS])
+    n = stacked.shape[1]
     if n < windows:
         raise ValueError(f"{n} samples cannot fill {windows} windows")
     bounds = np.linspace(0, n, windows + 1).round().astype(int)
-    out = []
-    for name in SIGNALS:
-        values = signals[name]
-        for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
-            part = values[lo:hi]
-            out.extend(STATISTICS[stat](part) for stat in statistics)
-    return np.asarray(out, dtype=float)
+    out = np.empty((len(SIGNALS), windows, len(statistics)))
+    for w, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:], strict=True)):
+        part = stacked[:, lo:hi]
+        for k, stat in enumerate(statistics):
+            out[:, w, k] = STATISTICS[stat](part, axis=1)
+    return out.ravel()
 
 
 def store_features(

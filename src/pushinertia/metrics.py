@@ -20,9 +20,12 @@ def apd(truth, pred) -> np.ndarray:
     """Average percent difference, %: 2 (d_gt - d_pred) / (|d_gt| + |d_pred|) * 100.
 
     Bounded to [-200, 200]; 0 where both values are 0. Positive means under-estimation.
+    Raises on NaN or inf: a missing value must never score as a perfect 0.
     """
     truth = np.asarray(truth, dtype=float)
     pred = np.asarray(pred, dtype=float)
+    if not (np.isfinite(truth).all() and np.isfinite(pred).all()):
+        raise ValueError("APD of a non-finite value: every truth and prediction must be finite")
     denom = np.abs(truth) + np.abs(pred)
     with np.errstate(divide="ignore", invalid="ignore"):
         out = np.where(denom > 0, 200.0 * (truth - pred) / denom, 0.0)

@@ -20,7 +20,7 @@ def add_noise(signals: dict[str, np.ndarray], level: float, rng: np.random.Gener
     if level == 0:
         return dict(signals)
     sigma = level / 3.0
-    return {
-        name: values + sigma * np.abs(values) * rng.standard_normal(values.shape)
-        for name, values in signals.items()
-    }
+    # one draw for all signals (in dict order): cheaper than one call per signal
+    stacked = np.stack([np.asarray(v, dtype=float) for v in signals.values()])
+    noisy = stacked + sigma * np.abs(stacked) * rng.standard_normal(stacked.shape)
+    return dict(zip(signals, noisy, strict=True))

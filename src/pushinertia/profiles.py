@@ -44,7 +44,10 @@ def push_plan(cubes: pd.DataFrame, profiles: pd.DataFrame) -> pd.DataFrame:
 
 
 def shard_pushes(plan: pd.DataFrame, shard: int, n_shards: int) -> pd.DataFrame:
-    """The pushes of one shard: contiguous blocks of push ids, so shards hold whole cubes."""
+    """The pushes of one shard: contiguous, near-equal blocks of push ids.
+
+    A push's data does not depend on its shard, so the blocks need not align with cubes.
+    """
     if not 0 <= shard < n_shards:
         raise ValueError(f"shard {shard} is outside 0..{n_shards - 1}")
     blocks = np.array_split(np.arange(len(plan)), n_shards)

@@ -15,8 +15,10 @@ truth (CoM, mass, friction, size) is used.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
-from scipy.signal import savgol_filter
+from numpy.lib.stride_tricks import sliding_window_view
 
 SIGNALS = ("fx", "fy", "m", "ux", "uy", "omega", "upx", "upy")
 
@@ -34,6 +36,38 @@ def _window(n: int, window: int, polyorder: int) -> int:
     if w <= polyorder:
         raise ValueError(f"{n} samples are too few for a Savitzky–Golay fit of order {polyorder}")
     return w
+
+
+@lru_cache(maxsize=32)
+def _derivative_rows(window: int, polyorder: int) -> np.ndarray:
+    """(window, window) map from a window of samples to the fitted polynomial's slope at each.
+
+    Row `half` is the classic Savitzky–Golay derivative; the other rows give scipy's "interp"
+    edge handling (the slope of the polynomial fitted to the first or last window).
+    """
+    t = np.arange(window, dtype=float) - window // 2
+    powers = np.arange(polyorder + 1)
+    vander = t[:, None] ** powers
+    slope = powers * t[:, None] ** np.clip(powers - 1, 0, None)
+    return slope @ np.linalg.pinv(vander)
+
+
+def savgol_derivative(values: np.ndarray, window: int, polyorder: int, dt: float) -> np.ndarray:
+    """First derivative along the last axis by a Savitzky–Golay fit, per unit of dt.
+
+    The same result as scipy.signal.savgol_filter(..., deriv=1, mode="interp"), computed with
+    cached matrices: scipy refits the edges on every call, which dominates the feature step.
+    """
+    values = np.asarray(values, dtype=float)
+    n = values.shape[-1]
+    window = _window(n, window, polyorder)
+    rows = _derivative_rows(window, polyorder)
+    half = window // 2
+    out = np.empty_like(values)
+    out[..., half : n - half] = sliding_window_view(values, window, axis=-1) @ rows[half]
+    out[..., :half] = values[..., :window] @ rows[:half].T
+    out[..., n - half :] = values[..., n - window :] @ rows[half + 1 :].T
+    return out / dt
 
 
 def derive_signals(
@@ -57,27 +91,28 @@ def derive_signals(
     dict of (n,) float64 arrays keyed by SIGNALS, in the face frame.
     """
     t = np.asarray(recording["t_s"], dtype=float)
-    n = len(t)
-    window = _window(n, savgol_window, savgol_polyorder)
+    if len(t) < 2:
+        raise ValueError(f"{len(t)} samples are too few for a Savitzky–Golay fit of order {savgol_polyorder}")
     dt = float(np.median(np.diff(t)))
     if not dt > 0:
         raise ValueError("the time base is not increasing")
-
-    def rate(values):
-        return savgol_filter(np.asarray(values, float), window, savgol_polyorder, deriv=1, delta=dt)
-
     yaw = np.unwrap(np.asarray(recording["object_yaw_rad"], dtype=float))
+    poses = np.stack(
+        [recording["object_x_m"], recording["object_y_m"], yaw, recording["tip_x_m"], recording["tip_y_m"]]
+    )
+    # one call for all five pose channels: the differentiator runs once per push
+    vx, vy, omega, vpx, vpy = savgol_derivative(poses, savgol_window, savgol_polyorder, dt)
     to_face = -(yaw + face_angle_rad)
     fx, fy = rotate(np.asarray(recording["fx_n"], float), np.asarray(recording["fy_n"], float), to_face)
-    ux, uy = rotate(rate(recording["object_x_m"]), rate(recording["object_y_m"]), to_face)
-    upx, upy = rotate(rate(recording["tip_x_m"]), rate(recording["tip_y_m"]), to_face)
+    ux, uy = rotate(vx, vy, to_face)
+    upx, upy = rotate(vpx, vpy, to_face)
     return {
         "fx": fx,
         "fy": fy,
         "m": np.asarray(recording["mz_nm"], dtype=float),
         "ux": ux,
         "uy": uy,
-        "omega": rate(yaw),
+        "omega": omega,
         "upx": upx,
         "upy": upy,
     }

@@ -18,6 +18,7 @@ import pandas as pd
 import pybullet as pb
 
 from .signals import rotate
+from .store import SAMPLE_COLUMNS
 
 log = logging.getLogger(__name__)
 
@@ -38,7 +39,7 @@ class SimParams:
     """Simulation settings (config `simulate`); lengths m, times s, forces N."""
 
     timestep_s: float = 0.01
-    solver_iterations: int = 20
+    solver_iterations: int = 10
     sample_rate_hz: float = 100.0
     pusher_radius_m: float = 0.005
     pusher_friction: float = 0.5
@@ -224,17 +225,8 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
 
 
 def _recording(data: np.ndarray) -> dict[str, np.ndarray]:
-    names = (
-        "t_s",
-        "tip_x_m",
-        "tip_y_m",
-        "tip_yaw_rad",
-        "object_x_m",
-        "object_y_m",
-        "object_yaw_rad",
-    )
-    names += ("fx_n", "fy_n", "mz_nm")
-    return {name: data[:, i].copy() for i, name in enumerate(names)}
+    """Columns of the sample rows, which are in store.SAMPLE_COLUMNS order."""
+    return {name: data[:, i].copy() for i, name in enumerate(SAMPLE_COLUMNS)}
 
 
 def push_seed(seed: int, push_id: int) -> int:

@@ -13,7 +13,7 @@ import pandas as pd
 
 from . import features as feats
 from . import figures, grid, model, profiles, report, simulate, split, store, tables
-from .metrics import summarize
+from .metrics import PARAMETERS, summarize
 
 log = logging.getLogger("pushinertia")
 
@@ -187,8 +187,12 @@ def _predictions(prediction_csvs: list[str]) -> pd.DataFrame:
 
 
 def results_table(prediction_csvs: list[str], out_csv: str, out_md: str, out_tex: str) -> None:
-    preds = _predictions(prediction_csvs)
-    tables.write_table(summarize(preds, by=["dataset", "noise_level"]), out_csv, out_md, out_tex)
+    table = summarize(_predictions(prediction_csvs), by=["dataset", "noise_level"])
+    order = {name: i for i, name in enumerate(PARAMETERS)}
+    table = table.sort_values(
+        ["dataset", "noise_level", "parameter"], key=lambda c: c.map(order) if c.name == "parameter" else c
+    )
+    tables.write_table(table.reset_index(drop=True), out_csv, out_md, out_tex)
 
 
 def error_by_start(prediction_csvs: list[str], out_csv: str) -> None:

@@ -98,7 +98,7 @@ def from_recordings(pushes: pd.DataFrame, recordings: list[dict], attrs: dict) -
     counts = np.array([len(r["t_s"]) for r in recordings], dtype=np.int64)
     pushes = pushes.reset_index(drop=True).copy()
     pushes["n_samples"] = counts
-    pushes["offset"] = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    pushes["offset"] = (np.cumsum(counts) - counts).astype(np.int64)
     samples = {
         name: np.concatenate([np.asarray(r[name], dtype=np.float32) for r in recordings])
         if recordings
@@ -123,6 +123,18 @@ def write_store(path: str | Path, store: PushStore) -> None:
     _check_columns(store.pushes, str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
+    try:
+        _write_store(tmp, store)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    tmp.replace(path)  # a killed run never leaves a half-written store under the real name
+
+
+def _write_store(tmp: Path, store: PushStore) -> None:
+    missing = [c for c in SAMPLE_COLUMNS if c not in store.samples]
+    if missing:
+        raise StoreError(f"{tmp}: samples lack column(s) {missing}")
     with h5py.File(tmp, "w") as h5:
         h5.attrs["schema_version"] = SCHEMA_VERSION
         for key, value in store.attrs.items():
@@ -144,7 +156,6 @@ def write_store(path: str | Path, store: PushStore) -> None:
                 compression_opts=4 if len(data) else None,
                 shuffle=bool(len(data)),
             )
-    tmp.replace(path)  # a killed run never leaves a half-written store under the real name
 
 
 def read_store(path: str | Path, samples: bool = True) -> PushStore:
@@ -184,6 +195,9 @@ def read_store(path: str | Path, samples: bool = True) -> PushStore:
         lengths = {len(v) for v in arrays.values()}
         if lengths != {total}:
             raise StoreError(f"push store {path}: sample arrays hold {lengths} rows, metadata says {total}")
+        counts = pushes["n_samples"].to_numpy()
+        if not np.array_equal(pushes["offset"].to_numpy(), np.cumsum(counts) - counts):
+            raise StoreError(f"push store {path}: offsets are not the running sum of n_samples")
     return PushStore(pushes, arrays, attrs)
 
 
@@ -209,10 +223,14 @@ def write_frame(path: str | Path, frame: pd.DataFrame) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
-    with h5py.File(tmp, "w") as h5:
-        h5.attrs["columns"] = list(frame.columns)
-        for column in frame.columns:
-            h5.create_dataset(column, data=frame[column].to_numpy(), compression="gzip", shuffle=True)
+    try:
+        with h5py.File(tmp, "w") as h5:
+            h5.attrs["columns"] = list(frame.columns)
+            for column in frame.columns:
+                h5.create_dataset(column, data=frame[column].to_numpy(), compression="gzip", shuffle=True)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
     tmp.replace(path)
 
 

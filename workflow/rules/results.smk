@@ -124,6 +124,9 @@ rule report:
         ),
     log:
         "results/logs/report/report.log",
+    benchmark:
+        # the report cannot show its own benchmark; bench/benchmarks.py does
+        "results/benchmarks/report/report.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1

@@ -207,7 +207,7 @@ properties:
         description: "Bullet constraint-solver iterations per time step. Unit: none (count)."
         type: integer
         minimum: 1
-        default: 20
+        default: 10
       sample_rate_hz:
         description: >-
           Rate at which pusher pose, F/T and cube pose are recorded. Unit: Hz.

@@ -1,0 +1,42 @@
+"""Summarise a run's Snakemake benchmarks per rule (Markdown), with the simulation rate.
+
+    python bench/benchmarks.py [results]
+
+Wall times of parallel jobs add up, so the simulation rate is given per job (pushes per second
+of one shard's wall time) and for the whole simulation phase on `--cores` cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from pushinertia.report import benchmark_summary
+from pushinertia.store import read_store
+
+
+def main(results: Path, cores: int) -> None:
+    files = sorted(str(p) for p in (results / "benchmarks").glob("*/*.tsv"))
+    table = benchmark_summary(files)
+    print("| rule | jobs | wall time, summed (s) | CPU time (s) | peak RSS (MB) |")
+    print("|---|---:|---:|---:|---:|")
+    for row in table.itertuples():
+        print(f"| {row.rule} | {row.jobs} | {row.wall_s:.1f} | {row.cpu_time_s:.1f} | {row.max_rss_mb:.0f} |")
+    store = results / "sim" / "pushes.h5"
+    sim = table[table["rule"] == "simulate"]
+    if store.exists() and len(sim):
+        pushes = len(read_store(store, samples=False))
+        wall = float(sim["wall_s"].iloc[0])
+        rate = pushes / wall
+        print(f"\n{pushes} pushes simulated in {wall:.0f} s of shard wall time: {rate:.1f} pushes/s per job,")
+        print(f"about {cores * rate:.1f} pushes/s on {cores} cores.")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("results", nargs="?", type=Path, default=Path("results"))
+    parser.add_argument("--cores", type=int, default=2)
+    args = parser.parse_args()
+    main(args.results, args.cores)
