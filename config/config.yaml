@@ -1,6 +1,6 @@
 # Paper-scale default: 20 x 6 x 3 = 360 cubes, 5 x 5 x 4 = 100 profiles, 36,000 pushes.
 # Every key is documented in config/README.md and typed in workflow/schemas/config.schema.yaml.
-datasets: [sim]
+datasets: [sim, mcube]
 seed: 20190701
 
 cube_grid:
@@ -17,7 +17,7 @@ push_profiles:
 simulate:
   shards: 24
   timestep_s: 0.01
-  solver_iterations: 10
+  solver_iterations: 20
   sample_rate_hz: 100
   pusher_radius_m: 0.005
   pusher_friction: 0.5
@@ -47,7 +47,15 @@ split:
   folds: 10
 
 model:
-  n_estimators: 100
+  n_estimators: 50
   max_features: 0.33
   min_samples_leaf: 1
   max_depth: null
+
+mcube:
+  source: synthetic
+  root: null
+  n_pushes: 3000
+  rate_hz: 100
+  constant_speed_only: true
+  max_contact_loss_fraction: 0.05

@@ -2,7 +2,7 @@
 # 3 minutes on 2 cores. Same keys as config/config.yaml (the schema requires all of them);
 # values not mentioned in config/README.md's test notes are the paper-scale defaults.
 # Run: snakemake --cores 2 --configfile config/test.yaml
-datasets: [sim]
+datasets: [sim, mcube]
 seed: 20190701
 
 cube_grid:
@@ -19,7 +19,7 @@ push_profiles:
 simulate:
   shards: 2
   timestep_s: 0.01
-  solver_iterations: 10
+  solver_iterations: 20
   sample_rate_hz: 100
   pusher_radius_m: 0.005
   pusher_friction: 0.5
@@ -53,3 +53,11 @@ model:
   max_features: 0.33
   min_samples_leaf: 1
   max_depth: null
+
+mcube:
+  source: synthetic
+  root: null
+  n_pushes: 66
+  rate_hz: 100
+  constant_speed_only: true
+  max_contact_loss_fraction: 0.05

@@ -138,6 +138,20 @@ def test_relations_the_schema_cannot_express(path):
 # (id, config mutation, key name, jsonschema message fragment, locating fragment)
 BAD = [
     (
+        "mcube-unknown-source",
+        lambda c: with_value(c, ("mcube", "source"), "download"),
+        "source",
+        "'download' is not one of ['synthetic', 'path']",
+        "On instance['mcube']['source']",
+    ),
+    (
+        "mcube-unknown-key",
+        lambda c: with_value(c, ("mcube", "bogus"), 1),
+        "bogus",
+        "Additional properties are not allowed",
+        "('bogus' was unexpected)",
+    ),
+    (
         "shards-wrong-type",
         lambda c: with_value(c, ("simulate", "shards"), "four"),
         "shards",
@@ -296,11 +310,12 @@ def test_bad_config_is_rejected_naming_the_key(default_config, mutate, key, mess
     ("path", "value"),
     [
         (("model", "max_depth"), 12),
-        (("mcube",), {"anything": [1, 2], "goes": {"for": "now"}}),
-        (("datasets",), ["sim", "mcube"]),
+        (("mcube", "source"), "path"),
+        (("mcube", "root"), "/data/mcube"),
+        (("datasets",), ["sim"]),
         (("noise", "levels"), [0.0]),
     ],
-    ids=["max-depth-int", "optional-mcube", "both-datasets", "zero-noise"],
+    ids=["max-depth-int", "mcube-path", "mcube-root", "sim-only", "zero-noise"],
 )
 def test_good_variants_are_accepted(default_config, path, value):
     validate(with_value(default_config, path, value))

@@ -67,16 +67,20 @@ def test_python_is_ruff_clean():
 def test_tiny_run_produces_every_final_output(tiny_run):
     dry = _snakemake("--cores", "2", "--configfile", "config/test.yaml", "-n", cwd=tiny_run)
     assert "Nothing to be done" in dry.stdout + dry.stderr
-    for name in ("table1.csv", "table1.md", "table1.tex", "sim_com_y_by_start.csv"):
+    for table in ("table1", "table2", "cross_sim_to_mcube"):
+        for ext in ("csv", "md", "tex"):
+            assert (tiny_run / f"results/tables/{table}.{ext}").stat().st_size > 0
+    for name in ("sim_com_y_by_start.csv", "mcube_com_y_by_start.csv"):
         assert (tiny_run / "results/tables" / name).stat().st_size > 0
-    for panel in ("fig5a", "fig5b"):
+    for panel in ("fig5a", "fig5b", "fig6a", "fig6b"):
         for noise in ("0.05", "0.12"):
             for ext in ("png", "pdf"):
                 assert (tiny_run / f"results/figures/{panel}_noise{noise}.{ext}").stat().st_size > 0
 
 
-def test_tiny_run_table_has_a_row_per_noise_level_and_parameter(tiny_run):
-    table = pd.read_csv(tiny_run / "results/tables/table1.csv")
+@pytest.mark.parametrize("table_name", ["table1", "table2", "cross_sim_to_mcube"])
+def test_tiny_run_table_has_a_row_per_noise_level_and_parameter(tiny_run, table_name):
+    table = pd.read_csv(tiny_run / f"results/tables/{table_name}.csv")
     assert len(table) == 2 * 4
     assert set(table["parameter"]) == {"mass", "inertia", "com_x", "com_y"}
     assert set(table["noise_level"]) == {0.05, 0.12}
@@ -90,6 +94,18 @@ def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
     status = pd.read_csv(tiny_run / "results/sim/status.csv")
     assert status["n_pushes"].sum() == 16
     assert 'src="http' not in html
+    assert "STAND-IN, not the real dataset" in html  # says plainly where the M-Cube data came from
+    for heading in ("Table II", "Cross-test", "M-Cube files skipped"):
+        assert heading in html
+
+
+def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_accounted_for(tiny_run):
+    files = sorted((tiny_run / "results/mcube/synthetic").glob("*/*/motion_surface=*_shape=*_a=*_v=*.h5"))
+    assert len(files) == 66  # config/test.yaml: mcube.n_pushes
+    status = pd.read_csv(tiny_run / "results/mcube/status.csv")
+    skipped = pd.read_csv(tiny_run / "results/mcube/skipped_counts.csv")
+    assert status["n_pushes"].sum() + skipped["n_files"].sum() == 66
+    assert set(skipped["category"]) <= {"accelerating"}
 
 
 def test_tiny_run_snakemake_report_builds(tiny_run):

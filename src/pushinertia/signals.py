@@ -29,6 +29,12 @@ def rotate(x, y, angle_rad):
     return c * x - s * y, s * x + c * y
 
 
+def contact_fraction(recording: dict[str, np.ndarray], contact_force_n: float) -> float:
+    """Share of samples whose F/T force magnitude exceeds contact_force_n (N): a sensor-side check."""
+    force = np.hypot(np.asarray(recording["fx_n"], float), np.asarray(recording["fy_n"], float))
+    return float(np.mean(force > contact_force_n)) if len(force) else 0.0
+
+
 def _window(n: int, window: int, polyorder: int) -> int:
     """Largest odd Savitzky–Golay window <= min(window, n); raises if none fits polyorder."""
     w = min(window, n)

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 import pybullet as pb
 
-from .signals import rotate
+from .signals import contact_fraction, rotate
 from .store import SAMPLE_COLUMNS
 
 log = logging.getLogger(__name__)
@@ -39,7 +39,7 @@ class SimParams:
     """Simulation settings (config `simulate`); lengths m, times s, forces N."""
 
     timestep_s: float = 0.01
-    solver_iterations: int = 10
+    solver_iterations: int = 20
     sample_rate_hz: float = 100.0
     pusher_radius_m: float = 0.005
     pusher_friction: float = 0.5
@@ -211,15 +211,17 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
     rx, ry = rotate(r_world[0], r_world[1], -(data[first, 6] + FACE_ANGLE_RAD))
     info["rx_m"], info["ry_m"] = float(rx), float(ry)
 
-    after = in_contact[first:]
     obj_xy = data[:, 4:6]
     if np.abs(obj_xy).max() > p.table_half_extent_m - a / 2:
         info["status"] = "left_table"
     elif max(tilts[first:]) > p.max_tilt_rad:
         info["status"] = "tilted"
-    elif 1.0 - after.mean() > p.max_contact_loss_fraction:
-        info["status"] = "lost_contact"
     recording = _recording(data[first:])
+    if (
+        info["status"] == "ok"
+        and 1.0 - contact_fraction(recording, p.contact_force_n) > p.max_contact_loss_fraction
+    ):
+        info["status"] = "lost_contact"
     recording["t_s"] = recording["t_s"] - recording["t_s"][0]
     return recording, info
 

@@ -12,7 +12,7 @@ import joblib
 import pandas as pd
 
 from . import features as feats
-from . import figures, grid, model, profiles, report, simulate, split, store, tables
+from . import figures, grid, mcube, mcube_synth, model, profiles, report, simulate, split, store, tables
 from .metrics import PARAMETERS, summarize
 
 log = logging.getLogger("pushinertia")
@@ -77,6 +77,51 @@ def merge_shards(shard_h5s: list[str], out_h5: str) -> None:
     merged = store.merge_stores([store.read_store(path) for path in shard_h5s])
     store.write_store(out_h5, merged)
     log.info("merged %d shards, %d pushes", len(shard_h5s), len(merged))
+
+
+def mcube_synthesize(out_dir: str, n_pushes: int, seed: int, objects_csv: str, surfaces_csv: str) -> None:
+    """The M-Cube stand-in, in the real dataset's layout under out_dir."""
+    plan = mcube_synth.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv)
+    log.info("wrote %d stand-in push files under %s", len(plan), out_dir)
+
+
+def mcube_ingest(
+    root: str,
+    out_h5: str,
+    out_skipped_csv: str,
+    out_skipped_counts_csv: str,
+    objects_csv: str,
+    surfaces_csv: str,
+    rate_hz: float,
+    constant_speed_only: bool,
+    savgol_window: int,
+    contact_force_n: float,
+    max_contact_loss_fraction: float,
+) -> None:
+    """Read an M-Cube root (real or stand-in) into the push store; list the skipped files."""
+    summary = mcube.ingest(
+        root,
+        out_h5,
+        rate_hz,
+        constant_speed_only=constant_speed_only,
+        objects_csv=objects_csv,
+        surfaces_csv=surfaces_csv,
+        min_samples=savgol_window,
+        contact_force_n=contact_force_n,
+        max_contact_loss_fraction=max_contact_loss_fraction,
+    )
+    summary.skipped.to_csv(out_skipped_csv, index=False)
+    counts = summary.skipped_counts()
+    counts.insert(0, "dataset", "mcube")
+    counts.to_csv(out_skipped_counts_csv, index=False)
+    gaps = summary.contact_gap_m["gap_m"]
+    if len(gaps):
+        # a check of the side-numbering convention on real data: gaps of cm mean it is wrong
+        log.info(
+            "first-contact gap tip vs geometry: median %.2f mm, max %.2f mm",
+            1000 * gaps.median(),
+            1000 * gaps.max(),
+        )
 
 
 def push_status(store_h5: str, out_csv: str) -> None:
@@ -172,14 +217,34 @@ def evaluate(
     noise_level: float,
 ) -> None:
     frame, pushes, table = _model_inputs(features_h5, store_h5, split_csv)
-    try:
-        forest = joblib.load(model_file)
-    except (OSError, EOFError, ValueError) as err:
-        raise RuntimeError(f"cannot load model {model_file}: {err}") from err
+    forest = _load_model(model_file)
     preds = model.predict_test(forest, frame, pushes, table)
     preds.insert(2, "noise_level", noise_level)
     preds.to_csv(out_csv, index=False)
     log.info("%d test pushes predicted", len(preds))
+
+
+def cross_test(
+    model_file: str, features_h5: str, store_h5: str, out_csv: str, noise_level: float, train_dataset: str
+) -> None:
+    """Predict every usable push of one dataset with a model trained on another (sim → real)."""
+    frame = store.read_frame(features_h5)
+    pushes = store.read_store(store_h5, samples=False).pushes
+    feats.check_finite(frame)
+    forest = _load_model(model_file)
+    everything = pd.DataFrame({"push_id": frame["push_id"], "split": "test", "fold": -1})
+    preds = model.predict_test(forest, frame, pushes, everything)
+    preds["dataset"] = f"{train_dataset}→{pushes['dataset'].iat[0]}"
+    preds.insert(2, "noise_level", noise_level)
+    preds.to_csv(out_csv, index=False)
+    log.info("%d pushes predicted by the %s model", len(preds), train_dataset)
+
+
+def _load_model(model_file: str):
+    try:
+        return joblib.load(model_file)
+    except (OSError, EOFError, ValueError) as err:
+        raise RuntimeError(f"cannot load model {model_file}: {err}") from err
 
 
 def _predictions(prediction_csvs: list[str]) -> pd.DataFrame:
@@ -225,8 +290,8 @@ def planned_pushes(config: dict) -> int:
     return cubes * len(p["start_fraction"]) * len(p["end_fraction"]) * len(p["speed_mps"])
 
 
-def build_report(out_html: str, config: dict, **inputs) -> None:
-    notes = []
+def build_report(out_html: str, config: dict, notes: list[str], **inputs) -> None:
+    notes = list(notes)
     if "sim" in config["datasets"]:
         notes.append(
             f"The config's grid plans {planned_pushes(config):,} simulated pushes (cubes × profiles). "

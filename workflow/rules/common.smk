@@ -1,13 +1,27 @@
 # Shared helpers: config validation, wildcard constraints and the input functions the rules use.
+from pathlib import Path
+
 from snakemake.utils import validate
 
 validate(config, schema="../schemas/config.schema.yaml")
 
+MCUBE = config["mcube"]
+if MCUBE["source"] == "path" and not MCUBE["root"]:
+    raise ValueError(
+        "config key mcube.root must name the M-Cube copy when mcube.source is 'path'"
+    )
+if MCUBE["source"] == "path" and not Path(MCUBE["root"]).is_dir():
+    raise ValueError(f"config key mcube.root: {MCUBE['root']} is not a directory")
+
 # Table and figure numbers follow the paper: the simulated set is Table I / Fig. 5,
-# the M-Cube set Table II / Fig. 6.
-TABLE_OF = {"sim": "table1", "mcube": "table2"}
+# the M-Cube set Table II / Fig. 6. The cross-test trains on sim and tests on M-Cube.
+TABLE_OF = {"sim": "table1", "mcube": "table2", "sim_to_mcube": "cross_sim_to_mcube"}
 FIGURE_OF = {"sim": "fig5", "mcube": "fig6"}
-TITLE_OF = {"sim": "Table I", "mcube": "Table II"}
+TITLE_OF = {
+    "sim": "Table I",
+    "mcube": "Table II",
+    "sim_to_mcube": "Cross-test: trained on sim, tested on every M-Cube push",
+}
 DATASET_OF_TABLE = {table: dataset for dataset, table in TABLE_OF.items()}
 DATASET_OF_FIGURE = {figure: dataset for dataset, figure in FIGURE_OF.items()}
 GROUP_LABEL = {
@@ -15,11 +29,13 @@ GROUP_LABEL = {
     "mcube": "Surface",
 }
 DATASETS = config["datasets"]
+# prediction sets: every dataset, and the cross-test when both datasets run
+PREDICTED = DATASETS + (["sim_to_mcube"] if {"sim", "mcube"} <= set(DATASETS) else [])
 NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
 
 
 wildcard_constraints:
-    dataset="|".join(TABLE_OF),
+    dataset="sim|mcube",
     noise=r"[0-9.]+",
     table="|".join(DATASET_OF_TABLE),
     figure="|".join(DATASET_OF_FIGURE),
@@ -48,9 +64,22 @@ def figure_predictions(wildcards):
     return f"results/predictions/{DATASET_OF_FIGURE[wildcards.figure]}/noise{wildcards.noise}.csv"
 
 
-def figure_title(wildcards):
+def _figure_title(wildcards, panel, what):
     dataset = DATASET_OF_FIGURE[wildcards.figure]
-    return f"{wildcards.figure.replace('fig', 'Fig. ')} ({dataset}, noise ±{float(wildcards.noise):.0%})"
+    number = wildcards.figure.replace("fig", "Fig. ")
+    return f"{number}{panel}: {what} ({dataset}, noise ±{float(wildcards.noise):.0%})"
+
+
+def title_by_group(wildcards):
+    return _figure_title(
+        wildcards,
+        "a",
+        f"error by {GROUP_LABEL[DATASET_OF_FIGURE[wildcards.figure]].lower()}",
+    )
+
+
+def title_by_mass(wildcards):
+    return _figure_title(wildcards, "b", "error across the test masses")
 
 
 def figure_group_label(wildcards):
@@ -69,7 +98,7 @@ def figure_files(dataset, ext="png"):
 
 def report_tables():
     return {
-        f"{TITLE_OF[d]} ({d})": f"results/tables/{TABLE_OF[d]}.csv" for d in DATASETS
+        f"{TITLE_OF[d]} ({d})": f"results/tables/{TABLE_OF[d]}.csv" for d in PREDICTED
     }
 
 
@@ -105,8 +134,14 @@ def benchmark_files():
     files += expand("results/benchmarks/push_status/{dataset}.tsv", dataset=DATASETS)
     files += expand(
         "results/benchmarks/results_table/{table}.tsv",
-        table=[TABLE_OF[d] for d in DATASETS],
+        table=[TABLE_OF[d] for d in PREDICTED],
     )
+    if "mcube" in DATASETS:
+        if MCUBE["source"] == "synthetic":
+            files += ["results/benchmarks/mcube_synthesize/mcube.tsv"]
+        files += ["results/benchmarks/mcube_ingest/mcube.tsv"]
+    if "sim_to_mcube" in PREDICTED:
+        files += expand("results/benchmarks/cross_test/noise{noise}.tsv", noise=NOISE)
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
     for dataset in DATASETS:
         files += expand(
@@ -120,11 +155,13 @@ def benchmark_files():
 
 def final_outputs():
     outputs = ["results/report.html"]
-    for dataset in DATASETS:
-        table = TABLE_OF[dataset]
+    for dataset in PREDICTED:
         outputs += expand(
-            "results/tables/{table}.{ext}", table=table, ext=["csv", "md", "tex"]
+            "results/tables/{table}.{ext}",
+            table=TABLE_OF[dataset],
+            ext=["csv", "md", "tex"],
         )
+    for dataset in DATASETS:
         outputs += [f"results/tables/{dataset}_com_y_by_start.csv"]
         outputs += figure_files(dataset, "png") + figure_files(dataset, "pdf")
         outputs += expand(
@@ -147,11 +184,54 @@ def cv_files():
     )
 
 
-def error_by_start_files():
-    return {
+def extra_tables():
+    """Extra report tables: the CoM-y error by start point, and the skipped M-Cube files."""
+    tables = {
         f"CoM y error by start point ({dataset})": f"results/tables/{dataset}_com_y_by_start.csv"
         for dataset in DATASETS
     }
+    if "mcube" in DATASETS:
+        tables["M-Cube files skipped, by reason"] = "results/mcube/skipped_counts.csv"
+    return tables
+
+
+def mcube_root():
+    """Where mcube_ingest reads: the stand-in's folder, or the real copy at mcube.root."""
+    return (
+        "results/mcube/synthetic" if MCUBE["source"] == "synthetic" else MCUBE["root"]
+    )
+
+
+def mcube_ingest_input(wildcards):
+    tables = {
+        "objects": "resources/mcube_objects.csv",
+        "surfaces": "resources/mcube_surfaces.csv",
+    }
+    if MCUBE["source"] == "synthetic":
+        tables["root"] = "results/mcube/synthetic"
+    return tables
+
+
+def report_notes():
+    """Plain statements of where the data came from, for the top of the report."""
+    notes = []
+    if "mcube" in DATASETS:
+        if MCUBE["source"] == "synthetic":
+            notes.append(
+                "The M-Cube section used the STAND-IN, not the real dataset: "
+                f"{MCUBE['n_pushes']} pushes simulated in pybullet with the dataset's protocol "
+                "and written in its exact file format (mcube.source: synthetic)."
+            )
+        else:
+            notes.append(
+                f"The M-Cube section used the real dataset at {MCUBE['root']}."
+            )
+    if "sim_to_mcube" in PREDICTED:
+        notes.append(
+            "Cross-test: the forest trained on the simulated cubes predicts every usable M-Cube "
+            "push; the paper reports 40–60% error for this and leaves it out of its scope."
+        )
+    return notes
 
 
 def predictions_of_dataset(wildcards):
@@ -166,5 +246,5 @@ def report_figure_files(wildcards):
     return list(report_figures().values())
 
 
-def error_by_start_file_list(wildcards):
-    return list(error_by_start_files().values())
+def extra_table_files(wildcards):
+    return list(extra_tables().values())

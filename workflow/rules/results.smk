@@ -73,7 +73,7 @@ rule figure_by_group:
         mem_mb=1000,
         runtime=5,
     params:
-        title=figure_title,
+        title=title_by_group,
         group_label=figure_group_label,
     script:
         "../scripts/figure_by_group.py"
@@ -101,7 +101,7 @@ rule figure_by_mass:
         mem_mb=1000,
         runtime=5,
     params:
-        title=figure_title,
+        title=title_by_mass,
     script:
         "../scripts/figure_by_mass.py"
 
@@ -113,7 +113,7 @@ rule report:
         figures=report_figure_files,
         status=status_files(),
         cv=cv_files(),
-        by_start=error_by_start_file_list,
+        extra=extra_table_files,
         benchmarks=benchmark_files(),
     output:
         report(
@@ -136,7 +136,8 @@ rule report:
     params:
         tables=report_tables(),
         figures=report_figures(),
-        by_start=error_by_start_files(),
+        extra=extra_tables(),
         config=config,
+        notes=report_notes(),
     script:
         "../scripts/report.py"

@@ -13,7 +13,7 @@ description: >-
   checked by the code that uses them.
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model]
+required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, mcube]
 properties:
   datasets:
     description: >-
@@ -25,7 +25,7 @@ properties:
     items:
       type: string
       enum: [sim, mcube]
-    default: [sim]
+    default: [sim, mcube]
 
   seed:
     description: >-
@@ -207,7 +207,7 @@ properties:
         description: "Bullet constraint-solver iterations per time step. Unit: none (count)."
         type: integer
         minimum: 1
-        default: 10
+        default: 20
       sample_rate_hz:
         description: >-
           Rate at which pusher pose, F/T and cube pose are recorded. Unit: Hz.
@@ -381,7 +381,7 @@ properties:
         description: "Number of trees. Unit: none (count)."
         type: integer
         minimum: 1
-        default: 100
+        default: 50
       max_features:
         description: >-
           Fraction of the features considered at each split. Unit: none (fraction).
@@ -401,6 +401,44 @@ properties:
         default: null
 
   mcube:
-    description: "M-Cube real-data settings; completed by the M-Cube issue. Optional."
+    description: "The M-Cube real pushing dataset: where it comes from and how it is read."
     type: object
-    additionalProperties: true
+    additionalProperties: false
+    required: [source, root, n_pushes, rate_hz, constant_speed_only, max_contact_loss_fraction]
+    properties:
+      source:
+        description: >-
+          "synthetic": simulate a stand-in in the dataset's exact format (this machine has no
+          copy); "path": read a real copy at mcube.root. Unit: none (choice).
+        type: string
+        enum: [synthetic, path]
+        default: synthetic
+      root:
+        description: >-
+          Root of a real M-Cube copy (<root>/<surface>/<shape>/...), used when source is
+          "path"; null otherwise. Unit: none (directory path).
+        type: [string, "null"]
+        default: null
+      n_pushes:
+        description: "Pushes the synthetic stand-in writes (source synthetic). Unit: none (count)."
+        type: integer
+        minimum: 11
+        default: 3000
+      rate_hz:
+        description: "Common sample rate the three unsynchronised streams are resampled to. Unit: Hz."
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 100
+      constant_speed_only:
+        description: "Use only constant-speed pushes (a=0); accelerating ones are skipped and counted. Unit: none (flag)."
+        type: boolean
+        default: true
+      max_contact_loss_fraction:
+        description: >-
+          A push whose F/T force stays below signals.contact_force_n in more than this share of
+          its samples is flagged "lost_contact". Unit: fraction.
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.05

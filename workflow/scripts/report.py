@@ -12,7 +12,8 @@ if __name__ == "__main__":
         figures=dict(snakemake.params.figures),
         status_csvs=list(snakemake.input.status),
         cv_csvs=list(snakemake.input.cv),
-        extra_tables=dict(snakemake.params.by_start),
+        extra_tables=dict(snakemake.params.extra),
         benchmarks=list(snakemake.input.benchmarks),
         config=dict(snakemake.params.config),
+        notes=list(snakemake.params.notes),
     )

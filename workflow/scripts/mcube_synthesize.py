@@ -1,0 +1,14 @@
+"""Snakemake glue for rule mcube_synthesize."""
+
+from pushinertia import stages
+
+if __name__ == "__main__":
+    stages.run(
+        stages.mcube_synthesize,
+        snakemake.log[0],
+        out_dir=snakemake.output[0],
+        n_pushes=snakemake.params.n_pushes,
+        seed=snakemake.params.seed,
+        objects_csv=snakemake.input.objects,
+        surfaces_csv=snakemake.input.surfaces,
+    )
