@@ -120,3 +120,26 @@ def test_tiny_run_snakemake_report_builds(tiny_run):
     )
     assert result.returncode == 0, result.stderr[-4000:]
     assert (tiny_run / "snakemake-report.zip").stat().st_size > 0
+
+
+# Keep last: it re-ingests the tiny run's M-Cube store from a "real" copy.
+def test_tiny_run_reads_a_real_copy_at_mcube_root_with_no_code_change(tiny_run, tmp_path):
+    copy = tmp_path / "mcube_copy"
+    shutil.copytree(tiny_run / "results/mcube/synthetic", copy)
+    override = tmp_path / "real.yaml"
+    override.write_text(f"mcube:\n  source: path\n  root: {copy}\n")
+    configs = ["--configfile", "config/test.yaml", str(override)]
+    target = "results/mcube/pushes.h5"
+    dry = _snakemake("-n", "--cores", "1", *configs, target, cwd=tiny_run)
+    assert dry.returncode == 0, dry.stderr[-3000:]
+    assert "mcube_ingest" in dry.stdout and "mcube_synthesize" not in dry.stdout
+    before = pd.read_csv(tiny_run / "results/mcube/status.csv")
+    run = _snakemake("--cores", "1", *configs, target, "results/mcube/status.csv", cwd=tiny_run)
+    assert run.returncode == 0, run.stderr[-3000:]
+    after = pd.read_csv(tiny_run / "results/mcube/status.csv")
+    pd.testing.assert_frame_equal(before, after)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f"mcube:\n  source: path\n  root: {tmp_path / 'nowhere'}\n")
+    refused = _snakemake("-n", "--cores", "1", "--configfile", "config/test.yaml", str(bad), cwd=tiny_run)
+    assert refused.returncode != 0
+    assert "mcube.root" in refused.stdout + refused.stderr

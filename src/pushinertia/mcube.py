@@ -652,26 +652,14 @@ def _one_push(
     return row, recording, float(np.hypot(*(tip - pose)))
 
 
-def ingest(
-    root,
-    out_h5,
-    rate_hz: float,
-    constant_speed_only: bool = True,
-    objects_csv: str | Path = geo.DEFAULT_OBJECTS_CSV,
-    surfaces_csv: str | Path = DEFAULT_SURFACES_CSV,
-    surfaces=None,
-    shapes=None,
-    min_samples: int = 11,
-    pusher_radius_m: float = PUSHER_RADIUS_M,
-    contact_force_n: float = 0.05,
-    max_contact_loss_fraction: float = 0.05,
-) -> IngestSummary:
+def ingest(root, out_h5, rate_hz: float, **options) -> IngestSummary:
     """Read an M-Cube copy at `root` into one push store at `out_h5` (dataset "mcube").
 
     Parameters
     ----------
     root : directory holding <surface>/<shape>/ folders.
     out_h5 : push store to write (store.write_store).
+    options : the keyword arguments of `build_store`, described here.
     rate_hz : the common uniform sample rate of the resampled recordings, Hz.
     constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
     objects_csv, surfaces_csv : the objects and surfaces tables (resources/).
@@ -692,19 +680,7 @@ def ingest(
     ------
     MCubeFormatError naming the root if it holds no usable push (no status "ok").
     """
-    store, summary = build_store(
-        root,
-        rate_hz,
-        constant_speed_only,
-        objects_csv,
-        surfaces_csv,
-        surfaces,
-        shapes,
-        min_samples,
-        pusher_radius_m,
-        contact_force_n,
-        max_contact_loss_fraction,
-    )
+    store, summary = build_store(root, rate_hz, **options)
     write_store(out_h5, store)
     summary.out_h5 = str(out_h5)
     log.info(
