@@ -130,11 +130,12 @@ def test_tiny_run_reads_a_real_copy_at_mcube_root_with_no_code_change(tiny_run, 
     override.write_text(f"mcube:\n  source: path\n  root: {copy}\n")
     configs = ["--configfile", "config/test.yaml", str(override)]
     target = "results/mcube/pushes.h5"
-    dry = _snakemake("-n", "--cores", "1", *configs, target, cwd=tiny_run)
+    # targets first: --configfile takes every argument after it
+    dry = _snakemake(target, "-n", "--cores", "1", *configs, cwd=tiny_run)
     assert dry.returncode == 0, dry.stderr[-3000:]
     assert "mcube_ingest" in dry.stdout and "mcube_synthesize" not in dry.stdout
     before = pd.read_csv(tiny_run / "results/mcube/status.csv")
-    run = _snakemake("--cores", "1", *configs, target, "results/mcube/status.csv", cwd=tiny_run)
+    run = _snakemake(target, "results/mcube/status.csv", "--cores", "1", *configs, cwd=tiny_run)
     assert run.returncode == 0, run.stderr[-3000:]
     after = pd.read_csv(tiny_run / "results/mcube/status.csv")
     pd.testing.assert_frame_equal(before, after)
