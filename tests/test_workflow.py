@@ -9,28 +9,14 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
-WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs")
-
-
-def _snakemake(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "snakemake", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+from _workflow import ROOT, copy_workflow
+from _workflow import snakemake as _snakemake
 
 
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory) -> Path:
     """A copy of the workflow run on config/test.yaml, as `snakemake --cores 2` would run it."""
-    work = tmp_path_factory.mktemp("tiny")
-    for name in WORKFLOW_FILES:
-        source = ROOT / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, work / name)
+    work = copy_workflow(tmp_path_factory.mktemp("tiny"))
     result = _snakemake("--cores", "2", "--configfile", "config/test.yaml", cwd=work)
     assert result.returncode == 0, result.stderr[-4000:]
     return work

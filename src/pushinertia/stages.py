@@ -298,4 +298,10 @@ def build_report(out_html: str, config: dict, notes: list[str], **inputs) -> Non
             "The paper's text says 48,000 pushes, but its own factors (20×6×3 cubes × 5×5×4 profiles) "
             "give 36,000; this workflow follows the factors. The counts below are what this run simulated."
         )
+    # Each of these stops the run when it fails, so a report exists only if all of them passed.
+    notes.append(
+        "Checks passed in this run: the config against its schema; every push store's layout on "
+        "read (columns, offsets, sample counts); finite features for every push that reaches "
+        "the model (a NaN or inf stops the run and names the push ids)."
+    )
     report.build_report(out_html, title="pushinertia report", config=config, notes=notes, **inputs)

@@ -1,0 +1,198 @@
+"""DVC caches the expensive push stores: push, delete, pull, and Snakemake does not simulate again.
+
+One tiny run (config/test.yaml) in a temp copy of the workflow with the repo's dvc.yaml and
+.dvc/config; the remote is a local temp directory (`dvc remote modify --local`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+COPIED = (
+    "Snakefile",
+    "workflow",
+    "src",
+    "config",
+    "resources",
+    "envs",
+    "dvc.yaml",
+    ".dvcignore",
+    ".gitignore",
+)
+TINY = ("--configfile", "config/test.yaml")  # last: --configfile takes every argument after it
+# The runs build only what the test compares (and every stage output on the way), to stay quick;
+# the dry runs plan the whole workflow (rule all, with the report and its benchmarks).
+COMPARED = tuple(f"results/tables/{t}.csv" for t in ("table1", "table2", "cross_sim_to_mcube"))
+STORES = ("results/sim/pushes.h5", "results/mcube/pushes.h5")
+EXPENSIVE_RULES = {
+    "cube_grid",
+    "push_profiles",
+    "simulate",
+    "merge_shards",
+    "mcube_synthesize",
+    "mcube_ingest",
+}
+ENV = {**os.environ, "DVC_NO_ANALYTICS": "1"}
+
+pytestmark = pytest.mark.workflow
+
+
+def _run(*cmd: str, cwd: Path, timeout: int = 120) -> subprocess.CompletedProcess:
+    result = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=ENV)
+    assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"
+    return result
+
+
+def _dvc(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return _run(sys.executable, "-m", "dvc", *args, cwd=cwd)
+
+
+def _snakemake(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return _run(sys.executable, "-m", "snakemake", "--cores", "2", *args, cwd=cwd, timeout=600)
+
+
+def _planned_rules(work: Path) -> set[str]:
+    """The rules of the jobs `snakemake -n` would run (on the tiny config)."""
+    dry = _snakemake("-n", *TINY, cwd=work)
+    return set(re.findall(r"^\s*(?:local)?rule (\w+):", dry.stdout + dry.stderr, flags=re.MULTILINE))
+
+
+def _final_hashes(work: Path) -> dict[str, str]:
+    files = sorted((work / "results/tables").glob("*.csv")) + sorted(
+        (work / "results/predictions").glob("*/*.csv")
+    )
+    return {str(f.relative_to(work)): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
+
+
+def _stage_outs() -> list[str]:
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    return [out for stage in stages.values() for out in stage["outs"]]
+
+
+def _files(work: Path, outs: list[str]) -> list[Path]:
+    paths = [work / out for out in outs]
+    return sorted(f for p in paths for f in ([p] if p.is_file() else p.rglob("*")) if f.is_file())
+
+
+@pytest.fixture(scope="module")
+def round_trip(tmp_path_factory) -> dict:
+    """Run, commit, push; delete results/, the cache and Snakemake's state; pull; dry-run; finish."""
+    base = tmp_path_factory.mktemp("dvc")
+    work, remote = base / "clone", base / "remote"
+    work.mkdir()
+    for name in COPIED:
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, work / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        else:
+            shutil.copy(source, work / name)
+    (work / ".dvc").mkdir()
+    shutil.copy(ROOT / ".dvc/config", work / ".dvc/config")
+    # the stages' params read config/config.yaml: make it the tiny config that actually ran
+    shutil.copy(work / "config/test.yaml", work / "config/config.yaml")
+    _run("git", "init", "-q", cwd=work)
+    state: dict = {"work": work, "remote": remote}
+
+    # 1. run the workflow, then record the stage outputs in dvc.lock and the cache
+    _snakemake(*COMPARED, *TINY, cwd=work)
+    state["first_hashes"] = _final_hashes(work)
+    state["first_outs"] = {str(f.relative_to(work)): f.read_bytes() for f in _files(work, _stage_outs())}
+    _dvc("commit", "--force", cwd=work)
+    state["status_after_commit"] = _dvc("status", cwd=work).stdout
+
+    # 2. push to a local remote (the repo's remote name, url overridden in config.local)
+    _dvc("remote", "modify", "--local", "shared", "url", str(remote), cwd=work)
+    _dvc("push", cwd=work)
+    state["remote_files"] = [f for f in remote.rglob("*") if f.is_file()]
+
+    # 3. a fresh clone: no results/, no DVC cache, no Snakemake metadata
+    for name in ("results", ".dvc/cache", ".snakemake"):
+        shutil.rmtree(work / name)
+
+    # 4. pull
+    _dvc("pull", cwd=work)
+    state["pulled"] = {str(f.relative_to(work)): f.read_bytes() for f in _files(work, _stage_outs())}
+    state["status_after_pull"] = _dvc("status", cwd=work).stdout
+
+    # 5. what Snakemake would run now; then again with the pulled files' mtimes in the worst order
+    #    (stores oldest, everything else newer), since `dvc pull` writes them in no fixed order
+    state["planned_after_pull"] = _planned_rules(work)
+    pulled_files = sorted(_files(work, _stage_outs()), key=lambda f: str(f.relative_to(work)) not in STORES)
+    for age, path in enumerate(pulled_files):
+        stamp = time.time() - 600 + age
+        os.utime(path, (stamp, stamp))
+    state["planned_any_mtime_order"] = _planned_rules(work)
+
+    # 6. finish the run
+    state["second_run"] = _snakemake(*COMPARED, *TINY, cwd=work)
+    state["second_hashes"] = _final_hashes(work)
+    return state
+
+
+def test_default_remote_is_a_directory_beside_the_clone():
+    from dvc.repo import Repo
+
+    with Repo(str(ROOT)) as repo:
+        assert repo.config["core"]["remote"] == "shared"
+        url = repo.config["remote"]["shared"]["url"]
+    assert Path(url) == ROOT.parent / "pushinertia-dvc-remote"
+
+
+def test_each_stage_runs_its_snakemake_target_and_depends_on_files_that_exist():
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    targets = {stage["cmd"].split()[-1]: stage for stage in stages.values()}
+    assert set(targets) == set(STORES)
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    for target, stage in targets.items():
+        assert stage["cmd"] == f"snakemake --cores 2 {target}"
+        assert target in stage["outs"]
+        for dep in stage["deps"]:
+            assert (ROOT / dep).is_file(), dep
+        for params in stage["params"]:
+            for key in params["config/config.yaml"]:
+                value = config
+                for part in key.split("."):
+                    value = value[part]  # KeyError names a key the config does not have
+
+
+def test_commit_after_a_snakemake_run_leaves_dvc_up_to_date(round_trip):
+    assert "Data and pipelines are up to date" in round_trip["status_after_commit"]
+
+
+def test_push_uploads_every_store_to_the_remote(round_trip):
+    sizes = sorted(f.stat().st_size for f in round_trip["remote_files"])
+    for store in STORES:
+        assert len(round_trip["first_outs"][store]) in sizes
+
+
+def test_pull_restores_every_stage_output_byte_for_byte(round_trip):
+    assert set(round_trip["pulled"]) == set(round_trip["first_outs"])
+    assert round_trip["pulled"] == round_trip["first_outs"]
+    assert "Data and pipelines are up to date" in round_trip["status_after_pull"]
+
+
+@pytest.mark.parametrize("case", ["planned_after_pull", "planned_any_mtime_order"])
+def test_snakemake_after_pull_neither_simulates_nor_ingests(round_trip, case):
+    planned = round_trip[case]
+    assert {"features", "train", "evaluate", "report"} <= planned  # the dry run was parsed
+    assert planned.isdisjoint(EXPENSIVE_RULES), planned & EXPENSIVE_RULES
+
+
+def test_run_after_pull_reproduces_the_first_runs_tables_and_predictions(round_trip):
+    first, second = round_trip["first_hashes"], round_trip["second_hashes"]
+    assert any(name.startswith("results/predictions/sim_to_mcube/") for name in first)
+    assert {f"results/tables/{t}.csv" for t in ("table1", "table2", "cross_sim_to_mcube")} <= set(first)
+    assert second == first
+    log = round_trip["second_run"].stdout + round_trip["second_run"].stderr
+    assert not re.search(r"^\s*(?:local)?rule (?:simulate|merge_shards|mcube_\w+):", log, re.MULTILINE)

@@ -1,0 +1,98 @@
+"""Deterministic, resumable runs: a killed run finishes only what is missing, with the same result."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from _workflow import copy_workflow, snakemake
+
+pytestmark = pytest.mark.workflow
+
+TINY = ("--configfile", "config/test.yaml")
+# every product a user reads: stores, tables and predictions
+PRODUCTS = (
+    "results/sim/pushes.h5",
+    "results/mcube/pushes.h5",
+    "results/tables/table1.csv",
+    "results/tables/table2.csv",
+    "results/tables/cross_sim_to_mcube.csv",
+    "results/predictions/sim/noise0.05.csv",
+    "results/predictions/mcube/noise0.12.csv",
+)
+
+
+def digests(work: Path) -> dict[str, str]:
+    return {p: hashlib.sha256((work / p).read_bytes()).hexdigest() for p in PRODUCTS}
+
+
+@pytest.fixture(scope="module")
+def unbroken(tmp_path_factory) -> Path:
+    work = copy_workflow(tmp_path_factory.mktemp("unbroken"))
+    result = snakemake("--cores", "2", *TINY, cwd=work)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return work
+
+
+def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
+    """Start a run and SIGKILL it (with its jobs) once a shard job has finished; the shards done.
+
+    A shard counts as done once its benchmark is written (after the job's script ends) and
+    Snakemake has had a moment to record it; a shard file alone may belong to a job that
+    Snakemake has not yet seen finish, which --rerun-incomplete rightly runs again.
+    """
+    process = subprocess.Popen(
+        [sys.executable, "-m", "snakemake", "--cores", "2", *TINY, *extra],
+        cwd=work,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    benchmarks = work / "results/benchmarks/simulate"
+    deadline = time.monotonic() + 300
+    try:
+        while time.monotonic() < deadline and process.poll() is None:
+            if benchmarks.exists() and any(benchmarks.glob("*.tsv")):
+                time.sleep(1.0)
+                done = {p.stem for p in benchmarks.glob("*.tsv")}
+                os.killpg(process.pid, signal.SIGKILL)
+                process.wait()
+                return done
+            time.sleep(0.05)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    pytest.fail("the run ended before the kill: no shard had finished in time")
+
+
+def test_two_unbroken_runs_give_byte_identical_stores_and_tables(unbroken, tmp_path):
+    again = copy_workflow(tmp_path / "again")
+    result = snakemake("--cores", "2", *TINY, cwd=again)
+    assert result.returncode == 0, result.stderr[-4000:]
+    assert digests(again) == digests(unbroken)
+
+
+def test_run_killed_mid_simulation_resumes_only_the_missing_shards_with_the_same_result(unbroken, tmp_path):
+    # Six shards instead of two: a push's data must not depend on the shard count, and the kill
+    # has shards to miss.
+    work = copy_workflow(tmp_path / "killed")
+    six = work / "six_shards.yaml"
+    six.write_text("simulate:\n  shards: 6\n")
+    done = _kill_during_simulation(work, (str(six),))
+    assert 0 < len(done) < 6, done
+    # SIGKILL leaves Snakemake's lock behind: the documented resume is --unlock, then the run
+    unlocked = snakemake("--unlock", *TINY, str(six), cwd=work)
+    assert unlocked.returncode == 0, unlocked.stderr[-4000:]
+    resumed = snakemake("--cores", "2", "--rerun-incomplete", *TINY, str(six), cwd=work)
+    assert resumed.returncode == 0, resumed.stderr[-4000:]
+    log = resumed.stdout + resumed.stderr
+    again = set(re.findall(r"output: results/sim/shards/(\S+)\.h5", log))
+    assert again == {f"{k}-of-6" for k in range(1, 7)} - done, f"simulated again {again}, done {done}"
+    assert digests(work) == digests(unbroken)
