@@ -12,7 +12,6 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -128,9 +127,13 @@ def round_trip(tmp_path_factory) -> dict:
     # 5. what Snakemake would run now; then again with the pulled files' mtimes in the worst order
     #    (stores oldest, everything else newer), since `dvc pull` writes them in no fixed order
     state["planned_after_pull"] = _planned_rules(work)
+    #    A pull comes after the checkout, so every pulled file stays newer than the newest
+    #    checked-out file (copytree kept the repo's mtimes), as on a real fresh clone.
     pulled_files = sorted(_files(work, _stage_outs()), key=lambda f: str(f.relative_to(work)) not in STORES)
+    pulled = set(pulled_files)
+    checkout = max(f.stat().st_mtime for f in work.rglob("*") if f.is_file() and f not in pulled)
     for age, path in enumerate(pulled_files):
-        stamp = time.time() - 600 + age
+        stamp = checkout + 1 + age
         os.utime(path, (stamp, stamp))
     state["planned_any_mtime_order"] = _planned_rules(work)
 
