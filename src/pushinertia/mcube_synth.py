@@ -29,7 +29,7 @@ import pybullet as pb
 from . import shapes
 from .mcube import load_surfaces
 from .signals import rotate
-from .simulate import TIP_ANISOTROPY, _wrench
+from .simulate import _wrench, add_pusher, reset_world
 
 log = logging.getLogger(__name__)
 
@@ -171,21 +171,7 @@ def simulate_mcube_push(
 ) -> np.ndarray:
     """One push at the physics rate: rows [t, tip x, y, yaw, object x, y, yaw, fx, fy, τz]."""
     p = params
-    pb.resetSimulation(physicsClientId=client)
-    pb.setPhysicsEngineParameter(
-        fixedTimeStep=p.timestep_s,
-        numSolverIterations=p.solver_iterations,
-        deterministicOverlappingPairs=1,
-        physicsClientId=client,
-    )
-    pb.setGravity(0, 0, -9.81, physicsClientId=client)
-    table = pb.createMultiBody(
-        0,
-        pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[1, 1, 0.05], physicsClientId=client),
-        basePosition=[0, 0, -0.05],
-        physicsClientId=client,
-    )
-    pb.changeDynamics(table, -1, lateralFriction=1.0, physicsClientId=client)
+    table = reset_world(client, p.timestep_s, p.solver_iterations, 9.81, 1.0)
     body = _object_body(client, spec, (push.x0_m, push.y0_m), push.yaw0_rad, workdir)
     pb.changeDynamics(body, -1, lateralFriction=push.friction, physicsClientId=client)
 
@@ -198,24 +184,11 @@ def simulate_mcube_push(
     heading = normal + push.angle_rad
     direction = np.array([np.cos(heading), np.sin(heading)])
     height = spec.thickness_m / 2
-    rod = pb.createMultiBody(
-        p.tip_mass_kg,
-        pb.createCollisionShape(pb.GEOM_CYLINDER, radius=ROD_RADIUS_M, height=0.02, physicsClientId=client),
-        basePosition=[start[0], start[1], height],
-        physicsClientId=client,
-    )
-    pb.changeDynamics(
-        rod,
-        -1,
-        lateralFriction=ROD_FRICTION / push.friction,
-        anisotropicFriction=TIP_ANISOTROPY,
-        physicsClientId=client,
-    )
-    pb.setCollisionFilterPair(rod, table, -1, -1, 0, physicsClientId=client)
     anchor = [start[0], start[1], height]
-    constraint = pb.createConstraint(
-        rod, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], anchor, physicsClientId=client
+    rod_shape = pb.createCollisionShape(
+        pb.GEOM_CYLINDER, radius=ROD_RADIUS_M, height=0.02, physicsClientId=client
     )
+    rod, constraint = add_pusher(client, rod_shape, p.tip_mass_kg, anchor, ROD_FRICTION, push.friction, table)
     for _ in range(int(0.3 / p.timestep_s)):  # let the plate settle before the rod moves
         pb.stepSimulation(physicsClientId=client)
 

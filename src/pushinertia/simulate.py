@@ -68,6 +68,55 @@ class SimParams:
         return int(round(steps))
 
 
+def reset_world(
+    client: int, timestep_s: float, solver_iterations: int, gravity_mps2: float, table_half_m: float
+) -> int:
+    """Empty the world and add the table; returns its id.
+
+    The table's lateral friction is 1.0, so Bullet's product rule makes each contact with it
+    take the other body's coefficient.
+    """
+    pb.resetSimulation(physicsClientId=client)
+    pb.setPhysicsEngineParameter(
+        fixedTimeStep=timestep_s,
+        numSolverIterations=solver_iterations,
+        deterministicOverlappingPairs=1,
+        physicsClientId=client,
+    )
+    pb.setGravity(0, 0, -gravity_mps2, physicsClientId=client)
+    shape = pb.createCollisionShape(
+        pb.GEOM_BOX, halfExtents=[table_half_m, table_half_m, 0.05], physicsClientId=client
+    )
+    table = pb.createMultiBody(0, shape, basePosition=[0, 0, -0.05], physicsClientId=client)
+    pb.changeDynamics(table, -1, lateralFriction=1.0, physicsClientId=client)
+    return table
+
+
+def add_pusher(
+    client: int, shape: int, mass_kg: float, xyz: list, friction: float, object_friction: float, table: int
+) -> tuple[int, int]:
+    """A position-controlled pusher: a body held at xyz by a stiff fixed constraint.
+
+    Returns (pusher, constraint). Bullet multiplies the two bodies' coefficients, so the pusher
+    gets friction / object_friction: the pusher–object friction is `friction` whatever the
+    object–table μ. Its friction acts in the table plane (TIP_ANISOTROPY), and it never touches
+    the table.
+    """
+    pusher = pb.createMultiBody(mass_kg, shape, basePosition=xyz, physicsClientId=client)
+    pb.changeDynamics(
+        pusher,
+        -1,
+        lateralFriction=friction / object_friction,
+        anisotropicFriction=TIP_ANISOTROPY,
+        physicsClientId=client,
+    )
+    pb.setCollisionFilterPair(pusher, table, -1, -1, 0, physicsClientId=client)
+    constraint = pb.createConstraint(
+        pusher, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], xyz, physicsClientId=client
+    )
+    return pusher, constraint
+
+
 class World:
     """One pybullet DIRECT client, reset before every push so no push depends on the one before."""
 
@@ -87,41 +136,14 @@ class World:
     def build(self, mass_kg: float, friction: float, edge_m: float, tip_xyz: np.ndarray):
         """Reset the world and add table, cube and tip; returns (cube, tip, constraint) ids."""
         p, c = self.params, self.client
-        pb.resetSimulation(physicsClientId=c)
-        pb.setPhysicsEngineParameter(
-            fixedTimeStep=p.timestep_s,
-            numSolverIterations=p.solver_iterations,
-            deterministicOverlappingPairs=1,
-            physicsClientId=c,
-        )
-        pb.setGravity(0, 0, -p.gravity_mps2, physicsClientId=c)
-        half = p.table_half_extent_m
-        table_shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[half, half, 0.05], physicsClientId=c)
-        table = pb.createMultiBody(0, table_shape, basePosition=[0, 0, -0.05], physicsClientId=c)
-        pb.changeDynamics(table, -1, lateralFriction=1.0, physicsClientId=c)
+        table = reset_world(c, p.timestep_s, p.solver_iterations, p.gravity_mps2, p.table_half_extent_m)
         cube_shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[edge_m / 2] * 3, physicsClientId=c)
         # Bullet derives the inertia of a box from its shape and mass: uniform density.
         cube = pb.createMultiBody(mass_kg, cube_shape, basePosition=[0, 0, edge_m / 2], physicsClientId=c)
         pb.changeDynamics(cube, -1, lateralFriction=friction, physicsClientId=c)
         tip_shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=p.pusher_radius_m, physicsClientId=c)
-        tip = pb.createMultiBody(TIP_MASS_KG, tip_shape, basePosition=tip_xyz.tolist(), physicsClientId=c)
-        # Bullet multiplies the two bodies' coefficients: divide by the cube's so that the
-        # tip–cube friction is pusher_friction whatever the cube–table μ.
-        tip_friction = p.pusher_friction / friction
-        pb.changeDynamics(
-            tip, -1, lateralFriction=tip_friction, anisotropicFriction=TIP_ANISOTROPY, physicsClientId=c
-        )
-        pb.setCollisionFilterPair(tip, table, -1, -1, 0, physicsClientId=c)
-        constraint = pb.createConstraint(
-            tip,
-            -1,
-            -1,
-            -1,
-            pb.JOINT_FIXED,
-            [0, 0, 0],
-            [0, 0, 0],
-            tip_xyz.tolist(),
-            physicsClientId=c,
+        tip, constraint = add_pusher(
+            c, tip_shape, TIP_MASS_KG, tip_xyz.tolist(), p.pusher_friction, friction, table
         )
         return cube, tip, constraint
 
