@@ -59,18 +59,21 @@ stages:
       - workflow/rules/mcube.smk
       - workflow/scripts/mcube_synthesize.py
       - workflow/scripts/mcube_ingest.py
+      - workflow/scripts/mcube_merge.py
       - src/pushinertia/stages.py
-      - src/pushinertia/mcube.py
-      - src/pushinertia/mcube_synth.py
-      - src/pushinertia/shapes.py
+      - src/pushinertia/mcube
       - src/pushinertia/simulate.py
       - src/pushinertia/signals.py
       - src/pushinertia/store.py
       - resources/mcube_objects.csv
+      - resources/mcube_butter_outline.csv
       - resources/mcube_surfaces.csv
     outs:
       - results/mcube/pushes.h5
+      - results/mcube/checks.csv
       - results/mcube/skipped.csv
       - results/mcube/skipped_counts.csv
+      - results/mcube/self_check.csv
       - results/benchmarks/mcube_synthesize/mcube.tsv
-      - results/benchmarks/mcube_ingest/mcube.tsv
+      - results/benchmarks/mcube_ingest
+      - results/benchmarks/mcube_merge/mcube.tsv

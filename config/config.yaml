@@ -55,7 +55,9 @@ model:
 mcube:
   source: synthetic
   root: null
+  shards: 44
   n_pushes: 3000
   rate_hz: 100
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
+  max_contact_gap_m: 0.005

@@ -57,7 +57,9 @@ model:
 mcube:
   source: synthetic
   root: null
+  shards: 4
   n_pushes: 66
   rate_hz: 100
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
+  max_contact_gap_m: 0.005

@@ -40,6 +40,7 @@ def push_rows(
             "ry_m": -0.01 + 1e-5 * ids,
             "size_m": edge,
             "speed_mps": 0.01 * (1 + ids % 4),
+            "acc_mps2": 0.0,
             "start_m": 0.0025 * (ids % 5 - 2),
             "end_m": 0.0025 * (ids % 5 - 2) * -1.0,
             "push_angle_rad": 0.001 * ids,

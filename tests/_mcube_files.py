@@ -1,10 +1,12 @@
-"""Small M-Cube push files in the dataset's real format, for the reader's tests.
+"""Small M-Cube push files written with the dataset authors' conventions, for the reader's tests.
 
-Names follow the dataset's pattern with its %.0f / %.3f fields; files hold tip_pose, object_pose
-and ft_wrench as (n, 4) rows [t, ...] with Unix timestamps (~1.47e9 s), three unsynchronised
-~250 Hz streams with timing jitter, duplicate rows and yaw wrapped to (-π, π] as a tracker
-reports it. The motion is known exactly: a rigid object pose and a tip riding along at the
-contact of (side, s), pushed out by the rod radius, so every derived quantity has a true value.
+Names come from the package's one name format (mcube.protocol.push_name); files hold tip_pose,
+object_pose and ft_wrench as (n, 4) rows [t, ...] with Unix timestamps (~1.47e9 s), three
+unsynchronised ~250 Hz streams with timing jitter, repeated rows and yaw wrapped to (-π, π] as a
+tracker reports it. ft_wrench is the object's wrench on the rod (the negated force on the object).
+The motion is known exactly: a rest with the rod at the contact, then a rigid object motion with
+the rod's centre riding one rod radius outside the contact of (side, s), so every derived quantity
+has a true value.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from pushinertia import mcube, shapes
+from pushinertia.mcube import geometry, protocol
 from pushinertia.signals import rotate
 
 T_START = 1.47e9 + 0.123456  # Unix epoch seconds, mid-2016
@@ -27,64 +29,71 @@ RATE_HZ = 250.0
 OFFSETS_S = {"tip_pose": 0.0013, "object_pose": 0.0029, "ft_wrench": 0.0}
 
 
-def push_name(
-    surface="abs", shape="rect1", acc=0, speed=20, side=0, s=0.5, angle=0.0, rep=None, ext="h5"
-) -> str:
-    """A file name exactly as the dataset writes it (%.0f for a and v, %.3f for i, s and t)."""
-    name = f"motion_surface={surface}_shape={shape}_a={acc:.0f}_v={speed:.0f}"
-    name += f"_i={side:.3f}_s={s:.3f}_t={angle:.3f}"
-    if rep is not None:
-        name += f"_rep={rep:04d}"
-    return f"{name}.{ext}"
+def push_name(surface="abs", shape="rect1", acc=0, speed=20, side=0, s=0.5, angle=0.0, rep=None, ext="h5"):
+    """protocol.push_name with defaults for the tests."""
+    return protocol.push_name(surface, shape, acc, speed, side, s, angle, rep, ext)
 
 
 @dataclass(frozen=True)
 class Motion:
-    """A rigid planar motion of the tracked object frame (robot frame) with the tip riding along.
+    """A rest, then a rigid planar motion of the tracked object frame with the rod riding along.
 
-    position0_m, velocity_mps : object origin at t = 0 and its constant velocity, robot frame.
-    yaw0_rad, omega_radps : object yaw at t = 0 and its constant rate.
-    force_face_n : (fx, fy) the tip applies, in the face frame; moment_nm : τz.
+    velocity_face_mps : object velocity in the face frame at the start of the motion (x = the
+        inward normal); with omega_radps = 0 it stays that in the face frame.
+    yaw0_rad, position0_m : object pose during the rest, robot frame.
+    force_face_n : (fx, fy) the rod applies to the object in the face frame during the motion
+        (zero in the rest); moment_nm its τz.
     """
 
     shape: str = "rect1"
     side: int = 0
     s: float = 0.5
     position0_m: tuple = (0.30, -0.05)
-    velocity_mps: tuple = (0.02, 0.005)
+    velocity_face_mps: tuple = (0.02, 0.005)
     yaw0_rad: float = 0.3
     omega_radps: float = 0.0
     force_face_n: tuple = (2.0, 0.3)
     moment_nm: float = 0.01
+    rest_s: float = 0.0
     duration_s: float = 0.4
 
     @property
     def face_angle_rad(self) -> float:
-        return shapes.inward_normal_angle(self.shape, self.side, self.s)
+        return geometry.inward_normal_angle(self.shape, self.side, self.s)
+
+    def moving_s(self, t: np.ndarray) -> np.ndarray:
+        return np.clip(np.asarray(t, float) - self.rest_s, 0.0, None)
 
     def object_pose(self, t: np.ndarray) -> np.ndarray:
         """(n, 3) x, y, yaw (unwrapped) of the tracked frame at times t (s from the start)."""
-        x = self.position0_m[0] + self.velocity_mps[0] * t
-        y = self.position0_m[1] + self.velocity_mps[1] * t
-        return np.column_stack([x, y, self.yaw0_rad + self.omega_radps * t])
+        tau = self.moving_s(t)
+        vx, vy = rotate(*self.velocity_face_mps, self.yaw0_rad + self.face_angle_rad)
+        return np.column_stack(
+            [
+                self.position0_m[0] + vx * tau,
+                self.position0_m[1] + vy * tau,
+                self.yaw0_rad + self.omega_radps * tau,
+            ]
+        )
 
-    def tip_offset(self) -> np.ndarray:
-        """The tip centre in the object frame: contact point minus the rod radius along the normal."""
-        cx, cy = shapes.contact_point(self.shape, self.side, self.s)
-        face = self.face_angle_rad
-        return np.array([cx, cy]) - mcube.PUSHER_RADIUS_M * np.array([np.cos(face), np.sin(face)])
+    def rod_offset(self) -> np.ndarray:
+        """The rod centre in the object frame: contact point plus the rod radius along the outward normal."""
+        contact, normal = geometry.contact_and_normal(self.shape, self.side, self.s)
+        return contact + protocol.ROD_RADIUS_M * normal
 
     def tip_xy(self, t: np.ndarray) -> np.ndarray:
         pose = self.object_pose(t)
-        qx, qy = self.tip_offset()
+        qx, qy = self.rod_offset()
         dx, dy = rotate(qx, qy, pose[:, 2])
         return np.column_stack([pose[:, 0] + dx, pose[:, 1] + dy])
 
-    def wrench(self, t: np.ndarray) -> np.ndarray:
-        """(n, 3) fx, fy (robot frame), τz."""
+    def wrench_on_object(self, t: np.ndarray) -> np.ndarray:
+        """(n, 3) fx, fy (robot frame), τz of the rod on the object."""
+        t = np.asarray(t, float)
+        pushing = (t >= self.rest_s).astype(float) if self.rest_s > 0 else np.ones(len(t))
         angle = self.object_pose(t)[:, 2] + self.face_angle_rad
         fx, fy = rotate(self.force_face_n[0], self.force_face_n[1], angle)
-        return np.column_stack([fx, fy, np.full(len(t), self.moment_nm)])
+        return np.column_stack([fx, fy, np.full(len(t), self.moment_nm)]) * pushing[:, None]
 
 
 def wrap(angle):
@@ -101,20 +110,19 @@ def streams(
     t_start: float = T_START,
 ) -> dict[str, np.ndarray]:
     """The three raw arrays of a push: own start times, jittered ~rate_hz timestamps, yaw
-    wrapped, and every `duplicate_every`-th row repeated (0: none)."""
+    wrapped, ft_wrench the object's on the rod, and every `duplicate_every`-th row repeated (0: none)."""
     rng = np.random.default_rng(seed)
     out = {}
+    n = int((motion.rest_s + motion.duration_s) * rate_hz)
     for key, offset in OFFSETS_S.items():
-        n = int(motion.duration_s * rate_hz)
         rel = offset + np.arange(n) / rate_hz + rng.uniform(-jitter_s, jitter_s, n)
         if key == "tip_pose":
-            xy = motion.tip_xy(rel)
-            values = np.column_stack([xy, wrap(np.full(n, 0.1))])
+            values = np.column_stack([motion.tip_xy(rel), wrap(np.full(n, 0.1))])
         elif key == "object_pose":
             pose = motion.object_pose(rel)
             values = np.column_stack([pose[:, :2], wrap(pose[:, 2])])
         else:
-            values = motion.wrench(rel)
+            values = -motion.wrench_on_object(rel)
         rows = np.column_stack([t_start + rel, values])
         if duplicate_every:
             rows = np.insert(rows, np.arange(3, n, duplicate_every), rows[3:n:duplicate_every], axis=0)
@@ -148,10 +156,27 @@ def shape_dir(root: Path, surface: str, shape: str) -> Path:
 
 def write_push(root: Path, name: str, arrays=None, data: bytes | None = None) -> Path:
     """Write one push file under <root>/<surface>/<shape>/ (from its name); raw `data` overrides."""
-    info = mcube.parse_name(name)
+    info = protocol.parse_name(name)
     path = shape_dir(root, info["surface"], info["shape"]) / name
     path.write_bytes(file_bytes(name, arrays) if data is None else data)
     return path
+
+
+def motion_of(name: str, **fields) -> Motion:
+    """The Motion a file name describes (its shape, side and s), with other fields as given."""
+    info = protocol.parse_name(name)
+    return Motion(shape=info["shape"], side=info["side"], s=info["s"], **fields)
+
+
+def named_streams(name: str, **fields) -> dict[str, np.ndarray]:
+    """streams() of the motion the file name describes."""
+    return streams(motion_of(name, **fields))
+
+
+def write_motion(root: Path, motion: Motion, surface="abs", speed=20, ext="h5", **stream_options) -> Path:
+    """A push file of `motion`, named by its shape, side and s."""
+    name = push_name(surface, motion.shape, speed=speed, side=motion.side, s=motion.s, ext=ext)
+    return write_push(root, name, streams(motion, **stream_options))
 
 
 def write_zip(

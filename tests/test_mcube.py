@@ -1,8 +1,9 @@
-"""The M-Cube reader: names, files, cleaning, resampling, targets and the ingested push store."""
+"""The M-Cube reader: names, files, streams, flips, targets, the self-check and the ingested store."""
 
 from __future__ import annotations
 
 import zipfile
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -13,56 +14,64 @@ from _mcube_files import (
     file_bytes,
     h5_bytes,
     json_bytes,
+    named_streams,
     push_name,
     streams,
+    write_motion,
     write_push,
     write_zip,
 )
 
-from pushinertia import mcube, shapes, signals, store
+from pushinertia import signals, store
+from pushinertia.mcube import files, geometry, ingest, protocol
+from pushinertia.mcube import streams as st
 from pushinertia.signals import rotate
 
 RATE = 100.0  # Hz: the common time base in these tests (the raw streams run at ~250 Hz)
 
 
-def ingest(root, tmp_path, **kwargs):
-    out = tmp_path / "out" / "pushes.h5"
-    summary = mcube.ingest(root, out, RATE, **kwargs)
-    return summary, store.read_store(out)
+def read(root, **settings):
+    """build_store of a root with IngestSettings(rate_hz=RATE, **settings): (store, result)."""
+    return ingest.build_store(root, ingest.IngestSettings(rate_hz=RATE, **settings))
 
 
-def one_push(tmp_path, motion: Motion, name=None, **kwargs):
-    """Ingest a root holding one push of `motion`; returns (summary, store, derived signals)."""
+def one_push(tmp_path, motion: Motion, name=None, **settings):
+    """Ingest a root holding one push of `motion`; returns (result, store, derived signals)."""
     root = tmp_path / "root"
     name = name or push_name(shape=motion.shape, side=motion.side, s=motion.s)
     write_push(root, name, streams(motion))
-    summary, pushes = ingest(root, tmp_path, **kwargs)
+    pushes, result = read(root, **settings)
     derived = signals.derive_signals(pushes.recording(0), float(pushes.pushes["face_angle_rad"].iat[0]))
-    return summary, pushes, derived
+    return result, pushes, derived
 
 
-# ----------------------------------------------------------------------------- names
+def statuses(result) -> dict:
+    return result.checks["status"].value_counts().to_dict()
+
+
+# ----------------------------------------------------------------------------- names, protocol
 
 
 def test_parse_name_reads_every_field_of_a_real_format_name():
-    info = mcube.parse_name("/x/abs/tri2/" + push_name("abs", "tri2", 0, 150, 2, 0.725, -1.396))
+    info = protocol.parse_name("/x/abs/tri2/" + push_name("abs", "tri2", 0, 150, 2, 0.7, -1.396))
     assert info == {
         "surface": "abs",
         "shape": "tri2",
         "acc_mmps2": 0.0,
         "speed_mmps": 150.0,
         "side": 2,
-        "s": 0.725,
+        "s": 0.7,
         "angle_rad": -1.396,
         "rep": None,
     }
 
 
-def test_parse_name_reads_the_rep_suffix_and_json_extension():
-    info = mcube.parse_name(push_name("pu", "ellip3", 1500, -1, 0, 0.1, 0.7, rep=12, ext="json"))
-    assert info["rep"] == 12 and info["acc_mmps2"] == 1500.0 and info["speed_mmps"] == -1.0
-    assert mcube.is_accelerating(info)
-    assert not mcube.is_accelerating(mcube.parse_name(push_name()))
+def test_the_name_format_is_the_collection_scripts():
+    name = push_name("pu", "ellip3", 1500, -1, 0, 0.1, protocol.PUSH_ANGLES_RAD[0], rep=0)
+    assert name == "motion_surface=pu_shape=ellip3_a=1500_v=-1_i=0.000_s=0.100_t=-1.396_rep=0000.h5"
+    info = protocol.parse_name(name)
+    assert info["rep"] == 0 and info["acc_mmps2"] == 1500.0 and info["speed_mmps"] == -1.0
+    assert protocol.is_accelerating(info) and not protocol.is_accelerating(protocol.parse_name(push_name()))
 
 
 @pytest.mark.parametrize(
@@ -72,27 +81,58 @@ def test_parse_name_reads_the_rep_suffix_and_json_extension():
         "motion_surface=abs_shape=rect1_a=0.0_v=20_i=0.000_s=0.500_t=0.000.h5",  # a not %.0f
         "motion_surface=abs_shape=rect1_a=0_v=20_i=0.000_s=0.500.h5",  # no t
         "motion_surface=abs_shape=rect1_a=0_v=20_i=0.000_s=0.500_t=0.000.txt",
+        "motion_surface=abs_shape=rect1_a=0_v=20_i=0.000_s=0.500_t=0.000_rep=12.h5",  # not %04d
         "motion_surface=abs_shape=cube9_a=0_v=20_i=0.000_s=0.500_t=0.000.h5",
         "motion_surface=steel_shape=rect1_a=0_v=20_i=0.000_s=0.500_t=0.000.h5",
         "motion_surface=abs_shape=rect1_a=0_v=20_i=1.500_s=0.500_t=0.000.h5",
         "motion_surface=abs_shape=rect1_a=0_v=20_i=0.000_s=1.500_t=0.000.h5",
         "motion_surface=abs_shape=rect1_a=0_v=20_i=0.000_s=0.500_t=1.600.h5",
     ],
-    ids=["2-decimals", "a-decimals", "no-t", "txt", "shape", "surface", "side", "s", "t"],
+    ids=["2-decimals", "a-decimals", "no-t", "txt", "rep", "shape", "surface", "side", "s", "t"],
 )
 def test_malformed_names_raise_naming_the_file(name):
-    with pytest.raises(mcube.MCubeFormatError, match=name.replace(".", r"\.")):
-        mcube.parse_name(name)
+    with pytest.raises(protocol.MCubeFormatError, match=name.replace(".", r"\.")):
+        protocol.parse_name(name)
 
 
 def test_push_seed_depends_on_the_name_only_and_is_stable():
     a, b = push_name(s=0.5), push_name(s=0.501)
-    assert mcube.push_seed(a) == mcube.push_seed(a)
-    assert mcube.push_seed(a) != mcube.push_seed(b)
-    assert mcube.push_seed(a) == 77481679  # a changed hash would reshuffle every push's noise
+    assert protocol.push_seed(a) == protocol.push_seed(a)
+    assert protocol.push_seed(a) != protocol.push_seed(b)
+    assert protocol.push_seed(a) == 77481679  # a changed hash would reshuffle every push's noise
 
 
-# ----------------------------------------------------------------------------- reading files
+def test_the_protocol_grids_are_the_collection_scripts():
+    assert protocol.SPEEDS_MMPS == (10, 20, 50, 75, 100, 150, 200, 300, 400, 500)
+    assert protocol.ACCELERATIONS_MMPS2 == (100, 200, 500, 750, 1000, 1500, 2000, 2500)
+    assert protocol.POLYGON_POSITIONS == pytest.approx(np.linspace(0, 1, 11))
+    assert len(protocol.ROUND_POSITIONS) == 40 and protocol.ROUND_POSITIONS[1] == 1 / 40
+    assert [f"{t:.3f}" for t in protocol.PUSH_ANGLES_RAD][:2] == ["-1.396", "-1.047"]
+    assert protocol.ROD_RADIUS_M == 0.00475
+
+
+def test_an_accelerating_push_travels_5_cm_in_the_time_its_acceleration_gives():
+    slow = {"acc_mmps2": 100, "speed_mmps": -1}
+    assert protocol.push_duration_s(slow) == pytest.approx(1.0)  # ½ · 0.1 m/s² · (1 s)² = 5 cm
+    assert protocol.rod_travel_m(slow, np.array([-0.5, 0.5, 1.0, 2.0])) == pytest.approx(
+        [0, 0.0125, 0.05, 0.05]
+    )
+    steady = {"acc_mmps2": 0, "speed_mmps": 50}
+    assert protocol.push_duration_s(steady) == pytest.approx(1.0)
+    assert protocol.rod_travel_m(steady, np.array([0.5])) == pytest.approx([0.025])
+
+
+def test_shards_cover_every_surface_and_shape_once_whatever_their_number():
+    assert len(protocol.GROUPS) == 44
+    assert [protocol.shard_groups(k, 44) for k in range(3)] == [[0], [1], [2]]
+    for n in (1, 4, 44):
+        groups = [g for k in range(n) for g in protocol.shard_groups(k, n)]
+        assert groups == list(range(44))
+    with pytest.raises(ValueError, match="1..44"):
+        protocol.shard_groups(0, 45)
+
+
+# ----------------------------------------------------------------------------- finding, reading files
 
 
 def test_h5_and_json_files_hold_the_same_three_arrays(tmp_path):
@@ -100,44 +140,49 @@ def test_h5_and_json_files_hold_the_same_three_arrays(tmp_path):
     h5 = write_push(tmp_path, push_name(ext="h5"), raw)
     js = write_push(tmp_path, push_name(ext="json"), raw)
     for path in (h5, js):
-        arrays = mcube.read_push_file(path)
-        assert sorted(arrays) == sorted(mcube.ARRAYS)
-        for key in mcube.ARRAYS:
+        arrays = files.read_push_file(path)
+        assert sorted(arrays) == sorted(st.ARRAYS)
+        for key in st.ARRAYS:
             assert arrays[key].dtype == np.float64 and arrays[key].shape[1] == 4
             assert np.array_equal(arrays[key], raw[key])
 
 
-@pytest.mark.parametrize("subfolder", [None, "rect1_h5"], ids=["flat", "subfolder"])
-def test_zipped_members_read_like_files(tmp_path, subfolder):
+@pytest.mark.parametrize("subfolder", [None, "rect1_h5", "rect1_h5/deeper"], ids=["flat", "inner", "deeper"])
+def test_zipped_members_read_like_files_at_any_depth(tmp_path, subfolder):
     raw = streams(Motion())
-    names = [push_name(ext="h5"), push_name(s=0.25, ext="json")]
+    names = [push_name(ext="h5"), push_name(s=0.2, ext="json")]
     archive = write_zip(tmp_path, "abs", "rect1", {n: file_bytes(n, raw) for n in names}, subfolder)
-    found = mcube.find_push_files(tmp_path)
+    found = files.find_push_files(tmp_path)
     assert [e.name for e in found] == sorted(names)
     assert all(e.path == archive and e.member.endswith(e.name) for e in found)
     for entry in found:
-        assert np.array_equal(mcube.read_push_file(entry.source)["object_pose"], raw["object_pose"])
+        assert np.array_equal(files.read_push_file(entry.source)["object_pose"], raw["object_pose"])
 
 
-def test_find_push_files_walks_surface_and_shape_folders_sorted_by_name(tmp_path):
+def test_find_push_files_walks_shape_folders_at_any_depth_and_the_repeat_tree(tmp_path):
     raw = streams(Motion())
     write_push(tmp_path, push_name("pu", "hex", side=3), raw)
     write_push(tmp_path, push_name("abs", "rect1", s=0.9), raw)
     write_zip(tmp_path, "abs", "tri1", {push_name("abs", "tri1"): h5_bytes(raw), "__MACOSX/._x.h5": b"junk"})
     (tmp_path / "abs" / "rect1" / "notes.txt").write_text("not a push")
     (tmp_path / "abs" / "rect1" / "rect1_json.zip").write_bytes(b"not walked")
-    unzipped = tmp_path / "abs" / "rect1" / "rect1_h5"  # an archive unzipped in place
-    unzipped.mkdir()
+    unzipped = tmp_path / "abs" / "rect1" / "rect1_h5" / "inner"  # an archive unzipped in place
+    unzipped.mkdir(parents=True)
     (unzipped / push_name("abs", "rect1", s=0.8)).write_bytes(h5_bytes(raw))
-    names = [e.name for e in mcube.find_push_files(tmp_path)]
-    assert names == sorted(names) and len(names) == 4
-    assert [e.shape for e in mcube.find_push_files(tmp_path, surfaces=["abs"])] == ["rect1", "rect1", "tri1"]
-    assert [e.shape for e in mcube.find_push_files(tmp_path, shapes=["hex"])] == ["hex"]
+    rep = tmp_path / protocol.REP_TREE / "abs" / "rect1" / "normal"
+    rep.mkdir(parents=True)
+    (rep / push_name("abs", "rect1", 1000, -1, 0, 0.7, 0.0, rep=0)).write_bytes(h5_bytes(raw))
+    found = files.find_push_files(tmp_path)
+    names = [e.name for e in found]
+    assert names == sorted(names) and len(names) == 5
+    assert [e.reptype for e in found if "_rep=" in e.name] == ["normal"]
+    assert [e.shape for e in files.find_push_files(tmp_path, surfaces=["abs"])] == ["rect1"] * 3 + ["tri1"]
+    assert [e.shape for e in files.find_push_files(tmp_path, shapes=["hex"])] == ["hex"]
 
 
 def test_find_push_files_refuses_a_missing_root_naming_it(tmp_path):
-    with pytest.raises(mcube.MCubeFormatError, match="nowhere"):
-        mcube.find_push_files(tmp_path / "nowhere")
+    with pytest.raises(protocol.MCubeFormatError, match="nowhere"):
+        files.find_push_files(tmp_path / "nowhere")
 
 
 def _bad_files(raw):
@@ -153,60 +198,111 @@ def _bad_files(raw):
     }
 
 
+JSON_CASES = ("empty array", "truncated json", "not an object")
+
+
 @pytest.mark.parametrize("case", list(_bad_files(streams(Motion()))))
 def test_read_push_file_raises_naming_the_file(tmp_path, case):
     data, message = _bad_files(streams(Motion()))[case]
-    ext = "json" if case in ("empty array", "truncated json", "not an object") else "h5"
-    path = write_push(tmp_path, push_name(ext=ext), data=data)
-    with pytest.raises(mcube.MCubeFormatError, match=message) as err:
-        mcube.read_push_file(path)
+    path = write_push(tmp_path, push_name(ext="json" if case in JSON_CASES else "h5"), data=data)
+    with pytest.raises(protocol.MCubeFormatError, match=message) as err:
+        files.read_push_file(path)
     assert str(path) in str(err.value)
 
 
-# ----------------------------------------------------------------------------- cleaning, resampling
+def test_zip_member_label_names_archive_and_member(tmp_path):
+    archive = write_zip(tmp_path, "abs", "rect1", {push_name(): b""}, "sub")
+    (entry,) = files.find_push_files(tmp_path)
+    assert entry.label == f"{archive}::sub/{push_name()}"
+    with pytest.raises(protocol.MCubeFormatError, match="empty file"):
+        files.read_push_file(entry.source)
+    assert zipfile.is_zipfile(archive)
 
 
-def test_clean_stream_sorts_drops_duplicates_and_unwraps_yaw():
+# ----------------------------------------------------------------------------- streams
+
+
+def test_clean_stream_sorts_and_drops_repeated_timestamps_and_non_finite_rows():
     t = T_START + np.array([0.0, 0.004, 0.008, 0.012])
-    yaw = np.array([3.10, -3.13, -3.09, 3.12])  # 3.10, 3.153, 3.193 and a step back to 3.12
-    rows = np.column_stack([t, [1, 2, 3, 4], [0, 0, 0, 0], yaw])
+    rows = np.column_stack([t, [1, 2, 3, 4], [0, 0, 0, 0], [0.1, 0.2, 0.3, 0.4]])
     raw = np.vstack([rows[2], rows[0], rows[1], rows[1], rows[3], rows[0], [t[3], np.nan, 0, 0]])
-    clean = mcube.clean_stream(raw)
+    clean = st.clean_stream(raw)
     assert np.array_equal(clean[:, 0], t)
     assert np.array_equal(clean[:, 1], [1, 2, 3, 4])
-    assert clean[:, 3] == pytest.approx([3.10, -3.13 + 2 * np.pi, -3.09 + 2 * np.pi, 3.12])
-    wrench = mcube.clean_stream(np.column_stack([t, yaw, yaw, yaw]), angle_column=None)
-    assert np.array_equal(wrench[:, 3], yaw)  # the moment is not an angle
+
+
+def test_the_wrench_is_negated_the_file_holds_the_objects_force_on_the_rod():
+    assert st.store_wrench([[1.0, -2.0, 0.5]]) == pytest.approx(np.array([[-1.0, 2.0, -0.5]]))
+
+
+def test_repair_yaw_unwraps_a_crossing_of_pi():
+    t = np.arange(4) * 0.004
+    yaw = np.array([3.10, -3.13, -3.09, 3.12])
+    repaired = st.repair_yaw(t, yaw, 20)
+    assert repaired.yaw_rad == pytest.approx([3.10, -3.13 + 2 * np.pi, -3.09 + 2 * np.pi, 3.12])
+    assert repaired.n_flips == 0
+
+
+@pytest.mark.parametrize("flip", [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 2])
+def test_a_run_of_tracker_flips_is_undone_and_counted(flip):
+    t = np.arange(40) * 0.004
+    truth = 0.3 + 0.5 * t
+    yaw = truth.copy()
+    yaw[10:16] += flip
+    repaired = st.repair_yaw(t, np.angle(np.exp(1j * yaw)), 20)
+    assert repaired.yaw_rad == pytest.approx(truth, abs=1e-12)
+    assert repaired.n_flips == 6  # every flipped sample, each against the last good one
+
+
+def test_a_jump_that_is_no_flip_is_refused_naming_the_jump():
+    t = np.arange(20) * 0.004
+    yaw = np.full(20, 0.2)
+    yaw[12:] += 0.7
+    with pytest.raises(st.TrackerJump, match=r"40\.1° at sample 12"):
+        st.repair_yaw(t, yaw, 20)
+
+
+def test_the_flip_threshold_is_pdprocs_rule():
+    assert st.flip_threshold_rad(np.array([0.004, 0.001, 0.1]), 20) == pytest.approx([0.14, 0.07, 0.25])
+    assert st.flip_threshold_rad(np.array([0.004]), 100) == pytest.approx([0.175])
+    assert st.flip_threshold_rad(np.array([0.004]), 300) == pytest.approx([0.21])
+    assert st.flip_threshold_rad(np.array([0.004]), -1) == pytest.approx([0.21])
 
 
 def test_resample_puts_unsynchronised_streams_on_one_uniform_base_over_their_overlap():
     motion = Motion(duration_s=0.3)
-    raw = streams(motion)
-    recording, t0 = mcube.resample(mcube.clean_streams(raw), RATE)
-    starts = [raw[k][:, 0].min() for k in mcube.ARRAYS]
-    stops = [raw[k][:, 0].max() for k in mcube.ARRAYS]
+    raw = {k: st.clean_stream(v) for k, v in streams(motion).items()}
+    recording, t0 = st.resample(raw, RATE)
+    starts = [raw[k][:, 0].min() for k in st.ARRAYS]
+    stops = [raw[k][:, 0].max() for k in st.ARRAYS]
     assert t0 == max(starts) and isinstance(t0, float)
     t = recording["t_s"]
     assert t[0] == 0.0 and np.allclose(np.diff(t), 1 / RATE)
     assert t0 + t[-1] <= min(stops) < t0 + t[-1] + 1 / RATE
     rel = t0 - T_START + t  # the true motion's clock
-    # epoch timestamps resolve 0.24 µs: at cm/s that is nm
     assert recording["object_x_m"] == pytest.approx(motion.object_pose(rel)[:, 0], abs=1e-8)
     assert recording["tip_y_m"] == pytest.approx(motion.tip_xy(rel)[:, 1], abs=1e-8)
-    assert recording["fx_n"] == pytest.approx(motion.wrench(rel)[:, 0], abs=1e-6)
     assert list(recording) == list(store.SAMPLE_COLUMNS)
 
 
 def test_resample_refuses_streams_that_do_not_overlap_enough():
-    raw = mcube.clean_streams(streams(Motion(duration_s=0.3)))
-    with pytest.raises(mcube.StreamTooShort):
-        mcube.resample({**raw, "ft_wrench": raw["ft_wrench"][:1]}, RATE)
+    raw = {k: st.clean_stream(v) for k, v in streams(Motion(duration_s=0.3)).items()}
+    with pytest.raises(st.StreamTooShort):
+        st.resample({**raw, "ft_wrench": raw["ft_wrench"][:1]}, RATE)
     late = raw["tip_pose"].copy()
     late[:, 0] += 10.0
-    with pytest.raises(mcube.StreamTooShort, match="overlap"):
-        mcube.resample({**raw, "tip_pose": late}, RATE)
-    with pytest.raises(mcube.StreamTooShort):
-        mcube.resample(raw, RATE, min_samples=1000)
+    with pytest.raises(st.StreamTooShort, match="overlap"):
+        st.resample({**raw, "tip_pose": late}, RATE)
+    with pytest.raises(st.StreamTooShort):
+        st.resample(raw, RATE, min_samples=1000)
+
+
+def test_the_push_phase_is_the_rod_moving_between_its_rests():
+    t = np.arange(300) / 100.0
+    travel = np.clip(t - 0.5, 0, 2.0) * 0.025  # rest 0.5 s, 5 cm at 25 mm/s, rest 0.5 s
+    phase = st.push_phase(0.3 + 0.6 * travel, -0.1 + 0.8 * travel)
+    assert (phase.start, phase.stop) == (50, 251)
+    assert st.push_phase(np.full(50, 0.3), np.full(50, 0.1)) is None
 
 
 # ----------------------------------------------------------------------------- geometry of a push
@@ -215,71 +311,65 @@ def test_resample_refuses_streams_that_do_not_overlap_enough():
 @pytest.mark.parametrize(
     "shape, side, s, expected",
     [
-        # bottom side at its middle, normal +y: r = (h/2, 0)
+        # side 0 is the edge y = +b at its middle, inward normal -y: r = (b, 0)
         ("rect1", 0, 0.5, (0.045, 0.0)),
-        # rect2 side 1 (x = w/2 from y = -h/2 up, normal -x) at s=0.25: contact (0.045, -0.028125);
-        # face x = -x and face y = -y of the object, so r = (0.045, -0.028125)
-        ("rect2", 1, 0.25, (0.045, -0.028125)),
-        # tri2 side 2: from (0.045, 0.045 - 0.1259) up to (0.045, 0.045), normal -x; contact at
-        # s=0.25 is (0.045, 0.045 - 0.75 * 0.1259); r = CoM - contact, face x = -x, face y = -y
-        ("tri2", 2, 0.25, (0.045 + 0.00542, -(0.00309 - 0.045 + 0.75 * 0.1259))),
-        # ellipse at φ = π/2: contact (0, b), normal -y: r = (b, 0)
-        ("ellip2", 0, 0.25, (0.1309 / 2, 0.0)),
+        # rect3 (long side along x) side 0 at s = 0.25: contact (a/2, b); face x = -y, face y = +x
+        ("rect3", 0, 0.25, (0.04497, -0.0675050 / 2)),
+        # tri2 side 2 from (d, d - a) up to (d, d), inward -x: contact (d, d - 0.75 a)
+        ("tri2", 2, 0.25, (0.045 + 0.00541556, -(0.00309479 - 0.045 + 0.75 * 0.12587))),
+        # ellipse at φ = π/2: contact (0, b), inward -y: r = (b, 0)
+        ("ellip2", 0, 0.25, (0.13089 / 2, 0.0)),
+        # hexagon side 0 at its middle: r is the apothem along the normal
+        ("hex", 0, 0.5, (0.0605 * np.sqrt(3) / 2, 0.0)),
     ],
 )
 def test_targets_r_is_com_minus_contact_in_the_face_frame(shape, side, s, expected):
-    got = mcube.targets(shapes.load_objects()[shape], side, s)
-    assert (got["rx_m"], got["ry_m"]) == pytest.approx(expected, abs=1e-12)
-
-
-@pytest.mark.parametrize(
-    "motion",
-    [Motion(), Motion(shape="tri3", side=1, s=0.3, omega_radps=0.7), Motion(shape="ellip2", s=0.6)],
-    ids=["rect1", "tri3-rotating", "ellip2"],
-)
-def test_first_contact_from_the_tip_and_from_the_geometry_agree(motion):
-    recording, _ = mcube.resample(mcube.clean_streams(streams(motion)), RATE)
-    spec = shapes.load_objects()[motion.shape]
-    from_tip = mcube.first_contact_from_tip(recording, motion.face_angle_rad)
-    from_pose = mcube.first_contact_from_pose(recording, spec, motion.side, motion.s)
-    assert np.hypot(*(from_tip - from_pose)) < 1e-6
-    count = shapes.side_count(spec)
-    other = ((motion.side + 1) % count, motion.s) if count > 1 else (0, motion.s + 0.25)
-    wrong = mcube.first_contact_from_pose(recording, spec, *other)
-    assert np.hypot(*(from_tip - wrong)) > 1e-2  # the check sees a wrong side convention
+    got = ingest.targets(geometry.load_objects()[shape], side, s)
+    assert (got["rx_m"], got["ry_m"]) == pytest.approx(expected, abs=1e-9)
 
 
 # ----------------------------------------------------------------------------- ingest
 
 
 def test_ingest_of_a_known_translation_gives_the_known_face_frame_signals_and_r(tmp_path):
-    motion = Motion(velocity_mps=(0.02, 0.005), yaw0_rad=0.3)
-    summary, pushes, derived = one_push(tmp_path, motion)
+    result, pushes, derived = one_push(tmp_path, Motion(velocity_face_mps=(0.02, 0.005), yaw0_rad=0.3))
     row = pushes.pushes.iloc[0]
-    assert row["status"] == "ok" and summary.statuses == {"ok": 1}
+    assert row["status"] == "ok" and statuses(result) == {"ok": 1}
     assert (row["rx_m"], row["ry_m"]) == pytest.approx((0.045, 0.0), abs=1e-12)
-    assert row["face_angle_rad"] == pytest.approx(np.pi / 2)
-    ux, uy = rotate(0.02, 0.005, -(0.3 + np.pi / 2))
-    for name, value in {"ux": ux, "uy": uy, "upx": ux, "upy": uy, "omega": 0.0, "fx": 2.0, "fy": 0.3}.items():
+    assert row["face_angle_rad"] == pytest.approx(-np.pi / 2)
+    expected = {
+        "ux": 0.02,
+        "uy": 0.005,
+        "upx": 0.02,
+        "upy": 0.005,
+        "omega": 0.0,
+        "fx": 2.0,
+        "fy": 0.3,
+        "m": 0.01,
+    }
+    for name, value in expected.items():
         assert derived[name] == pytest.approx(np.full(len(derived[name]), value), abs=2e-4), name
-    assert summary.contact_gap_m["gap_m"].max() < 1e-6
+    check = result.checks.iloc[0]
+    assert check["gap_m"] < 1e-6 and check["force_along_n"] > 1.9
 
 
-def test_ingest_of_a_rotation_gives_the_known_omega_and_tip_velocity(tmp_path):
-    motion = Motion(shape="rect2", side=1, s=0.25, velocity_mps=(0.0, 0.0), omega_radps=0.8)
-    _, pushes, derived = one_push(tmp_path, motion)
-    assert derived["omega"] == pytest.approx(np.full(len(derived["omega"]), 0.8), abs=1e-3)
-    # the tip rides on the object: its velocity is ω × q, q the tip centre in the object frame
-    q = motion.tip_offset()
+def test_ingest_of_a_rotation_gives_the_known_omega_and_rod_velocity(tmp_path):
+    motion = Motion(shape="rect2", side=1, s=0.25, velocity_face_mps=(0.0, 0.0), omega_radps=0.8)
+    q = motion.rod_offset()  # the rod rides on the object: its velocity is ω × q
     upx, upy = rotate(-0.8 * q[1], 0.8 * q[0], -motion.face_angle_rad)
+    motion = replace(motion, force_face_n=(upx / np.hypot(upx, upy), upy / np.hypot(upx, upy)))
+    result, pushes, derived = one_push(tmp_path, motion)
+    assert statuses(result) == {"ok": 1}
+    assert derived["omega"] == pytest.approx(np.full(len(derived["omega"]), 0.8), abs=1e-3)
     assert derived["upx"] == pytest.approx(np.full(len(derived["upx"]), upx), abs=1e-4)
     assert derived["upy"] == pytest.approx(np.full(len(derived["upy"]), upy), abs=1e-4)
     row = pushes.pushes.iloc[0]
-    assert (row["rx_m"], row["ry_m"]) == pytest.approx((0.045, -0.028125), abs=1e-12)
+    # rect2 side 1 is the edge x = -a from (-a, b) down; s = 0.25 is at y = b/2; face x = +x, y = +y
+    assert (row["rx_m"], row["ry_m"]) == pytest.approx((0.08991 / 2, -0.11258 / 4), abs=1e-12)
 
 
 def test_yaw_crossing_plus_minus_pi_is_unwrapped_before_resampling(tmp_path):
-    motion = Motion(yaw0_rad=np.pi - 0.05, omega_radps=0.5, velocity_mps=(0.01, 0.0))
+    motion = Motion(yaw0_rad=np.pi - 0.05, omega_radps=0.5, velocity_face_mps=(0.02, 0.0))
     _, pushes, derived = one_push(tmp_path, motion)
     raw_yaw = streams(motion)["object_pose"][:, 3]
     assert raw_yaw.min() < -3.0 and raw_yaw.max() > 3.0  # the file really wraps
@@ -288,148 +378,224 @@ def test_yaw_crossing_plus_minus_pi_is_unwrapped_before_resampling(tmp_path):
     truth = motion.object_pose(t0 - T_START + recording["t_s"].astype(float))[:, 2]
     assert recording["object_yaw_rad"] == pytest.approx(truth, abs=1e-5)
     assert derived["omega"] == pytest.approx(np.full(len(derived["omega"]), 0.5), abs=1e-3)
-    assert derived["ux"] == pytest.approx(np.cos(-truth - np.pi / 2) * 0.01, abs=2e-4)
 
 
 def test_ingest_fills_the_store_metadata_from_the_name_and_the_tables(tmp_path):
-    name = push_name("plywood", "tri2", 0, 150, 2, 0.25, -0.349, rep=3)
-    motion = Motion(shape="tri2", side=2, s=0.25)
-    _, pushes, _ = one_push(tmp_path, motion, name=name)
+    name = push_name("plywood", "tri2", 0, 150, 2, 0.25, -0.349)
+    _, pushes, _ = one_push(tmp_path, Motion(shape="tri2", side=2, s=0.25), name=name)
     row = pushes.pushes.iloc[0]
     assert pushes.attrs["dataset"] == "mcube"
     assert (row["dataset"], row["object"], row["shape"], row["surface"]) == (
         "mcube",
         "tri2",
-        "polygon",
+        "triangle",
         "plywood",
     )
     assert row["friction"] == pytest.approx(0.26)
-    assert (row["mass_kg"], row["izz_kgm2"]) == (0.983, 2.11e-3)
-    assert row["speed_mps"] == pytest.approx(0.150)
+    assert (row["mass_kg"], row["izz_kgm2"]) == (0.9826, 0.002108)
+    assert row["speed_mps"] == pytest.approx(0.150) and row["acc_mps2"] == 0.0
     assert row["push_angle_rad"] == pytest.approx(-0.349)
     assert row["face_angle_rad"] == pytest.approx(np.pi)
-    assert row["start_m"] == pytest.approx((0.5 - 0.25) * 0.1259)
+    assert row["start_m"] == pytest.approx((0.5 - 0.25) * 0.12587)
     assert np.isnan(row["end_m"])
-    assert row["size_m"] == pytest.approx(np.sqrt(0.1259 * 0.1510 / 2))
-    assert row["seed"] == mcube.push_seed(name)
+    assert row["size_m"] == pytest.approx(np.sqrt(0.12587 * 0.1510 / 2))
+    assert row["seed"] == protocol.push_seed(name)
     assert row["t0_s"] == pytest.approx(T_START + 0.0029, abs=1e-3)  # the latest-starting stream
-    assert row["t0_s"] > 1.4e9 and row["n_samples"] > 20
+    assert row["n_samples"] > 20
+
+
+def test_rests_are_cut_and_not_judged_as_lost_contact(tmp_path):
+    motion = Motion(rest_s=0.5, duration_s=0.4)
+    result, pushes, derived = one_push(tmp_path, motion)
+    assert statuses(result) == {"ok": 1}  # the rests hold no force, yet the push is ok
+    t0 = float(pushes.pushes["t0_s"].iat[0])
+    assert t0 - T_START == pytest.approx(motion.rest_s, abs=0.02)  # the store starts at the push
+    assert len(derived["fx"]) == pytest.approx(motion.duration_s * RATE, abs=2)
+    assert result.checks["gap_m"].iat[0] < 2e-4  # the rod closed at most 0.1 mm before the cut
 
 
 def test_every_file_form_is_ingested_and_duplicate_copies_count_once(tmp_path):
     root = tmp_path / "root"
-    raw = streams(Motion(duration_s=0.2))
-    loose = [push_name("abs", "rect1", s=0.1), push_name("abs", "rect1", s=0.2, ext="json")]
-    for name in loose:
-        write_push(root, name, raw)
-    write_push(root, push_name("abs", "rect1", s=0.1, ext="json"), raw)  # same push as an .h5
-    write_zip(root, "abs", "rect1", {push_name("abs", "rect1", s=0.1): h5_bytes(raw)})  # and zipped
-    write_zip(root, "delrin", "hex", {push_name("delrin", "hex", s=0.3): h5_bytes(raw)}, "hex_h5")
-    write_zip(root, "pu", "ellip1", {push_name("pu", "ellip1", s=0.4, ext="json"): json_bytes(raw)})
-    summary, pushes = ingest(root, tmp_path)
-    assert pushes.pushes["object"].tolist() == ["rect1", "rect1", "hex", "ellip1"]  # sorted by name
-    assert pushes.pushes["push_id"].tolist() == [0, 1, 2, 3]
-    assert summary.n_found == 6
-    assert summary.skipped["category"].tolist() == ["duplicate", "duplicate"]
-    assert all(p.endswith(".h5") or "json" in p for p in summary.skipped["path"])
+    names = {k: push_name("abs", "rect1", s=s) for k, s in (("a", 0.1), ("b", 0.2))}
+    write_push(root, names["a"], named_streams(names["a"]))
+    write_push(root, names["b"].replace(".h5", ".json"), named_streams(names["b"]))
+    write_push(root, names["a"].replace(".h5", ".json"), named_streams(names["a"]))  # same push as an .h5
+    write_zip(root, "abs", "rect1", {names["a"]: h5_bytes(named_streams(names["a"]))})  # and zipped
+    hex_name, ellip_name = push_name("delrin", "hex", s=0.3), push_name("pu", "ellip1", s=0.4, ext="json")
+    write_zip(root, "delrin", "hex", {hex_name: h5_bytes(named_streams(hex_name))}, "hex_h5")
+    write_zip(root, "pu", "ellip1", {ellip_name: json_bytes(named_streams(ellip_name))})
+    for reptype in ("normal", "speed"):  # the same repeat name in two experiments: two pushes
+        folder = root / protocol.REP_TREE / "abs" / "rect1" / reptype
+        folder.mkdir(parents=True)
+        rep = push_name("abs", "rect1", 1000, -1, 0, 0.7, 0.0, rep=0)
+        (folder / rep).write_bytes(h5_bytes(named_streams(rep)))
+    pushes, result = read(root, constant_speed_only=False)
+    assert pushes.pushes["object"].tolist() == ["rect1"] * 4 + ["hex", "ellip1"]
+    assert result.n_found == 8
+    assert result.skipped["category"].tolist() == ["duplicate", "duplicate"]
+    assert pushes.pushes["push_id"].is_unique and pushes.pushes["push_id"].is_monotonic_increasing
+
+
+def test_push_ids_depend_on_the_surface_and_shape_never_on_the_shard_count(tmp_path):
+    root = tmp_path / "root"
+    for surface, shape in [("abs", "rect1"), ("pu", "rect1"), ("abs", "hex")]:
+        name = push_name(surface, shape, s=0.4)
+        write_push(root, name, named_streams(name, duration_s=0.2))
+    settings = ingest.IngestSettings(rate_hz=RATE)
+    whole, _ = ingest.build_shard(root, 0, 1, settings)
+    parts = [ingest.build_shard(root, k, 4, settings)[0] for k in range(4)]
+    merged = store.merge_stores(parts)
+    pd.testing.assert_frame_equal(merged.pushes, whole.pushes)
+    group = protocol.GROUPS.index(("pu", "rect1"))
+    assert group * protocol.GROUP_ID_STRIDE in whole.pushes["push_id"].tolist()
 
 
 def test_accelerating_pushes_are_skipped_by_default_and_kept_on_request(tmp_path):
     root = tmp_path / "root"
-    raw = streams(Motion(duration_s=0.2))
-    write_push(root, push_name(speed=20), raw)
-    write_push(root, push_name(acc=500, speed=-1), raw)
-    summary, pushes = ingest(root, tmp_path)
+    write_push(root, push_name(speed=20), streams(Motion(duration_s=0.2)))
+    write_push(root, push_name(acc=500, speed=-1), streams(Motion(duration_s=0.2)))
+    pushes, result = read(root)
     assert len(pushes) == 1 and pushes.pushes["speed_mps"].iat[0] == pytest.approx(0.02)
-    assert summary.skipped["category"].tolist() == ["accelerating"]
-    assert "a=500" in summary.skipped["reason"].iat[0]
-    summary, pushes = ingest(root, tmp_path, constant_speed_only=False)
-    assert len(pushes) == 2 and summary.skipped.empty
-    assert np.isnan(pushes.pushes.set_index("push_id").loc[1, "speed_mps"])  # a=0 sorts first
+    assert result.skipped["category"].tolist() == ["accelerating"]
+    assert "a=500" in result.skipped["reason"].iat[0]
+    pushes, result = read(root, constant_speed_only=False)
+    assert len(pushes) == 2 and result.skipped.empty
+    accelerating = pushes.pushes[np.isnan(pushes.pushes["speed_mps"])].iloc[0]
+    assert accelerating["acc_mps2"] == pytest.approx(0.5) and accelerating["status"] == "ok"
 
 
 def test_bad_files_are_skipped_with_their_reasons_and_the_rest_ingested(tmp_path):
     root = tmp_path / "root"
-    raw = streams(Motion(duration_s=0.2))
+    raw = streams(Motion(duration_s=0.2))  # s = 0.5
     write_push(root, push_name(s=0.5), raw)
     folder = root / "abs" / "rect1"
     bad = {name: data for name, (data, _) in _bad_files(raw).items()}
     for i, (case, data) in enumerate(bad.items()):
-        ext = "json" if case in ("empty array", "truncated json", "not an object") else "h5"
-        (folder / push_name(s=0.1 + 0.01 * i, ext=ext)).write_bytes(data)
+        (folder / push_name(s=0.1 + 0.01 * i, ext="json" if case in JSON_CASES else "h5")).write_bytes(data)
     (folder / "motion_surface=abs_shape=rect1_a=0_v=20_i=0.00_s=0.5_t=0.0.h5").write_bytes(h5_bytes(raw))
-    write_push(root, push_name("abs", "hex", side=0), raw)
+    write_push(root, push_name("abs", "hex", side=0), streams(Motion(shape="hex", duration_s=0.2)))
     (root / "abs" / "hex" / push_name("abs", "rect1", s=0.7)).write_bytes(h5_bytes(raw))  # misplaced
     (root / "abs" / "tri1").mkdir()
     (root / "abs" / "tri1" / push_name("abs", "tri1", side=3)).write_bytes(h5_bytes(raw))  # no side 3
     (root / "abs" / "tri2").mkdir()
     (root / "abs" / "tri2" / "tri2_h5.zip").write_bytes(b"PK\x03\x04 truncated")
-    summary, pushes = ingest(root, tmp_path)
+    pushes, result = read(root)
     assert len(pushes) == 2 and set(pushes.pushes["status"]) == {"ok"}
-    counts = summary.skipped["category"].value_counts().to_dict()
+    counts = result.skipped["category"].value_counts().to_dict()
     assert counts == {"unreadable": len(bad) + 1, "malformed_name": 2, "misplaced": 1}
-    reasons = " | ".join(summary.skipped["reason"])
+    reasons = " | ".join(result.skipped["reason"])
     for text in ("lacks array", "is empty", "empty file", "truncated", "(n, 4)", "sides 0..2", "tri2_h5.zip"):
         assert text in reasons
-    assert all(str(root) in p for p in summary.skipped["path"])
-    assert summary.skipped_counts().set_index("category")["n_files"].to_dict() == counts
+    assert all(str(root) in p for p in result.skipped["path"])
+    assert result.skipped_counts().set_index("category")["n_files"].to_dict() == counts
 
 
 def test_a_push_too_short_to_resample_is_kept_with_status_too_short(tmp_path):
     root = tmp_path / "root"
     write_push(root, push_name(s=0.5), streams(Motion(duration_s=0.3)))
-    write_push(root, push_name(s=0.6), streams(Motion(duration_s=0.03)))  # ~3 samples at 100 Hz
-    summary, pushes = ingest(root, tmp_path, min_samples=11)
+    write_push(root, push_name(s=0.6), named_streams(push_name(s=0.6), duration_s=0.07))  # 1.4 mm, ~7 samples
+    pushes, result = read(root, min_samples=11)
     frame = pushes.pushes
     assert frame.loc[np.isclose(frame["start_m"], 0.0), "status"].tolist() == ["ok"]
     short = frame.loc[np.isclose(frame["start_m"], (0.5 - 0.6) * 0.09)].iloc[0]
     assert short["status"] == "too_short" and short["n_samples"] == 0 and short["t0_s"] > 1.4e9
-    assert summary.statuses == {"ok": 1, "too_short": 1}
+    assert statuses(result) == {"ok": 1, "too_short": 1}
 
 
-def test_a_root_with_nothing_usable_raises_naming_the_root(tmp_path):
+def test_a_tracker_flip_is_corrected_and_counted_and_a_jump_skips_the_file(tmp_path):
+    root = tmp_path / "root"
+    flipped = streams(Motion())
+    flipped["object_pose"][30:36, 3] = np.angle(np.exp(1j * (flipped["object_pose"][30:36, 3] + np.pi / 2)))
+    write_push(root, push_name(s=0.5), flipped)
+    jumped = named_streams(push_name(s=0.6))
+    jumped["object_pose"][40:, 3] += 0.6
+    write_push(root, push_name(s=0.6), jumped)
+    pushes, result = read(root)
+    assert statuses(result) == {"ok": 1}
+    assert result.checks["flips"].iat[0] >= 2 and result.groups["n_files_flipped"].iat[0] == 1
+    assert result.skipped["category"].tolist() == ["tracker_jump"]
+    assert "not a tracker flip" in result.skipped["reason"].iat[0]
+    truth = Motion().yaw0_rad
+    assert pushes.recording(0)["object_yaw_rad"] == pytest.approx(
+        np.full(pushes.pushes["n_samples"].iat[0], truth)
+    )
+
+
+def test_a_file_whose_rod_starts_off_the_named_contact_gets_status_contact_gap(tmp_path):
+    root = tmp_path / "root"
+    for s in (0.3, 0.4, 0.5):
+        write_motion(root, Motion(s=s))
+    # the file says s = 0.6 but the rod starts at s = 0.1: 4.5 cm away
+    write_push(root, push_name(s=0.6), streams(Motion(s=0.1)))
+    pushes, result = read(root)
+    check = result.checks.set_index("push_id").loc[pushes.pushes["push_id"].iat[3]]
+    assert check["status"] == "contact_gap" and check["gap_m"] == pytest.approx(0.045, abs=1e-4)
+    assert "45.0 mm" in check["reason"]
+    assert statuses(result) == {"ok": 3, "contact_gap": 1}
+
+
+def test_a_file_whose_force_pulls_gets_status_force_sign(tmp_path):
+    root = tmp_path / "root"
+    for s in (0.3, 0.4, 0.5):
+        write_motion(root, Motion(s=s))
+    write_motion(root, Motion(s=0.6, force_face_n=(-2.0, 0.3)))
+    _, result = read(root)
+    assert statuses(result) == {"ok": 3, "force_sign": 1}
+    assert result.groups["n_force_sign"].iat[0] == 1
+
+
+def test_a_root_with_nothing_usable_raises_naming_the_root_and_why(tmp_path):
     root = tmp_path / "empty_copy"
     (root / "abs" / "rect1").mkdir(parents=True)
-    with pytest.raises(mcube.MCubeFormatError, match="empty_copy.*0 file"):
-        mcube.ingest(root, tmp_path / "out.h5", RATE)
+    with pytest.raises(protocol.MCubeFormatError, match="empty_copy.*0 file"):
+        read(root)
     (root / "abs" / "rect1" / push_name()).write_bytes(b"")
     write_push(root, push_name(acc=500, speed=-1), streams(Motion()))
-    with pytest.raises(mcube.MCubeFormatError, match=r"empty_copy.*accelerating: 1.*unreadable: 1"):
-        mcube.ingest(root, tmp_path / "out.h5", RATE)
-    assert not (tmp_path / "out.h5").exists()
+    write_push(root, push_name(s=0.6), named_streams(push_name(s=0.6), duration_s=0.03))  # 0.6 mm
+    with pytest.raises(
+        protocol.MCubeFormatError, match=r"empty_copy.*accelerating: 1.*unreadable: 1.*no_motion: 1"
+    ):
+        read(root)
 
 
-def test_push_ids_agree_between_shards_so_the_stores_merge(tmp_path):
-    root = tmp_path / "root"
-    raw = streams(Motion(duration_s=0.2))
-    for surface, shape in [("abs", "rect1"), ("pu", "rect1"), ("abs", "hex")]:
-        write_push(root, push_name(surface, shape, s=0.4), raw)
-    write_push(root, push_name("pu", "rect1", s=0.4, ext="json"), raw)  # a duplicate in shard pu
-    whole = mcube.ingest(root, tmp_path / "all.h5", RATE)
-    parts = [mcube.ingest(root, tmp_path / f"{s}.h5", RATE, surfaces=[s]) for s in ("abs", "pu")]
-    assert whole.statuses == {"ok": 3} and [p.statuses for p in parts] == [{"ok": 2}, {"ok": 1}]
-    assert [len(p.skipped) for p in parts] == [0, 1]  # each shard reports only its own files
-    merged = store.merge_stores([store.read_store(tmp_path / f"{s}.h5") for s in ("abs", "pu")])
-    alone = store.read_store(tmp_path / "all.h5")
-    pd.testing.assert_frame_equal(merged.pushes, alone.pushes)
-
-
-def test_an_unknown_shard_filter_is_refused_naming_it(tmp_path):
+def test_an_unknown_surface_filter_is_refused_naming_it(tmp_path):
     with pytest.raises(ValueError, match="steel"):
-        mcube.ingest(tmp_path, tmp_path / "out.h5", RATE, surfaces=["steel"])
+        ingest.build_store(tmp_path, surfaces=["steel"])
 
 
 def test_the_tables_hold_every_dataset_shape_and_surface():
-    assert sorted(shapes.load_objects()) == sorted(mcube.SHAPES)
-    frictions = mcube.load_surfaces()
-    assert sorted(frictions) == sorted(mcube.SURFACES)
+    assert sorted(geometry.load_objects()) == sorted(protocol.SHAPES)
+    frictions = ingest.load_surfaces()
+    assert sorted(frictions) == sorted(protocol.SURFACES)
     assert frictions["plywood"] == (0.24, 0.28)
 
 
-def test_zip_member_label_names_archive_and_member(tmp_path):
-    archive = write_zip(tmp_path, "abs", "rect1", {push_name(): b""}, "sub")
-    (entry,) = mcube.find_push_files(tmp_path)
-    assert entry.label == f"{archive}::sub/{push_name()}"
-    with pytest.raises(mcube.MCubeFormatError, match="empty file"):
-        mcube.read_push_file(entry.source)
-    assert zipfile.is_zipfile(archive)
+# ----------------------------------------------------------------------------- conventions flipped
+
+
+def _good_root(tmp_path, shape="rect1", n=4):
+    root = tmp_path / "root"
+    for k in range(n):
+        write_motion(root, Motion(shape=shape, side=k % geometry.side_count(shape), s=0.3 + 0.1 * k))
+    return root
+
+
+def test_files_with_the_wrench_sign_of_the_store_stop_the_ingest_naming_the_sign(tmp_path, monkeypatch):
+    root = _good_root(tmp_path)
+    monkeypatch.setattr(
+        st, "FT_TO_STORE_SIGN", 1.0
+    )  # a reader that takes ft_wrench as the force on the object
+    with pytest.raises(ingest.ConventionError, match=r"abs/rect1: 4 of 4 files .*ft_wrench sign"):
+        read(root)
+
+
+def test_a_shifted_side_numbering_stops_the_ingest_naming_the_outline(tmp_path, monkeypatch):
+    root = _good_root(tmp_path)
+    original = geometry.vertices
+    monkeypatch.setattr(
+        geometry, "vertices", lambda shape, objects=None: np.roll(original(shape, objects), 1, axis=0)
+    )
+    with pytest.raises(
+        ingest.ConventionError, match=r"abs/rect1: median first-contact gap .*side numbering of rect1"
+    ):
+        read(root)

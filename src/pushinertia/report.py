@@ -312,6 +312,46 @@ def _extra_section(extra_tables: dict[str, str]) -> str:
     return "\n".join(parts)
 
 
+def mcube_ingest_rate(self_check: pd.DataFrame, benchmarks: list[str]) -> tuple[int, float]:
+    """(files read, files per second of ingest-shard wall time) from the self-check table and the
+    mcube_ingest benchmarks; NaN rate without benchmarks."""
+    n_files = int((self_check["n_files"] + self_check["n_skipped"]).sum())
+    seconds = [
+        pd.read_csv(p, sep="\t")["s"].mean() for p in benchmarks if benchmark_rule(p) == "mcube_ingest"
+    ]
+    return n_files, (n_files / sum(seconds) if seconds and sum(seconds) > 0 else float("nan"))
+
+
+def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:
+    """The M-Cube ingest's self-check: first-contact gap, force sign, tracker flips, rate."""
+    if not self_check_csv:
+        return ""
+    checks = pd.read_csv(self_check_csv)
+    parts = ["<h2>M-Cube ingest self-check</h2>"]
+    if not len(checks):
+        return parts[0] + "\n<p>No M-Cube file was found.</p>"
+    n_files, rate = mcube_ingest_rate(checks, benchmarks)
+    checked = checks[checks["n_checked"] > 0]
+    n_checked = int(checks["n_checked"].sum())
+    sign = int(checks["n_force_sign"].sum())
+    gaps = checked["median_gap_mm"]
+    text = (
+        f"{n_files} file(s) read in {len(checks)} surface × shape group(s)"
+        + (f" at {rate:.1f} files/s per ingest job" if np.isfinite(rate) else "")
+        + ". First-contact gap (rod centre at the start of the push against the contact the file "
+        f"name and outline give, plus the rod radius): median of the groups' medians {gaps.median():.2f} mm, "
+        f"largest group median {gaps.max():.2f} mm, largest single file "
+        f"{checked['max_gap_mm'].max():.2f} mm; {int(checks['n_contact_gap'].sum())} file(s) excluded for "
+        f"their gap. Force sign: {sign} of {n_checked} checked file(s) push with the force against the "
+        f"rod's motion. Tracker flips corrected: {int(checks['n_flips'].sum())} sample(s) in "
+        f"{int(checks['n_files_flipped'].sum())} file(s); {int(checks['n_tracker_jump'].sum())} file(s) "
+        "skipped for a yaw jump no flip explains."
+    )
+    parts.append(f"<p>{esc(text)}</p>")
+    parts.append(_frame_table(checks))
+    return "\n".join(parts)
+
+
 def _figure_section(figures: dict[str, str]) -> str:
     if not figures:
         return ""
@@ -424,6 +464,7 @@ def build_report(
     benchmarks: list[str] | None = None,
     config: dict | None = None,
     notes: list[str] | None = None,
+    mcube_self_check: str | None = None,
 ) -> None:
     """Write one self-contained HTML report.
 
@@ -441,6 +482,7 @@ def build_report(
     benchmarks : Snakemake benchmark TSVs under results/benchmarks/<rule>/.
     config : the Snakemake config, shown as YAML.
     notes : free-text remarks, listed at the top.
+    mcube_self_check : results/mcube/self_check.csv (one row per surface × shape), if M-Cube ran.
     """
     paper = pd.read_csv(paper_csv)
     table_frames = {name: pd.read_csv(path) for name, path in tables.items()}
@@ -456,6 +498,7 @@ def build_report(
     body.append(_overview(statuses, table_frames))
     body += [_comparison_section(name, frame, paper) for name, frame in table_frames.items()]
     body.append(_cv_section(list(cv_csvs or [])))
+    body.append(_mcube_section(mcube_self_check, list(benchmarks or [])))
     body.append(_extra_section(dict(extra_tables or {})))
     body.append(_figure_section(dict(figures or {})))
     body.append(_health_section(list(benchmarks or [])))

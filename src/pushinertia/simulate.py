@@ -152,8 +152,8 @@ class World:
         return pb.getDynamicsInfo(body, -1, physicsClientId=self.client)[2]
 
 
-def _wrench(client: int, cube: int, tip: int, tip_x: float, tip_y: float):
-    """Force of the tip on the cube (world, N), z-moment about the tip axis (N·m), contact point.
+def contact_wrench(client: int, cube: int, tip: int, tip_x: float, tip_y: float):
+    """Force of the tip on a body (world, N), its z-moment about the tip axis (N·m), contact point.
 
     Plain floats rather than numpy: this runs at every sample, and numpy's per-call overhead
     would cost more than the physics step.
@@ -203,7 +203,7 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
         tip_pos, tip_orn = pb.getBasePositionAndOrientation(tip, physicsClientId=c)
         obj_pos, obj_orn = pb.getBasePositionAndOrientation(cube, physicsClientId=c)
         roll, pitch, yaw = pb.getEulerFromQuaternion(obj_orn)
-        fx, fy, moment, point = _wrench(c, cube, tip, tip_pos[0], tip_pos[1])
+        fx, fy, moment, point = contact_wrench(c, cube, tip, tip_pos[0], tip_pos[1])
         rows.append(
             (step * p.timestep_s, tip_pos[0], tip_pos[1], pb.getEulerFromQuaternion(tip_orn)[2])
             + (obj_pos[0], obj_pos[1], yaw, fx, fy, moment)
@@ -289,6 +289,7 @@ def simulate_pushes(plan: pd.DataFrame, params: SimParams, seed: int, dataset: s
             "ry_m": info["ry_m"].to_numpy(),
             "size_m": plan["edge_m"].to_numpy(),
             "speed_mps": plan["speed_mps"].to_numpy(),
+            "acc_mps2": 0.0,
             "start_m": plan["start_m"].to_numpy(),
             "end_m": plan["end_m"].to_numpy(),
             "push_angle_rad": plan["push_angle_rad"].to_numpy(),

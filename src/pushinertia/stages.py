@@ -12,7 +12,9 @@ import joblib
 import pandas as pd
 
 from . import features as feats
-from . import figures, grid, mcube, mcube_synth, model, profiles, report, simulate, split, store, tables
+from . import figures, grid, model, profiles, report, simulate, split, store, tables
+from .mcube import ingest as mcube_ingest
+from .mcube import standin
 from .metrics import PARAMETERS, summarize
 
 log = logging.getLogger("pushinertia")
@@ -74,54 +76,86 @@ def simulate_shard(
 
 
 def merge_shards(shard_h5s: list[str], out_h5: str) -> None:
-    merged = store.merge_stores([store.read_store(path) for path in shard_h5s])
-    store.write_store(out_h5, merged)
-    log.info("merged %d shards, %d pushes", len(shard_h5s), len(merged))
+    """Merge shard stores on disk (one shard in memory at a time)."""
+    n = store.merge_store_files(shard_h5s, out_h5)
+    log.info("merged %d shards, %d pushes", len(shard_h5s), n)
 
 
 def mcube_synthesize(out_dir: str, n_pushes: int, seed: int, objects_csv: str, surfaces_csv: str) -> None:
     """The M-Cube stand-in, in the real dataset's layout under out_dir."""
-    plan = mcube_synth.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv)
+    plan = standin.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv)
     log.info("wrote %d stand-in push files under %s", len(plan), out_dir)
 
 
-def mcube_ingest(
+def mcube_ingest_shard(
     root: str,
+    shard: int,
+    n_shards: int,
     out_h5: str,
+    out_checks_csv: str,
     out_skipped_csv: str,
-    out_skipped_counts_csv: str,
+    out_groups_csv: str,
     objects_csv: str,
     surfaces_csv: str,
-    rate_hz: float,
-    constant_speed_only: bool,
-    savgol_window: int,
-    contact_force_n: float,
-    max_contact_loss_fraction: float,
+    settings: dict,
 ) -> None:
-    """Read an M-Cube root (real or stand-in) into the push store; list the skipped files."""
-    summary = mcube.ingest(
-        root,
-        out_h5,
-        rate_hz,
-        constant_speed_only=constant_speed_only,
-        objects_csv=objects_csv,
-        surfaces_csv=surfaces_csv,
-        min_samples=savgol_window,
-        contact_force_n=contact_force_n,
-        max_contact_loss_fraction=max_contact_loss_fraction,
+    """Read one shard of an M-Cube root (real or stand-in; one surface × shape at the default 44
+    shards) into a shard store, with its per-file checks, skipped files and self-check figures."""
+    shard_store, result = mcube_ingest.build_shard(
+        root, shard, n_shards, mcube_ingest.IngestSettings(**settings), objects_csv, surfaces_csv
     )
-    summary.skipped.to_csv(out_skipped_csv, index=False)
-    counts = summary.skipped_counts()
+    store.write_store(out_h5, shard_store)
+    result.checks.to_csv(out_checks_csv, index=False)
+    result.skipped.to_csv(out_skipped_csv, index=False)
+    result.groups.to_csv(out_groups_csv, index=False)
+    for g in result.groups.itertuples():
+        log.info(
+            "%s/%s: %d file(s) in the store (%d ok), %d skipped; first-contact gap median %.2f mm, "
+            "max %.2f mm; %d failing the force sign; %d tracker flip(s) corrected in %d file(s)",
+            g.surface,
+            g.shape,
+            g.n_files,
+            g.n_ok,
+            g.n_skipped,
+            g.median_gap_mm,
+            g.max_gap_mm,
+            g.n_force_sign,
+            g.n_flips,
+            g.n_files_flipped,
+        )
+
+
+def mcube_merge(
+    root: str,
+    shards: dict[str, list[str]],
+    out_h5: str,
+    out_checks_csv: str,
+    out_skipped_csv: str,
+    out_skipped_counts_csv: str,
+    out_groups_csv: str,
+) -> None:
+    """Merge the ingest shards into the M-Cube push store, and their checks, skipped files and
+    self-check figures into one table each. Fails naming the root if no push is usable.
+
+    shards : "stores", "checks", "skipped", "groups" -> the shards' files.
+    """
+    checks, skipped, groups = (
+        pd.concat([_read_csv(p, f"M-Cube {what}") for p in shards[what]], ignore_index=True)
+        for what in ("checks", "skipped", "groups")
+    )
+    n_found = int(groups["n_files"].sum() + groups["n_skipped"].sum())
+    result = mcube_ingest.IngestResult(n_found, checks, skipped, groups)
+    mcube_ingest.require_usable(result, root)
+    n = store.merge_store_files(shards["stores"], out_h5)
+    checks.to_csv(out_checks_csv, index=False)
+    skipped.to_csv(out_skipped_csv, index=False)
+    counts = result.skipped_counts()
     counts.insert(0, "dataset", "mcube")
     counts.to_csv(out_skipped_counts_csv, index=False)
-    gaps = summary.contact_gap_m["gap_m"]
-    if len(gaps):
-        # a check of the side-numbering convention on real data: gaps of cm mean it is wrong
-        log.info(
-            "first-contact gap tip vs geometry: median %.2f mm, max %.2f mm",
-            1000 * gaps.median(),
-            1000 * gaps.max(),
-        )
+    groups[groups["n_files"] + groups["n_skipped"] > 0].to_csv(out_groups_csv, index=False)
+    log.info(
+        "merged %d shards: %d pushes in the store, %d files skipped", len(shards["stores"]), n, len(skipped)
+    )
 
 
 def push_status(store_h5: str, out_csv: str) -> None:

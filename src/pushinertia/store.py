@@ -25,7 +25,7 @@ import h5py
 import numpy as np
 import pandas as pd
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: acc_mps2 (0 for a constant-speed push)
 
 SAMPLE_COLUMNS = (
     "t_s",
@@ -54,6 +54,7 @@ PUSH_COLUMNS = {
     "ry_m": "f",
     "size_m": "f",
     "speed_mps": "f",
+    "acc_mps2": "f",
     "start_m": "f",
     "end_m": "f",
     "push_angle_rad": "f",
@@ -65,8 +66,20 @@ PUSH_COLUMNS = {
     "n_samples": "i",
 }
 
-#: statuses a push can have; only "ok" pushes are used for training and testing
-STATUSES = ("ok", "no_contact", "lost_contact", "tilted", "left_table", "too_short", "unreadable")
+#: statuses a push can have; only "ok" pushes are used for training and testing. no_motion,
+#: contact_gap and force_sign are the M-Cube ingest's self-check (mcube.ingest).
+STATUSES = (
+    "ok",
+    "no_contact",
+    "lost_contact",
+    "tilted",
+    "left_table",
+    "too_short",
+    "unreadable",
+    "no_motion",
+    "contact_gap",
+    "force_sign",
+)
 
 
 class StoreError(RuntimeError):
@@ -136,26 +149,76 @@ def _write_store(tmp: Path, store: PushStore) -> None:
     if missing:
         raise StoreError(f"{tmp}: samples lack column(s) {missing}")
     with h5py.File(tmp, "w") as h5:
-        h5.attrs["schema_version"] = SCHEMA_VERSION
-        for key, value in store.attrs.items():
-            h5.attrs[key] = value
-        table = h5.create_group("pushes")
-        for column, kind in PUSH_COLUMNS.items():
-            values = store.pushes[column].to_numpy()
-            if kind == "s":
-                table.create_dataset(column, data=values.astype(object), dtype=h5py.string_dtype())
-            else:
-                table.create_dataset(column, data=values.astype(np.int64 if kind == "i" else float))
+        _write_table(h5, store.pushes, store.attrs)
         group = h5.create_group("samples")
         for column in SAMPLE_COLUMNS:
             data = np.asarray(store.samples[column], dtype=np.float32)
-            group.create_dataset(
-                column,
-                data=data,
-                compression="gzip" if len(data) else None,
-                compression_opts=4 if len(data) else None,
-                shuffle=bool(len(data)),
-            )
+            group.create_dataset(column, data=data, **_compression(len(data)))
+
+
+def _compression(n: int) -> dict:
+    return {"compression": "gzip", "compression_opts": 4, "shuffle": True} if n else {}
+
+
+def _write_table(h5, pushes: pd.DataFrame, attrs: dict) -> None:
+    h5.attrs["schema_version"] = SCHEMA_VERSION
+    for key, value in attrs.items():
+        h5.attrs[key] = value
+    table = h5.create_group("pushes")
+    for column, kind in PUSH_COLUMNS.items():
+        values = pushes[column].to_numpy()
+        if kind == "s":
+            table.create_dataset(column, data=values.astype(object), dtype=h5py.string_dtype())
+        else:
+            table.create_dataset(column, data=values.astype(np.int64 if kind == "i" else float))
+
+
+def merge_store_files(paths: list[str | Path], out_path: str | Path) -> int:
+    """Merge push stores of one dataset on disk, one input in memory at a time; returns the pushes.
+
+    The inputs' push ids must be sorted within each and form disjoint ranges (as the simulation's
+    and the M-Cube ingest's shards do), so each input becomes one contiguous block of the output,
+    in push-id order. Written under a temporary name, like write_store.
+    """
+    tables = [(Path(p), read_store(p, samples=False)) for p in paths]
+    if not tables:
+        raise ValueError("no stores to merge")
+    tables = [t for t in tables if len(t[1])] or tables[:1]
+    tables.sort(key=lambda t: int(t[1].pushes["push_id"].min()) if len(t[1]) else 0)
+    last = None
+    for path, part in tables:
+        ids = part.pushes["push_id"].to_numpy()
+        if len(ids) and (np.any(np.diff(ids) <= 0) or (last is not None and ids[0] <= last)):
+            raise StoreError(f"{path}: push ids are not sorted, or overlap another store's; cannot merge")
+        last = ids[-1] if len(ids) else last
+    pushes = pd.concat([part.pushes for _, part in tables], ignore_index=True)
+    counts = pushes["n_samples"].to_numpy(np.int64)
+    pushes["offset"] = np.cumsum(counts) - counts
+    total = int(counts.sum())
+    out_path = Path(out_path)
+    out_path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out_path.with_name(out_path.name + ".part")
+    try:
+        with h5py.File(tmp, "w") as h5:
+            _write_table(h5, pushes, tables[0][1].attrs | {"schema_version": SCHEMA_VERSION})
+            group = h5.create_group("samples")
+            columns = {
+                c: group.create_dataset(c, shape=(total,), dtype=np.float32, **_compression(total))
+                for c in SAMPLE_COLUMNS
+            }
+            at = 0
+            for path, _ in tables:
+                part = read_store(path)
+                n = len(part.samples["t_s"])
+                for column, dataset in columns.items():
+                    if n:
+                        dataset[at : at + n] = part.samples[column]
+                at += n
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    tmp.replace(out_path)
+    return len(pushes)
 
 
 def read_store(path: str | Path, samples: bool = True) -> PushStore:

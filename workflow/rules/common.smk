@@ -36,6 +36,7 @@ NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
 
 wildcard_constraints:
     dataset="sim|mcube",
+    scatteritem=r"[0-9]+-of-[0-9]+",
     noise=r"[0-9.]+",
     table="|".join(DATASET_OF_TABLE),
     figure="|".join(DATASET_OF_FIGURE),
@@ -43,11 +44,29 @@ wildcard_constraints:
 
 scattergather:
     shard=config["simulate"]["shards"],
+    # M-Cube ingest jobs; 44, the default, is one per surface × shape
+    mcube=config["mcube"]["shards"],
 
 
 def shard_index(wildcards):
     """Zero-based shard number from Snakemake's scatter item '<k>-of-<n>'."""
     return int(wildcards.scatteritem.split("-of-")[0]) - 1
+
+
+def mcube_ingest_settings():
+    """pushinertia.mcube.ingest.IngestSettings from the config."""
+    return {
+        "rate_hz": MCUBE["rate_hz"],
+        "constant_speed_only": MCUBE["constant_speed_only"],
+        "min_samples": config["signals"]["savgol_window"],
+        "contact_force_n": config["signals"]["contact_force_n"],
+        "max_contact_loss_fraction": MCUBE["max_contact_loss_fraction"],
+        "max_contact_gap_m": MCUBE["max_contact_gap_m"],
+    }
+
+
+def mcube_shard_files(kind, ext):
+    return gather.mcube(f"results/mcube/shards/{{scatteritem}}_{kind}.{ext}")
 
 
 def predictions_of(dataset):
@@ -139,7 +158,8 @@ def benchmark_files():
     if "mcube" in DATASETS:
         if MCUBE["source"] == "synthetic":
             files += ["results/benchmarks/mcube_synthesize/mcube.tsv"]
-        files += ["results/benchmarks/mcube_ingest/mcube.tsv"]
+        files += gather.mcube("results/benchmarks/mcube_ingest/{scatteritem}.tsv")
+        files += ["results/benchmarks/mcube_merge/mcube.tsv"]
     if "sim_to_mcube" in PREDICTED:
         files += expand("results/benchmarks/cross_test/noise{noise}.tsv", noise=NOISE)
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
@@ -202,9 +222,14 @@ def mcube_root():
     )
 
 
+def mcube_self_check():
+    return ["results/mcube/self_check.csv"] if "mcube" in DATASETS else []
+
+
 def mcube_ingest_input(wildcards):
     tables = {
         "objects": "resources/mcube_objects.csv",
+        "outline": "resources/mcube_butter_outline.csv",
         "surfaces": "resources/mcube_surfaces.csv",
     }
     if MCUBE["source"] == "synthetic":

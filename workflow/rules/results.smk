@@ -114,6 +114,7 @@ rule report:
         status=status_files(),
         cv=cv_files(),
         extra=extra_table_files,
+        mcube_self_check=mcube_self_check(),
         benchmarks=benchmark_files(),
     output:
         report(

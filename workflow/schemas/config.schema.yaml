@@ -404,7 +404,7 @@ properties:
     description: "The M-Cube real pushing dataset: where it comes from and how it is read."
     type: object
     additionalProperties: false
-    required: [source, root, n_pushes, rate_hz, constant_speed_only, max_contact_loss_fraction]
+    required: [source, root, shards, n_pushes, rate_hz, constant_speed_only, max_contact_loss_fraction, max_contact_gap_m]
     properties:
       source:
         description: >-
@@ -419,6 +419,15 @@ properties:
           "path"; null otherwise. Unit: none (directory path).
         type: [string, "null"]
         default: null
+      shards:
+        description: >-
+          Ingest jobs. The 44 surface × shape groups are cut into this many contiguous blocks;
+          44 (the default) is one job per surface × shape, as the full dataset (a million pushes)
+          needs to stay within 2 GB per job. A push's id and data never depend on it. Unit: none (count).
+        type: integer
+        minimum: 1
+        maximum: 44
+        default: 44
       n_pushes:
         description: "Pushes the synthetic stand-in writes (source synthetic). Unit: none (count)."
         type: integer
@@ -437,8 +446,17 @@ properties:
       max_contact_loss_fraction:
         description: >-
           A push whose F/T force stays below signals.contact_force_n in more than this share of
-          its samples is flagged "lost_contact". Unit: fraction.
+          the samples in which the rod moves is flagged "lost_contact". Unit: fraction.
         type: number
         minimum: 0
         maximum: 1
         default: 0.05
+      max_contact_gap_m:
+        description: >-
+          Self-check: a push whose rod starts farther than this from the contact its file name
+          and the outline give is flagged "contact_gap", and a surface × shape whose median gap
+          exceeds it stops the ingest (a reading convention is wrong). Unit: m.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 0.005

@@ -1,20 +1,19 @@
-"""Snakemake glue for rule mcube_ingest."""
+"""Snakemake glue for rule mcube_ingest (one surface × shape at the default 44 shards)."""
 
 from pushinertia import stages
 
 if __name__ == "__main__":
     stages.run(
-        stages.mcube_ingest,
+        stages.mcube_ingest_shard,
         snakemake.log[0],
         root=snakemake.params.root,
+        shard=snakemake.params.shard,
+        n_shards=snakemake.params.n_shards,
         out_h5=snakemake.output.store,
+        out_checks_csv=snakemake.output.checks,
         out_skipped_csv=snakemake.output.skipped,
-        out_skipped_counts_csv=snakemake.output.skipped_counts,
+        out_groups_csv=snakemake.output.groups,
         objects_csv=snakemake.input.objects,
         surfaces_csv=snakemake.input.surfaces,
-        rate_hz=snakemake.params.rate_hz,
-        constant_speed_only=snakemake.params.constant_speed_only,
-        savgol_window=snakemake.params.savgol_window,
-        contact_force_n=snakemake.params.contact_force_n,
-        max_contact_loss_fraction=snakemake.params.max_contact_loss_fraction,
+        settings=dict(snakemake.params.settings),
     )

@@ -16,4 +16,5 @@ if __name__ == "__main__":
         benchmarks=list(snakemake.input.benchmarks),
         config=dict(snakemake.params.config),
         notes=list(snakemake.params.notes),
+        mcube_self_check=(list(snakemake.input.mcube_self_check) or [None])[0],
     )

@@ -1,0 +1,508 @@
+"""M-Cube files -> the push store, with a self-check on data that no convention error passes.
+
+For every file: parse its name, read and clean the three streams, undo tracker flips, turn the
+wrench into the store's sign, resample onto one time base, cut the push phase (the rod moving),
+and check the push against the conventions it was read with:
+
+(a) the **first-contact gap**: where the rod's centre is at the start of the push against where
+    the file name and the outline put it (the contact point plus one rod radius along the
+    outward normal, moved by the tracked pose). Millimetres if the side numbering, the outline
+    and the pose agree; centimetres if one of them is wrong.
+(b) the **sign**: the force on the object must, on average over the push, have a positive
+    component along the rod's motion.
+
+A file that fails gets its own status (contact_gap, force_sign) and a reason. If the median gap
+of a surface × shape exceeds the limit, or most of its files fail the sign check, the ingest
+stops with a ConventionError naming the convention that is wrong: one bad file is data, a whole
+object failing is a reader that does not follow the dataset.
+
+Stored per push (dataset "mcube"; store.py): the push phase only, t_s from 0 at its start and
+t0_s that start in epoch seconds; targets M, Izz from the objects table and r = CoM - contact in
+the face frame (geometry); face_angle_rad the inward normal in the tracked frame.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..signals import rotate
+from ..store import PUSH_COLUMNS, SAMPLE_COLUMNS, PushStore, from_recordings, merge_stores
+from . import geometry as geo
+from .files import PushFile, deduplicate, find_push_files, read_push_file
+from .protocol import (
+    GROUP_ID_STRIDE,
+    GROUPS,
+    ROD_RADIUS_M,
+    SHAPES,
+    SURFACES,
+    MCubeFormatError,
+    is_accelerating,
+    parse_name,
+    push_seed,
+    shard_groups,
+)
+from .streams import (
+    ARRAYS,
+    StreamTooShort,
+    TrackerJump,
+    clean_stream,
+    push_phase,
+    repair_yaw,
+    resample,
+    rod_moving,
+    store_wrench,
+)
+
+log = logging.getLogger(__name__)
+
+DATASET = "mcube"
+DEFAULT_SURFACES_CSV = geo.RESOURCES / "mcube_surfaces.csv"
+SOURCE = (
+    "Yu, Bauza, Fazeli, Rodriguez, More than a Million Ways to Be Pushed (IROS 2016), "
+    "MIT M-Cube planar pushing dataset"
+)
+#: columns of the per-file check table
+CHECK_COLUMNS = ["push_id", "path", "surface", "shape", "status", "gap_m", "force_along_n", "flips", "reason"]
+SKIP_COLUMNS = ["path", "surface", "shape", "category", "reason"]
+
+
+class ConventionError(RuntimeError):
+    """Most files of a surface × shape contradict a reading convention; the message names it."""
+
+
+@dataclass(frozen=True)
+class IngestSettings:
+    """How files are read and judged (config `mcube` and `signals`).
+
+    rate_hz : common uniform sample rate of the resampled streams, Hz.
+    constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
+    min_samples : a push phase shorter than this gets status "too_short"; 11 fits the default
+        Savitzky–Golay window.
+    contact_force_n, max_contact_loss_fraction : a push whose force stays below contact_force_n
+        (N) in more than this share of its push-phase samples gets status "lost_contact".
+    max_contact_gap_m : a push whose first-contact gap exceeds this gets status "contact_gap";
+        a surface × shape whose median gap exceeds it stops the ingest.
+    rod_radius_m : the pusher rod's radius, m.
+    """
+
+    rate_hz: float = 100.0
+    constant_speed_only: bool = True
+    min_samples: int = 11
+    contact_force_n: float = 0.05
+    max_contact_loss_fraction: float = 0.05
+    max_contact_gap_m: float = 0.005
+    rod_radius_m: float = ROD_RADIUS_M
+
+
+def load_surfaces(path: str | Path = DEFAULT_SURFACES_CSV) -> dict[str, tuple[float, float]]:
+    """surface -> (friction_min, friction_max), the surface's dynamic friction range."""
+    table = pd.read_csv(path, comment="#")
+    missing = [c for c in ("surface", "friction_min", "friction_max") if c not in table]
+    if missing:
+        raise ValueError(f"surfaces table {path} lacks column(s) {missing}")
+    bad = table.loc[~(table["friction_min"] <= table["friction_max"]), "surface"].tolist()
+    if bad:
+        raise ValueError(f"surfaces table {path}: friction_min > friction_max (or missing) for {bad}")
+    return {str(r.surface): (float(r.friction_min), float(r.friction_max)) for r in table.itertuples()}
+
+
+# ----------------------------------------------------------------------------- geometry of a push
+
+
+def targets(spec: geo.ObjectSpec, side: int, s: float) -> dict[str, float]:
+    """Ground truth and face geometry of a push at (side, s) of object `spec`.
+
+    Returns
+    -------
+    dict rx_m, ry_m (r = CoM - contact point, face frame, m), face_angle_rad (inward normal in
+    the tracked frame, rad) and start_m (geometry.lateral_offset, m).
+    """
+    contact = np.array(geo.contact_point(spec, side, s))
+    face = geo.inward_normal_angle(spec, side, s)
+    r = spec.com_m - contact
+    rx, ry = rotate(r[0], r[1], -face)
+    return {
+        "rx_m": float(rx),
+        "ry_m": float(ry),
+        "face_angle_rad": face,
+        "start_m": geo.lateral_offset(spec, side, s),
+    }
+
+
+def expected_rod_xy(recording: dict, k: int, spec: geo.ObjectSpec, side: int, s: float, radius_m: float):
+    """Where the rod's centre should be at sample k, robot frame, m: the contact point of (side, s)
+    plus one rod radius along the outward normal, moved by the tracked object pose at k."""
+    contact, normal = geo.contact_and_normal(spec, side, s)
+    x, y = contact + radius_m * normal
+    yaw = float(recording["object_yaw_rad"][k])
+    dx, dy = rotate(x, y, yaw)
+    return np.array([recording["object_x_m"][k] + dx, recording["object_y_m"][k] + dy])
+
+
+def contact_gap_m(recording: dict, spec: geo.ObjectSpec, side: int, s: float, radius_m: float) -> float:
+    """The first-contact gap at sample 0 of a push phase: rod centre against expected_rod_xy, m."""
+    tip = np.array([recording["tip_x_m"][0], recording["tip_y_m"][0]])
+    return float(np.hypot(*(tip - expected_rod_xy(recording, 0, spec, side, s, radius_m))))
+
+
+def force_along_motion_n(recording: dict) -> float:
+    """Mean force on the object along the rod's overall motion over a push phase, N."""
+    dx = recording["tip_x_m"][-1] - recording["tip_x_m"][0]
+    dy = recording["tip_y_m"][-1] - recording["tip_y_m"][0]
+    norm = math.hypot(dx, dy)
+    if norm == 0:
+        return math.nan
+    return float(np.mean(recording["fx_n"] * dx / norm + recording["fy_n"] * dy / norm))
+
+
+# ----------------------------------------------------------------------------- one file
+
+
+class _Skip(Exception):
+    def __init__(self, category: str, reason: str):
+        super().__init__(reason)
+        self.category, self.reason = category, reason
+
+
+def read_streams(entry: PushFile, speed_mmps: float) -> tuple[dict[str, np.ndarray], int]:
+    """The file's three streams cleaned, yaw repaired and the wrench in the store's sign; and the
+    number of flipped tracker samples corrected."""
+    arrays = read_push_file(entry.source)
+    streams = {k: clean_stream(arrays[k]) for k in ARRAYS}
+    obj = streams["object_pose"]
+    repaired = repair_yaw(obj[:, 0], obj[:, 3], speed_mmps)
+    obj[:, 3] = repaired.yaw_rad
+    tip = streams["tip_pose"]
+    tip[:, 3] = np.unwrap(tip[:, 3])
+    streams["ft_wrench"][:, 1:] = store_wrench(streams["ft_wrench"][:, 1:])
+    return streams, repaired.n_flips
+
+
+def _row(entry: PushFile, info: dict, spec: geo.ObjectSpec, friction: tuple[float, float]) -> dict:
+    geometry = targets(spec, info["side"], info["s"])
+    accelerating = is_accelerating(info)
+    return {
+        "dataset": DATASET,
+        "object": spec.shape,
+        "shape": spec.kind,
+        "surface": info["surface"],
+        "friction": sum(friction) / 2,
+        "mass_kg": spec.mass_kg,
+        "izz_kgm2": spec.izz_kgm2,
+        "rx_m": geometry["rx_m"],
+        "ry_m": geometry["ry_m"],
+        "size_m": geo.characteristic_size(spec),
+        "speed_mps": math.nan if accelerating else info["speed_mmps"] / 1000.0,
+        "acc_mps2": info["acc_mmps2"] / 1000.0 if accelerating else 0.0,
+        "start_m": geometry["start_m"],
+        "end_m": math.nan,
+        "push_angle_rad": info["angle_rad"],
+        "face_angle_rad": geometry["face_angle_rad"],
+        "seed": push_seed(entry.name),
+    }
+
+
+def _empty_recording() -> dict[str, np.ndarray]:
+    return {name: np.zeros(0) for name in SAMPLE_COLUMNS}
+
+
+def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
+    """(store row without push_id, recording, check) of one file, or raises _Skip.
+
+    check: status, gap_m, force_along_n, flips, reason (see CHECK_COLUMNS).
+    """
+    if entry.error:
+        raise _Skip("unreadable", f"{entry.label}: {entry.error}")
+    try:
+        info = parse_name(entry.label)
+    except MCubeFormatError as err:
+        raise _Skip("malformed_name", str(err)) from None
+    if (info["surface"], info["shape"]) != (entry.surface, entry.shape):
+        raise _Skip(
+            "misplaced",
+            f"{entry.label}: the name says {info['surface']}/{info['shape']} but the file lies under "
+            f"{entry.surface}/{entry.shape}",
+        )
+    if info["shape"] not in objects or info["surface"] not in frictions:
+        raise _Skip("unknown_object", f"{entry.label}: no table row for {info['shape']} / {info['surface']}")
+    spec = objects[info["shape"]]
+    if info["side"] >= geo.side_count(spec):
+        raise _Skip(
+            "malformed_name",
+            f"{entry.label}: side {info['side']} but {spec.shape} has sides 0..{geo.side_count(spec) - 1}",
+        )
+    if is_accelerating(info) and settings.constant_speed_only:
+        raise _Skip(
+            "accelerating",
+            f"{entry.label}: accelerating push (a={info['acc_mmps2']:.0f}, v={info['speed_mmps']:.0f})",
+        )
+    try:
+        streams, flips = read_streams(entry, info["speed_mmps"])
+    except MCubeFormatError as err:
+        raise _Skip("unreadable", str(err)) from None
+    except TrackerJump as err:
+        raise _Skip("tracker_jump", f"{entry.label}: {err}") from None
+    row = _row(entry, info, spec, frictions[info["surface"]])
+    check = {"status": "ok", "gap_m": math.nan, "force_along_n": math.nan, "flips": flips, "reason": ""}
+    try:
+        full, start = resample(streams, settings.rate_hz)
+    except StreamTooShort as err:
+        starts = [streams[k][0, 0] for k in ARRAYS if len(streams[k])]
+        row["t0_s"] = max(starts) if len(starts) == len(ARRAYS) else math.nan
+        return _failed(row, check, "too_short", f"{entry.label}: {err}")
+    phase = push_phase(full["tip_x_m"], full["tip_y_m"])
+    if phase is None:
+        row["t0_s"] = start
+        return _failed(row, check, "no_motion", f"{entry.label}: the rod never moves 1 mm")
+    recording = {k: v[phase] for k, v in full.items()}
+    row["t0_s"] = start + float(recording["t_s"][0])
+    recording["t_s"] = recording["t_s"] - recording["t_s"][0]
+    if len(recording["t_s"]) < settings.min_samples:
+        reason = (
+            f"{entry.label}: push phase of {len(recording['t_s'])} samples, fewer than {settings.min_samples}"
+        )
+        return _failed(row, check, "too_short", reason)
+    check["gap_m"] = contact_gap_m(recording, spec, info["side"], info["s"], settings.rod_radius_m)
+    check["force_along_n"] = force_along_motion_n(recording)
+    moving = rod_moving(recording["t_s"], recording["tip_x_m"], recording["tip_y_m"])
+    force = np.hypot(recording["fx_n"], recording["fy_n"])[moving]
+    lost = float(np.mean(force <= settings.contact_force_n)) if len(force) else 1.0
+    if check["gap_m"] > settings.max_contact_gap_m:
+        check.update(
+            status="contact_gap",
+            reason=f"the rod starts {1000 * check['gap_m']:.1f} mm from the named contact "
+            f"(limit {1000 * settings.max_contact_gap_m:.1f} mm)",
+        )
+    elif not (len(force) and force.mean() > settings.contact_force_n):
+        check.update(
+            status="no_contact", reason="the force stays at the contact level: the rod misses the object"
+        )
+    elif not check["force_along_n"] > 0:
+        check.update(
+            status="force_sign",
+            reason=f"mean force along the rod's motion {check['force_along_n']:.3f} N: it pulls the object",
+        )
+    elif lost > settings.max_contact_loss_fraction:
+        check.update(
+            status="lost_contact", reason=f"force below contact level in {lost:.0%} of the rod's motion"
+        )
+    row["status"] = check["status"]
+    return row, recording, check
+
+
+def _failed(row: dict, check: dict, status: str, reason: str):
+    row["status"] = status
+    check.update(status=status, reason=reason)
+    return row, _empty_recording(), check
+
+
+# ----------------------------------------------------------------------------- a shard, the store
+
+
+@dataclass
+class IngestResult:
+    """What one ingest produced besides the store.
+
+    n_found : push files found (before duplicates are removed).
+    checks : one row per file written to the store (CHECK_COLUMNS).
+    skipped : one row per file not written (SKIP_COLUMNS): category malformed_name, misplaced,
+        unknown_object, duplicate, accelerating, unreadable or tracker_jump, and the reason.
+    """
+
+    n_found: int
+    checks: pd.DataFrame
+    skipped: pd.DataFrame
+    groups: pd.DataFrame = field(default_factory=pd.DataFrame)
+
+    def skipped_counts(self) -> pd.DataFrame:
+        """Skipped files per category: category, n_files."""
+        return self.skipped.groupby("category").size().rename("n_files").reset_index()
+
+
+def build_group(
+    root,
+    group: int,
+    settings: IngestSettings,
+    objects_csv: str | Path = geo.DEFAULT_OBJECTS_CSV,
+    surfaces_csv: str | Path = DEFAULT_SURFACES_CSV,
+) -> tuple[PushStore, IngestResult]:
+    """The push store of one surface × shape (protocol.GROUPS[group]) of an M-Cube copy at root.
+
+    push_id = group × GROUP_ID_STRIDE + the file's rank among the group's files sorted by name,
+    so ids are unique across groups and do not depend on which others exist. Raises
+    ConventionError (see `convention_check`).
+    """
+    surface, shape = GROUPS[group]
+    objects = geo.load_objects(objects_csv)
+    frictions = load_surfaces(surfaces_csv)
+    found = find_push_files(root, [surface], [shape])
+    kept, dropped = deduplicate(found)
+    if len(kept) >= GROUP_ID_STRIDE:
+        raise MCubeFormatError(
+            f"{root}: {surface}/{shape} holds {len(kept)} pushes, more than {GROUP_ID_STRIDE - 1}"
+        )
+    skipped = [(d.label, surface, shape, "duplicate", f"duplicate of {k.label}") for d, k in dropped]
+    rows, recordings, checks = [], [], []
+    for rank, entry in enumerate(kept):
+        try:
+            row, recording, check = read_push(entry, objects, frictions, settings)
+        except _Skip as skip:
+            skipped.append((entry.label, surface, shape, skip.category, skip.reason))
+            continue
+        row["push_id"] = group * GROUP_ID_STRIDE + rank
+        rows.append(row)
+        recordings.append({k: v.astype(np.float32) for k, v in recording.items()})  # as stored
+        checks.append(
+            {"push_id": row["push_id"], "path": entry.label, "surface": surface, "shape": shape} | check
+        )
+    columns = [c for c in PUSH_COLUMNS if c not in ("offset", "n_samples")]
+    kinds = {"i": "int64", "f": "float64", "s": object}
+    pushes = pd.DataFrame(rows, columns=columns).astype({c: kinds[PUSH_COLUMNS[c]] for c in columns})
+    store = from_recordings(
+        pushes, recordings, {"dataset": DATASET, "source": SOURCE, "rate_hz": settings.rate_hz}
+    )
+    result = IngestResult(
+        n_found=len(found),
+        checks=pd.DataFrame(checks, columns=CHECK_COLUMNS),
+        skipped=pd.DataFrame(skipped, columns=SKIP_COLUMNS),
+    )
+    result.groups = check_summary(result.checks, result.skipped, surface, shape)
+    convention_check(result.groups, settings.max_contact_gap_m, root)
+    return store, result
+
+
+def build_shard(
+    root,
+    shard: int,
+    n_shards: int,
+    settings: IngestSettings,
+    objects_csv: str | Path = geo.DEFAULT_OBJECTS_CSV,
+    surfaces_csv: str | Path = DEFAULT_SURFACES_CSV,
+    groups: list[int] | None = None,
+) -> tuple[PushStore, IngestResult]:
+    """The push store of ingest shard `shard` of `n_shards` (protocol.shard_groups), or of the
+    given group indices: its groups' stores merged, their results combined."""
+    stores, results = [], []
+    for group in shard_groups(shard, n_shards) if groups is None else groups:
+        store, result = build_group(root, group, settings, objects_csv, surfaces_csv)
+        stores.append(store)
+        results.append(result)
+    return merge_stores(stores), combine_results(results)
+
+
+def check_summary(checks: pd.DataFrame, skipped: pd.DataFrame, surface: str, shape: str) -> pd.DataFrame:
+    """One row for a surface × shape: files read, the gap and sign figures, flips, exclusions.
+
+    Columns: surface, shape, n_files (written to the store), n_ok, n_checked (with a push
+    phase), median_gap_mm, max_gap_mm, n_contact_gap, n_force_sign, share_force_sign,
+    n_files_flipped, n_flips, n_tracker_jump (skipped), n_skipped.
+    """
+    checked = checks[np.isfinite(checks["gap_m"].to_numpy(float))]
+    n_checked = len(checked)
+    n_sign = int((checks["status"] == "force_sign").sum())
+    row = {
+        "surface": surface,
+        "shape": shape,
+        "n_files": len(checks),
+        "n_ok": int((checks["status"] == "ok").sum()),
+        "n_checked": n_checked,
+        "median_gap_mm": 1000 * float(checked["gap_m"].median()) if n_checked else math.nan,
+        "max_gap_mm": 1000 * float(checked["gap_m"].max()) if n_checked else math.nan,
+        "n_contact_gap": int((checks["status"] == "contact_gap").sum()),
+        "n_force_sign": n_sign,
+        "share_force_sign": n_sign / n_checked if n_checked else math.nan,
+        "n_files_flipped": int((checks["flips"] > 0).sum()),
+        "n_flips": int(checks["flips"].sum()),
+        "n_tracker_jump": int((skipped["category"] == "tracker_jump").sum()),
+        "n_skipped": len(skipped),
+    }
+    return pd.DataFrame([row])
+
+
+def convention_check(groups: pd.DataFrame, max_gap_m: float, root) -> None:
+    """Stop if a whole surface × shape contradicts a convention of the reader.
+
+    Raises
+    ------
+    ConventionError naming the surface × shape, the figure and the convention: a median
+    first-contact gap above max_gap_m (the side numbering / outline of that shape in
+    mcube.geometry, or the pose frame), or most checked files failing the sign check (the
+    ft_wrench sign in mcube.streams).
+    """
+    problems = []
+    for g in groups.itertuples():
+        where = f"{g.surface}/{g.shape}"
+        if g.n_checked and g.median_gap_mm > 1000 * max_gap_m:
+            problems.append(
+                f"{where}: median first-contact gap {g.median_gap_mm:.1f} mm over {g.n_checked} files "
+                f"(limit {1000 * max_gap_m:.1f} mm): the rod does not start where the file names put "
+                f"it, so the outline or side numbering of {g.shape} (pushinertia.mcube.geometry) or "
+                "the tracked frame does not match the data"
+            )
+        if g.n_checked and g.n_force_sign > g.n_checked / 2:
+            problems.append(
+                f"{where}: {g.n_force_sign} of {g.n_checked} files push with the force against the rod's "
+                "motion: the ft_wrench sign convention (pushinertia.mcube.streams.FT_TO_STORE_SIGN: "
+                "ft_wrench is the object's force on the rod) does not match the data"
+            )
+    if problems:
+        raise ConventionError(
+            f"M-Cube ingest of {root} stopped, a reading convention is wrong: " + "; ".join(problems)
+        )
+
+
+def build_store(
+    root,
+    settings: IngestSettings | None = None,
+    objects_csv: str | Path = geo.DEFAULT_OBJECTS_CSV,
+    surfaces_csv: str | Path = DEFAULT_SURFACES_CSV,
+    surfaces=None,
+    shapes=None,
+) -> tuple[PushStore, IngestResult]:
+    """The push store of every surface × shape (or the named subsets) of an M-Cube copy, in memory.
+
+    The workflow ingests shard by shard (`build_shard`) and merges on disk; this is the same for
+    a small copy. Raises MCubeFormatError naming the root if it holds no usable push.
+    """
+    unknown = sorted(set(surfaces or ()) - set(SURFACES)) + sorted(set(shapes or ()) - set(SHAPES))
+    if unknown:
+        raise ValueError(f"unknown M-Cube surface(s)/shape(s) {unknown}; known: {SURFACES}, {SHAPES}")
+    groups = [
+        k
+        for k, (surface, shape) in enumerate(GROUPS)
+        if (not surfaces or surface in surfaces) and (not shapes or shape in shapes)
+    ]
+    store, result = build_shard(root, 0, 1, settings or IngestSettings(), objects_csv, surfaces_csv, groups)
+    require_usable(result, root)
+    return store, result
+
+
+def combine_results(results: list[IngestResult]) -> IngestResult:
+    """One IngestResult of several shards' (checks, skipped and groups concatenated)."""
+    if not results:
+        return IngestResult(0, pd.DataFrame(columns=CHECK_COLUMNS), pd.DataFrame(columns=SKIP_COLUMNS))
+    return IngestResult(
+        n_found=sum(r.n_found for r in results),
+        checks=pd.concat([r.checks for r in results], ignore_index=True),
+        skipped=pd.concat([r.skipped for r in results], ignore_index=True),
+        groups=pd.concat([r.groups for r in results], ignore_index=True),
+    )
+
+
+def require_usable(result: IngestResult, root) -> None:
+    """Raise MCubeFormatError naming the root if no push has status ok, saying why per cause."""
+    if (result.checks["status"] == "ok").any():
+        return
+    why = [f"{c}: {n}" for c, n in sorted(result.skipped["category"].value_counts().items())]
+    why += [f"{s}: {n}" for s, n in sorted(result.checks["status"].value_counts().items())]
+    raise MCubeFormatError(
+        f"no usable M-Cube push under {root}: looked for <root>/<surface>/<shape>/**/*.h5|*.json and "
+        f"<shape>_h5.zip; {result.n_found} file(s) found"
+        + (f"; not usable ({', '.join(why)})" if why else "")
+    )

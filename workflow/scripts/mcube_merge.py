@@ -1,0 +1,16 @@
+"""Snakemake glue for rule mcube_merge."""
+
+from pushinertia import stages
+
+if __name__ == "__main__":
+    stages.run(
+        stages.mcube_merge,
+        snakemake.log[0],
+        root=snakemake.params.root,
+        shards={k: list(snakemake.input[k]) for k in ("stores", "checks", "skipped", "groups")},
+        out_h5=snakemake.output.store,
+        out_checks_csv=snakemake.output.checks,
+        out_skipped_csv=snakemake.output.skipped,
+        out_skipped_counts_csv=snakemake.output.skipped_counts,
+        out_groups_csv=snakemake.output.self_check,
+    )
