@@ -38,8 +38,9 @@ def push_name(surface="abs", shape="rect1", acc=0, speed=20, side=0, s=0.5, angl
 class Motion:
     """A rest, then a rigid planar motion of the tracked object frame with the rod riding along.
 
-    velocity_face_mps : object velocity in the face frame at the start of the motion (x = the
-        inward normal); with omega_radps = 0 it stays that in the face frame.
+    velocity_face_mps, accel_face_mps2 : object velocity and acceleration in the face frame at
+        the start of the motion (x = the inward normal); with omega_radps = 0 the face frame
+        keeps its direction.
     yaw0_rad, position0_m : object pose during the rest, robot frame.
     force_face_n : (fx, fy) the rod applies to the object in the face frame during the motion
         (zero in the rest); moment_nm its τz.
@@ -50,6 +51,7 @@ class Motion:
     s: float = 0.5
     position0_m: tuple = (0.30, -0.05)
     velocity_face_mps: tuple = (0.02, 0.005)
+    accel_face_mps2: tuple = (0.0, 0.0)
     yaw0_rad: float = 0.3
     omega_radps: float = 0.0
     force_face_n: tuple = (2.0, 0.3)
@@ -68,13 +70,10 @@ class Motion:
         """(n, 3) x, y, yaw (unwrapped) of the tracked frame at times t (s from the start)."""
         tau = self.moving_s(t)
         vx, vy = rotate(*self.velocity_face_mps, self.yaw0_rad + self.face_angle_rad)
-        return np.column_stack(
-            [
-                self.position0_m[0] + vx * tau,
-                self.position0_m[1] + vy * tau,
-                self.yaw0_rad + self.omega_radps * tau,
-            ]
-        )
+        ax, ay = rotate(*self.accel_face_mps2, self.yaw0_rad + self.face_angle_rad)
+        x = self.position0_m[0] + vx * tau + 0.5 * ax * tau**2
+        y = self.position0_m[1] + vy * tau + 0.5 * ay * tau**2
+        return np.column_stack([x, y, self.yaw0_rad + self.omega_radps * tau])
 
     def rod_offset(self) -> np.ndarray:
         """The rod centre in the object frame: contact point plus the rod radius along the outward normal."""

@@ -41,6 +41,7 @@ EXPENSIVE_RULES = {
     "merge_shards",
     "mcube_synthesize",
     "mcube_ingest",
+    "mcube_merge",
 }
 ENV = {**os.environ, "DVC_NO_ANALYTICS": "1"}
 
@@ -161,7 +162,7 @@ def test_each_stage_runs_its_snakemake_target_and_depends_on_files_that_exist():
         assert stage["cmd"] == f"snakemake --cores 2 {target}"
         assert target in stage["outs"]
         for dep in stage["deps"]:
-            assert (ROOT / dep).is_file(), dep
+            assert (ROOT / dep).exists(), dep  # a file, or a package folder
         for params in stage["params"]:
             for key in params["config/config.yaml"]:
                 value = config

@@ -464,6 +464,20 @@ def test_accelerating_pushes_are_skipped_by_default_and_kept_on_request(tmp_path
     assert accelerating["acc_mps2"] == pytest.approx(0.5) and accelerating["status"] == "ok"
 
 
+def test_an_accelerating_push_gives_its_growing_velocity_in_the_signals(tmp_path):
+    motion = Motion(velocity_face_mps=(0.0, 0.0), accel_face_mps2=(0.5, 0.0), duration_s=0.4)
+    name = push_name(acc=500, speed=-1)
+    result, pushes, derived = one_push(tmp_path, motion, name=name, constant_speed_only=False)
+    assert statuses(result) == {"ok": 1}
+    row = pushes.pushes.iloc[0]
+    assert np.isnan(row["speed_mps"]) and row["acc_mps2"] == pytest.approx(0.5)
+    moving = (float(row["t0_s"]) - T_START) + pushes.recording(0)["t_s"].astype(float)
+    inner = slice(5, -5)  # away from the ends, where the differentiator has one-sided windows
+    assert derived["ux"][inner] == pytest.approx(0.5 * moving[inner], abs=1e-3)
+    assert derived["upx"][inner] == pytest.approx(0.5 * moving[inner], abs=1e-3)
+    assert derived["uy"] == pytest.approx(np.zeros(len(derived["uy"])), abs=1e-4)
+
+
 def test_bad_files_are_skipped_with_their_reasons_and_the_rest_ingested(tmp_path):
     root = tmp_path / "root"
     raw = streams(Motion(duration_s=0.2))  # s = 0.5

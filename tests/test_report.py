@@ -196,3 +196,35 @@ def test_paper_table_name():
     assert report.paper_table_name("Table I — simulated", available) == "table1"
     assert report.paper_table_name("Table 2 (M-Cube)", available) == "table2"
     assert report.paper_table_name("By start point", available) is None
+
+
+def test_the_mcube_section_shows_the_self_check_figures_and_the_ingest_rate(tmp_path, inputs):
+    from pushinertia.mcube import ingest
+
+    checks = pd.DataFrame(
+        {"status": ["ok", "ok", "force_sign", "contact_gap"], "gap_m": [0.0002, 0.0003, 0.0004, 0.012]}
+        | {"flips": [0, 3, 0, 0], "reason": ""}
+    )
+    skipped = pd.DataFrame({"category": ["tracker_jump", "accelerating"]})
+    groups = pd.concat(
+        [
+            ingest.check_summary(checks, skipped, "abs", "rect1"),
+            ingest.check_summary(checks[:2], skipped[:0], "pu", "hex"),
+        ]
+    )
+    groups_csv = tmp_path / "self_check.csv"
+    groups.to_csv(groups_csv, index=False)
+    columns = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time"
+    bench = []
+    for k in range(2):
+        path = tmp_path / "results" / "benchmarks" / "mcube_ingest" / f"{k + 1}-of-2.tsv"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(f"{columns}\n2.0\t0:00:02\t100\t1\t1\t1\t0\t0\t50\t1.5\n")
+        bench.append(str(path))
+    assert report.mcube_ingest_rate(groups, bench) == (8, pytest.approx(2.0))
+    out = tmp_path / "report.html"
+    report.build_report(out, **{**inputs["kwargs"], "benchmarks": bench, "mcube_self_check": str(groups_csv)})
+    page = out.read_text(encoding="utf-8")
+    assert "M-Cube ingest self-check" in page and "2.0 files/s per ingest job" in page
+    assert "1 of 6 checked file(s) push with the force against" in page
+    assert "largest single file 12.00 mm" in page and "6 sample(s) in 2 file(s)" in page

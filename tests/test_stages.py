@@ -184,3 +184,61 @@ def test_error_by_start_shows_the_face_centre_start_at_200_percent(tmp_path):
     assert table.loc[0.0, "mae"] == pytest.approx(1.0)  # mm
     assert table.loc[20.0, "mean_abs_apd_pct"] == pytest.approx(0.0)
     assert set(table["parameter"]) == {"com_y"}
+
+
+def test_mcube_stages_ingest_shards_and_merge_them_with_their_self_check(tmp_path):
+    from _mcube_files import Motion, write_motion
+
+    root = tmp_path / "copy"
+    for shape, side in (("rect1", 0), ("rect1", 2), ("hex", 3)):
+        write_motion(root, Motion(shape=shape, side=side, s=0.4))
+    settings = {"rate_hz": 100.0, "constant_speed_only": True, "min_samples": 11}
+    shards = {"stores": [], "checks": [], "skipped": [], "groups": []}
+    for k in range(2):
+        paths = {kind: str(tmp_path / f"{k}_{kind}.{'h5' if kind == 'stores' else 'csv'}") for kind in shards}
+        stages.mcube_ingest_shard(
+            str(root),
+            k,
+            2,
+            paths["stores"],
+            paths["checks"],
+            paths["skipped"],
+            paths["groups"],
+            str(ROOT / "resources/mcube_objects.csv"),
+            str(ROOT / "resources/mcube_surfaces.csv"),
+            settings,
+        )
+        for kind in shards:
+            shards[kind].append(paths[kind])
+    out = {
+        name: str(tmp_path / name)
+        for name in ("pushes.h5", "checks.csv", "skipped.csv", "counts.csv", "self.csv")
+    }
+    stages.mcube_merge(str(root), shards, *out.values())
+    merged = store.read_store(out["pushes.h5"])
+    assert merged.pushes["object"].tolist() == ["rect1", "rect1", "hex"] and set(merged.pushes["status"]) == {
+        "ok"
+    }
+    self_check = pd.read_csv(out["self.csv"])
+    assert self_check[["surface", "shape"]].values.tolist() == [["abs", "rect1"], ["abs", "hex"]]
+    assert (self_check["median_gap_mm"] < 0.01).all()
+
+
+def test_mcube_merge_of_nothing_usable_names_the_root(tmp_path):
+    from pushinertia.mcube import ingest
+
+    shards = {"stores": [], "checks": [], "skipped": [], "groups": []}
+    empty = store.PushStore(
+        pd.DataFrame(columns=list(store.PUSH_COLUMNS)),
+        {c: np.zeros(0, np.float32) for c in store.SAMPLE_COLUMNS},
+    )
+    store.write_store(tmp_path / "s.h5", empty)
+    pd.DataFrame(columns=ingest.CHECK_COLUMNS).to_csv(tmp_path / "c.csv", index=False)
+    pd.DataFrame(columns=ingest.SKIP_COLUMNS).to_csv(tmp_path / "k.csv", index=False)
+    ingest.check_summary(
+        pd.read_csv(tmp_path / "c.csv"), pd.read_csv(tmp_path / "k.csv"), "abs", "rect1"
+    ).to_csv(tmp_path / "g.csv", index=False)
+    for kind, name in (("stores", "s.h5"), ("checks", "c.csv"), ("skipped", "k.csv"), ("groups", "g.csv")):
+        shards[kind].append(str(tmp_path / name))
+    with pytest.raises(Exception, match="no usable M-Cube push under /data/copy"):
+        stages.mcube_merge("/data/copy", shards, *(str(tmp_path / f"out{k}") for k in range(5)))

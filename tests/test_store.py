@@ -284,3 +284,30 @@ def test_failed_write_leaves_neither_store_nor_part_file(tmp_path, small):
     with pytest.raises(StoreError, match="fx_n"):
         store.write_store(path, broken)
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("order", [(0, 1, 2), (2, 1, 0)])
+def test_merge_on_disk_equals_the_merge_in_memory(tmp_path, order):
+    shards = _shards()
+    paths = []
+    for k in order:
+        paths.append(tmp_path / f"shard{k}.h5")
+        store.write_store(paths[-1], shards[k])
+    empty = tmp_path / "empty.h5"
+    store.write_store(empty, make_store([], lengths=[]))
+    out = tmp_path / "merged.h5"
+    assert store.merge_store_files([*paths, empty], out) == 9
+    on_disk, in_memory = store.read_store(out), store.merge_stores(list(shards))
+    pd.testing.assert_frame_equal(on_disk.pushes, in_memory.pushes[on_disk.pushes.columns], check_dtype=False)
+    for column in SAMPLE_COLUMNS:
+        np.testing.assert_array_equal(on_disk.samples[column], in_memory.samples[column])
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_merge_on_disk_refuses_overlapping_shards_naming_one(tmp_path):
+    a, b = tmp_path / "a.h5", tmp_path / "b.h5"
+    store.write_store(a, make_store([0, 1, 5]))
+    store.write_store(b, make_store([2, 3]))
+    with pytest.raises(StoreError, match=r"a\.h5|b\.h5"):
+        store.merge_store_files([a, b], tmp_path / "out.h5")
+    assert not (tmp_path / "out.h5").exists()

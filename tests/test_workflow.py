@@ -86,12 +86,20 @@ def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
 
 
 def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_accounted_for(tiny_run):
-    files = sorted((tiny_run / "results/mcube/synthetic").glob("*/*/motion_surface=*_shape=*_a=*_v=*.h5"))
-    assert len(files) == 66  # config/test.yaml: mcube.n_pushes
+    from pushinertia.mcube import files
+
+    root = tiny_run / "results/mcube/synthetic"
+    assert sorted(root.glob("*/*/*_h5.zip"))  # <surface>/<shape>/<shape>_h5.zip, as the dataset ships
+    found = files.find_push_files(root)
+    assert len(found) == 66  # config/test.yaml: mcube.n_pushes
     status = pd.read_csv(tiny_run / "results/mcube/status.csv")
     skipped = pd.read_csv(tiny_run / "results/mcube/skipped_counts.csv")
     assert status["n_pushes"].sum() + skipped["n_files"].sum() == 66
-    assert set(skipped["category"]) <= {"accelerating"}
+    assert set(skipped["category"]) <= {"accelerating", "tracker_jump"}
+    checks = pd.read_csv(tiny_run / "results/mcube/self_check.csv")
+    assert len(checks) == 44 and checks["median_gap_mm"].max() < 1.0 and checks["n_force_sign"].sum() == 0
+    html = (tiny_run / "results/report.html").read_text()
+    assert "M-Cube ingest self-check" in html and "files/s per ingest job" in html
 
 
 def test_tiny_run_snakemake_report_builds(tiny_run):

@@ -34,6 +34,20 @@ HEADERS = {
     "paper_std_abs_apd_pct": "Paper std |APD| (%)",
     "difference_pp": "Difference (pp)",
     "worse_than_paper": "Worse than paper",
+    # the M-Cube ingest's self-check (mcube.ingest.check_summary)
+    "shape": "Shape",
+    "n_files": "Files in store",
+    "n_ok": "ok",
+    "n_checked": "Checked",
+    "median_gap_mm": "Median gap (mm)",
+    "max_gap_mm": "Max gap (mm)",
+    "n_contact_gap": "Gap over limit",
+    "n_force_sign": "Force against motion",
+    "share_force_sign": "Share against motion",
+    "n_files_flipped": "Files with flips",
+    "n_flips": "Flipped samples",
+    "n_tracker_jump": "Skipped: yaw jump",
+    "n_skipped": "Skipped files",
 }
 
 

@@ -268,32 +268,36 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
             f"{entry.label}: push phase of {len(recording['t_s'])} samples, fewer than {settings.min_samples}"
         )
         return _failed(row, check, "too_short", reason)
-    check["gap_m"] = contact_gap_m(recording, spec, info["side"], info["s"], settings.rod_radius_m)
-    check["force_along_n"] = force_along_motion_n(recording)
+    check.update(judge_push(recording, spec, info["side"], info["s"], settings))
+    row["status"] = check["status"]
+    return row, recording, check
+
+
+def judge_push(recording: dict, spec: geo.ObjectSpec, side: int, s: float, settings: IngestSettings) -> dict:
+    """The self-check of one push phase: status, gap_m, force_along_n and reason.
+
+    In order: the first-contact gap (contact_gap), a rod that never pushes (no_contact), the
+    force's sign (force_sign), contact lost while the rod moves (lost_contact); else ok.
+    """
+    gap = contact_gap_m(recording, spec, side, s, settings.rod_radius_m)
+    along = force_along_motion_n(recording)
     moving = rod_moving(recording["t_s"], recording["tip_x_m"], recording["tip_y_m"])
     force = np.hypot(recording["fx_n"], recording["fy_n"])[moving]
     lost = float(np.mean(force <= settings.contact_force_n)) if len(force) else 1.0
-    if check["gap_m"] > settings.max_contact_gap_m:
-        check.update(
-            status="contact_gap",
-            reason=f"the rod starts {1000 * check['gap_m']:.1f} mm from the named contact "
-            f"(limit {1000 * settings.max_contact_gap_m:.1f} mm)",
+    status, reason = "ok", ""
+    if gap > settings.max_contact_gap_m:
+        status = "contact_gap"
+        reason = (
+            f"the rod starts {1000 * gap:.1f} mm from the named contact "
+            f"(limit {1000 * settings.max_contact_gap_m:.1f} mm)"
         )
     elif not (len(force) and force.mean() > settings.contact_force_n):
-        check.update(
-            status="no_contact", reason="the force stays at the contact level: the rod misses the object"
-        )
-    elif not check["force_along_n"] > 0:
-        check.update(
-            status="force_sign",
-            reason=f"mean force along the rod's motion {check['force_along_n']:.3f} N: it pulls the object",
-        )
+        status, reason = "no_contact", "the force stays at the contact level: the rod misses the object"
+    elif not along > 0:
+        status, reason = "force_sign", f"mean force along the rod's motion {along:.3f} N: it pulls the object"
     elif lost > settings.max_contact_loss_fraction:
-        check.update(
-            status="lost_contact", reason=f"force below contact level in {lost:.0%} of the rod's motion"
-        )
-    row["status"] = check["status"]
-    return row, recording, check
+        status, reason = "lost_contact", f"force below contact level in {lost:.0%} of the rod's motion"
+    return {"status": status, "gap_m": gap, "force_along_n": along, "reason": reason}
 
 
 def _failed(row: dict, check: dict, status: str, reason: str):
@@ -313,6 +317,7 @@ class IngestResult:
     checks : one row per file written to the store (CHECK_COLUMNS).
     skipped : one row per file not written (SKIP_COLUMNS): category malformed_name, misplaced,
         unknown_object, duplicate, accelerating, unreadable or tracker_jump, and the reason.
+    groups : the self-check figures, one row per surface × shape (check_summary).
     """
 
     n_found: int
