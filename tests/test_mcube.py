@@ -558,6 +558,16 @@ def test_a_file_whose_force_pulls_gets_status_force_sign(tmp_path):
     assert result.groups["n_force_sign"].iat[0] == 1
 
 
+def test_a_file_whose_rod_never_pushes_gets_status_no_contact(tmp_path):
+    root = tmp_path / "root"
+    for s in (0.3, 0.4):
+        write_motion(root, Motion(s=s))
+    write_motion(root, Motion(s=0.6, force_face_n=(0.0, 0.0), moment_nm=0.0))
+    _, result = read(root)
+    assert statuses(result) == {"ok": 2, "no_contact": 1}
+    assert "misses the object" in result.checks.loc[result.checks["status"] == "no_contact", "reason"].iat[0]
+
+
 def test_a_root_with_nothing_usable_raises_naming_the_root_and_why(tmp_path):
     root = tmp_path / "empty_copy"
     (root / "abs" / "rect1").mkdir(parents=True)

@@ -20,9 +20,11 @@ SETTINGS = ingest.IngestSettings(rate_hz=100.0, constant_speed_only=False)
 
 @pytest.fixture(scope="module")
 def stand_in(tmp_path_factory):
-    """Two pushes per surface × shape, a tenth of them accelerating, and a few flips and repeats."""
+    """Two pushes per surface × shape; a tenth accelerating or with tracker flips, a few repeats and jumps."""
     root = tmp_path_factory.mktemp("mcube")
-    params = standin.SynthParams(accelerating_fraction=0.1, repeat_fraction=0.05, flip_fraction=0.1)
+    params = standin.SynthParams(
+        accelerating_fraction=0.1, repeat_fraction=0.05, flip_fraction=0.1, jump_fraction=0.05
+    )
     plan = standin.synthesize(root, 88, seed=3, params=params)
     return root, plan
 
@@ -163,7 +165,8 @@ def test_the_reader_accepts_the_stand_in_with_millimetre_gaps_and_no_sign_failur
     assert (result.checks["status"] == "ok").sum() >= len(plan) // 5
     assert result.checks["flips"].sum() > 0  # the flipped files were repaired
     jumped = result.skipped.loc[result.skipped["category"] == "tracker_jump", "path"].str.split("::").str[-1]
-    assert set(plan.loc[plan["defect"] == "jump", "name"]) <= set(jumped)  # the planted jumps are caught
+    planted = set(plan.loc[plan["defect"] == "jump", "name"])
+    assert planted and planted == set(jumped)  # the planted jumps, and only they
     flipped = set(plan.loc[plan["defect"] == "flip", "name"])
     assert flipped and not flipped & set(jumped)  # and the flips repaired, not skipped
     assert set(pushes.pushes["object"]) == set(protocol.SHAPES)

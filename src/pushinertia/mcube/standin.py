@@ -294,6 +294,8 @@ def to_streams(
     irreparable yaw jump where `defect` says so.
     """
     t = record[:, 0]
+    record = record.copy()
+    record[:, 6] = np.unwrap(record[:, 6])  # interpolate yaw across ±π, then wrap it as a tracker does
     streams = {}
     noise = {
         "tip_pose": (0.0, 0.0, 0.0),
