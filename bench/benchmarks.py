@@ -3,7 +3,8 @@
     python bench/benchmarks.py [results]
 
 Wall times of parallel jobs add up, so the simulation rate is given per job (pushes per second
-of one shard's wall time) and for the whole simulation phase on `--cores` cores.
+of one shard's wall time) and for the whole simulation phase on `--cores` cores; the M-Cube
+ingest rate as files per second of ingest-job wall time.
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from pushinertia.report import benchmark_summary
+import pandas as pd
+
+from pushinertia.report import benchmark_summary, mcube_ingest_rate
 from pushinertia.store import read_store
 
 
@@ -30,6 +33,12 @@ def main(results: Path, cores: int) -> None:
         rate = pushes / wall
         print(f"\n{pushes} pushes simulated in {wall:.0f} s of shard wall time: {rate:.1f} pushes/s per job,")
         print(f"about {cores * rate:.1f} pushes/s on {cores} cores.")
+    self_check = results / "mcube" / "self_check.csv"
+    if self_check.exists():
+        n_files, rate = mcube_ingest_rate(pd.read_csv(self_check), files)
+        jobs = int(table.loc[table["rule"] == "mcube_ingest", "jobs"].sum())
+        print(f"\n{n_files} M-Cube files ingested by {jobs} jobs: {rate:.1f} files/s of job wall time")
+        print("(each job's start-up included; bench/mcube_ingest.py measures the rate per file).")
 
 
 if __name__ == "__main__":

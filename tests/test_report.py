@@ -225,6 +225,6 @@ def test_the_mcube_section_shows_the_self_check_figures_and_the_ingest_rate(tmp_
     out = tmp_path / "report.html"
     report.build_report(out, **{**inputs["kwargs"], "benchmarks": bench, "mcube_self_check": str(groups_csv)})
     page = out.read_text(encoding="utf-8")
-    assert "M-Cube ingest self-check" in page and "2.0 files/s per ingest job" in page
+    assert "M-Cube ingest self-check" in page and "2.0 files/s of ingest-job wall time" in page
     assert "1 of 6 checked file(s) push with the force against" in page
     assert "largest single file 12.00 mm" in page and "6 sample(s) in 2 file(s)" in page

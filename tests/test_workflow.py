@@ -99,7 +99,7 @@ def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_account
     checks = pd.read_csv(tiny_run / "results/mcube/self_check.csv")
     assert len(checks) == 44 and checks["median_gap_mm"].max() < 1.0 and checks["n_force_sign"].sum() == 0
     html = (tiny_run / "results/report.html").read_text()
-    assert "M-Cube ingest self-check" in html and "files/s per ingest job" in html
+    assert "M-Cube ingest self-check" in html and "files/s of ingest-job wall time" in html
 
 
 def test_tiny_run_snakemake_report_builds(tiny_run):

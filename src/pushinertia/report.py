@@ -337,7 +337,11 @@ def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:
     gaps = checked["median_gap_mm"]
     text = (
         f"{n_files} file(s) read in {len(checks)} surface × shape group(s)"
-        + (f" at {rate:.1f} files/s per ingest job" if np.isfinite(rate) else "")
+        + (
+            f" at {rate:.1f} files/s of ingest-job wall time (job start-up included)"
+            if np.isfinite(rate)
+            else ""
+        )
         + ". First-contact gap (rod centre at the start of the push against the contact the file "
         f"name and outline give, plus the rod radius): median of the groups' medians {gaps.median():.2f} mm, "
         f"largest group median {gaps.max():.2f} mm, largest single file "
