@@ -101,6 +101,8 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
                 key = (surface, shape) + tuple(protocol.values())
                 if key not in seen:
                     break
+            else:
+                raise ValueError(f"{n_pushes} stand-in pushes exhaust the protocol grid of {surface}/{shape}")
             seen.add(key)
             row |= protocol | {"rep": None, "reptype": ""}
         row |= {
@@ -334,7 +336,10 @@ def _tracker_defect(yaw: np.ndarray, rng: np.random.Generator, defect: str) -> n
 
 
 def h5_bytes(streams: dict) -> bytes:
-    """One push in the dataset's .h5 layout: datasets tip_pose, object_pose, ft_wrench of (n, 4)."""
+    """One push in the dataset's .h5 layout: datasets tip_pose, object_pose, ft_wrench of (n, 4).
+
+    h5py outside store.py: this writes the dataset's foreign raw format, not the push store.
+    """
     buffer = io.BytesIO()
     with h5py.File(buffer, "w") as h5:
         for key, values in streams.items():
