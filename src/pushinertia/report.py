@@ -316,10 +316,9 @@ def mcube_ingest_rate(self_check: pd.DataFrame, benchmarks: list[str]) -> tuple[
     """(files read, files per second of ingest-shard wall time) from the self-check table and the
     mcube_ingest benchmarks; NaN rate without benchmarks."""
     n_files = int((self_check["n_files"] + self_check["n_skipped"]).sum())
-    seconds = [
-        pd.read_csv(p, sep="\t")["s"].mean() for p in benchmarks if benchmark_rule(p) == "mcube_ingest"
-    ]
-    return n_files, (n_files / sum(seconds) if seconds and sum(seconds) > 0 else float("nan"))
+    summary = benchmark_summary([p for p in benchmarks if benchmark_rule(p) == "mcube_ingest"])
+    seconds = float(summary["wall_s"].sum())
+    return n_files, (n_files / seconds if seconds > 0 else float("nan"))
 
 
 def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:

@@ -18,6 +18,8 @@ Samples are raw instrument readings in the world (table or robot) frame, float32
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -130,18 +132,26 @@ def _check_columns(pushes: pd.DataFrame, where: str) -> None:
         raise StoreError(f"{where}: unknown status value(s) {bad}; known: {STATUSES}")
 
 
-def write_store(path: str | Path, store: PushStore) -> None:
-    """Write `store` to `path` (float32 samples, gzip-compressed, shuffled)."""
+@contextmanager
+def _replacing(path: str | Path) -> Iterator[Path]:
+    """A temporary name beside `path` to write to; renamed to `path` only once the write is done,
+    so a killed run never leaves a half-written file under the real name."""
     path = Path(path)
-    _check_columns(store.pushes, str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
     try:
-        _write_store(tmp, store)
+        yield tmp
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
-    tmp.replace(path)  # a killed run never leaves a half-written store under the real name
+    tmp.replace(path)
+
+
+def write_store(path: str | Path, store: PushStore) -> None:
+    """Write `store` to `path` (float32 samples, gzip-compressed, shuffled)."""
+    _check_columns(store.pushes, str(path))
+    with _replacing(path) as tmp:
+        _write_store(tmp, store)
 
 
 def _write_store(tmp: Path, store: PushStore) -> None:
@@ -161,9 +171,9 @@ def _compression(n: int) -> dict:
 
 
 def _write_table(h5, pushes: pd.DataFrame, attrs: dict) -> None:
-    h5.attrs["schema_version"] = SCHEMA_VERSION
     for key, value in attrs.items():
         h5.attrs[key] = value
+    h5.attrs["schema_version"] = SCHEMA_VERSION  # last: attrs read from an older store carry theirs
     table = h5.create_group("pushes")
     for column, kind in PUSH_COLUMNS.items():
         values = pushes[column].to_numpy()
@@ -195,29 +205,21 @@ def merge_store_files(paths: list[str | Path], out_path: str | Path) -> int:
     counts = pushes["n_samples"].to_numpy(np.int64)
     pushes["offset"] = np.cumsum(counts) - counts
     total = int(counts.sum())
-    out_path = Path(out_path)
-    out_path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out_path.with_name(out_path.name + ".part")
-    try:
-        with h5py.File(tmp, "w") as h5:
-            _write_table(h5, pushes, tables[0][1].attrs | {"schema_version": SCHEMA_VERSION})
-            group = h5.create_group("samples")
-            columns = {
-                c: group.create_dataset(c, shape=(total,), dtype=np.float32, **_compression(total))
-                for c in SAMPLE_COLUMNS
-            }
-            at = 0
-            for path, _ in tables:
-                part = read_store(path)
-                n = len(part.samples["t_s"])
-                for column, dataset in columns.items():
-                    if n:
-                        dataset[at : at + n] = part.samples[column]
-                at += n
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    tmp.replace(out_path)
+    with _replacing(out_path) as tmp, h5py.File(tmp, "w") as h5:
+        _write_table(h5, pushes, tables[0][1].attrs)
+        group = h5.create_group("samples")
+        columns = {
+            c: group.create_dataset(c, shape=(total,), dtype=np.float32, **_compression(total))
+            for c in SAMPLE_COLUMNS
+        }
+        at = 0
+        for path, _ in tables:
+            part = read_store(path)
+            n = len(part.samples["t_s"])
+            for column, dataset in columns.items():
+                if n:
+                    dataset[at : at + n] = part.samples[column]
+            at += n
     return len(pushes)
 
 
@@ -283,18 +285,10 @@ def merge_stores(stores: list[PushStore]) -> PushStore:
 
 def write_frame(path: str | Path, frame: pd.DataFrame) -> None:
     """Write a numeric frame (e.g. features) as one HDF5 dataset per column, in column order."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    try:
-        with h5py.File(tmp, "w") as h5:
-            h5.attrs["columns"] = list(frame.columns)
-            for column in frame.columns:
-                h5.create_dataset(column, data=frame[column].to_numpy(), compression="gzip", shuffle=True)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    tmp.replace(path)
+    with _replacing(path) as tmp, h5py.File(tmp, "w") as h5:
+        h5.attrs["columns"] = list(frame.columns)
+        for column in frame.columns:
+            h5.create_dataset(column, data=frame[column].to_numpy(), compression="gzip", shuffle=True)
 
 
 def read_frame(path: str | Path) -> pd.DataFrame:

@@ -114,7 +114,7 @@ def _load_objects(path: str) -> tuple[tuple[str, ObjectSpec], ...]:
             raise ValueError(
                 f"objects table {path}: {values['shape']} has kind {values['kind']!r}; known: {KINDS}"
             )
-        empty = [n for n in _NEEDS[values["kind"]] + _ALWAYS if values[n] in ("",) or _isnan(values[n])]
+        empty = [n for n in _NEEDS[values["kind"]] + _ALWAYS if values[n] == "" or _isnan(values[n])]
         if empty:
             raise ValueError(f"objects table {path}: {values['shape']} ({values['kind']}) lacks {empty}")
         if values["kind"] == "butterfly":
