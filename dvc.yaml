@@ -31,7 +31,8 @@ stages:
       - workflow/scripts/push_profiles.py
       - workflow/scripts/simulate.py
       - workflow/scripts/merge_shards.py
-      - src/pushinertia/stages.py
+      - src/pushinertia/stages/__init__.py
+      - src/pushinertia/stages/simulate.py
       - src/pushinertia/grid.py
       - src/pushinertia/profiles.py
       - src/pushinertia/simulate.py
@@ -60,7 +61,8 @@ stages:
       - workflow/scripts/mcube_synthesize.py
       - workflow/scripts/mcube_ingest.py
       - workflow/scripts/mcube_merge.py
-      - src/pushinertia/stages.py
+      - src/pushinertia/stages/__init__.py
+      - src/pushinertia/stages/mcube.py
       - src/pushinertia/mcube
       - src/pushinertia/simulate.py
       - src/pushinertia/signals.py

@@ -37,8 +37,13 @@ noise:
   levels: [0.05, 0.08, 0.12]
 
 features:
+  set: paper72
   windows: 3
   statistics: [mean, std, rms]
+  physics:
+    start_windows: 4
+    start_s: 0.4
+    impulse_s: 0.05
 
 split:
   test_fraction: 0.10
@@ -47,10 +52,25 @@ split:
   folds: 10
 
 model:
-  n_estimators: 50
-  max_features: 0.33
-  min_samples_leaf: 1
-  max_depth: null
+  learner: random_forest
+  log_targets: false
+  friction_output: true
+  interval_coverage: 0.9
+  calibration_folds: null
+  learners:
+    random_forest: {n_estimators: 10, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
+    extra_trees: {n_estimators: 50, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
+    hist_gradient_boosting: {max_iter: 500, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20}
+    lightgbm: {n_estimators: 500, learning_rate: 0.06, num_leaves: 31, colsample_bytree: 0.5, max_bin: 63}
+    constant: {}
+
+compare:
+  noise_levels: [0.05]
+  protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
+  heldout_folds: 5
+  best: {learner: hist_gradient_boosting, features: physics, log_targets: true, calibration_folds: 2}
+  learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
+  ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]
 
 mcube:
   source: synthetic

@@ -7,7 +7,7 @@ seed: 20190701
 
 cube_grid:
   mass_kg: {min: 0.5, max: 5.0, n: 8}
-  friction: {min: 0.4, max: 0.4, n: 1}
+  friction: {min: 0.3, max: 0.5, n: 2}
   edge_m: {min: 0.15, max: 0.15, n: 1}
 
 push_profiles:
@@ -39,8 +39,13 @@ noise:
   levels: [0.05, 0.12]
 
 features:
+  set: paper72
   windows: 3
   statistics: [mean, std, rms]
+  physics:
+    start_windows: 4
+    start_s: 0.4
+    impulse_s: 0.05
 
 split:
   test_fraction: 0.10
@@ -49,10 +54,25 @@ split:
   folds: 3
 
 model:
-  n_estimators: 20
-  max_features: 0.33
-  min_samples_leaf: 1
-  max_depth: null
+  learner: random_forest
+  log_targets: false
+  friction_output: true
+  interval_coverage: 0.9
+  calibration_folds: null
+  learners:
+    random_forest: {n_estimators: 5, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
+    extra_trees: {n_estimators: 5, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
+    hist_gradient_boosting: {max_iter: 20, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20}
+    lightgbm: {n_estimators: 20, learning_rate: 0.06, num_leaves: 31, colsample_bytree: 0.5, max_bin: 63}
+    constant: {}
+
+compare:
+  noise_levels: [0.05]
+  protocols: [paper, heldout_objects]
+  heldout_folds: 2
+  best: {learner: hist_gradient_boosting, features: physics, log_targets: true, calibration_folds: 2}
+  learners: [random_forest, hist_gradient_boosting]
+  ablation: [paper72, physics]
 
 mcube:
   source: synthetic

@@ -16,3 +16,4 @@ dependencies:
   - pandas>=2.1,<4
   - seaborn>=0.13,<0.14
   - dvc>=3.50,<4
+  - lightgbm>=4.3,<5

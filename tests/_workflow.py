@@ -25,3 +25,27 @@ def snakemake(*args: str, cwd: Path, timeout: float = 900) -> subprocess.Complet
     return subprocess.run(
         [sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout
     )
+
+
+#: columns that hold measured times: they differ from run to run by nature
+TIMING_COLUMNS = ("fit_s",)
+
+
+def result_digests(work: Path) -> dict[str, str]:
+    """sha256 of every table and prediction file a run writes, timing columns left out."""
+    import hashlib
+
+    import pandas as pd
+
+    files = sorted((work / "results/tables").glob("*.csv")) + sorted(
+        p for p in (work / "results/evaluations").rglob("*.csv") if not p.name.endswith("_fits.csv")
+    )
+    digests = {}
+    for path in files:
+        data = path.read_bytes()
+        header = data.split(b"\n", 1)[0].decode()
+        if any(column in header.split(",") for column in TIMING_COLUMNS):
+            frame = pd.read_csv(path)
+            data = frame.drop(columns=[c for c in TIMING_COLUMNS if c in frame]).to_csv(index=False).encode()
+        digests[str(path.relative_to(work))] = hashlib.sha256(data).hexdigest()
+    return digests

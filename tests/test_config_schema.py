@@ -117,7 +117,7 @@ def test_test_config_is_tiny():
     profiles = math.prod(
         len(config["push_profiles"][k]) for k in ("start_fraction", "end_fraction", "speed_mps")
     )
-    assert (cubes, profiles) == (8, 2)
+    assert (cubes, profiles) == (16, 2)  # 8 masses × 2 μ: heldout_friction needs two levels
     assert config["simulate"]["shards"] <= cubes * profiles
 
 
@@ -258,17 +258,31 @@ BAD = [
     ),
     (
         "max-depth-zero",
-        lambda c: with_value(c, ("model", "max_depth"), 0),
+        lambda c: with_value(c, ("model", "learners", "random_forest", "max_depth"), 0),
         "max_depth",
         "0 is less than the minimum of 1",
-        "On instance['model']['max_depth']",
+        "On instance['model']['learners']['random_forest']['max_depth']",
     ),
     (
         "max-features-above-1",
-        lambda c: with_value(c, ("model", "max_features"), 1.5),
+        lambda c: with_value(c, ("model", "learners", "random_forest", "max_features"), 1.5),
         "max_features",
         "1.5 is greater than the maximum of 1",
-        "On instance['model']['max_features']",
+        "On instance['model']['learners']['random_forest']['max_features']",
+    ),
+    (
+        "unknown-learner",
+        lambda c: with_value(c, ("model", "learner"), "svm"),
+        "learner",
+        "'svm' is not one of",
+        "On instance['model']['learner']",
+    ),
+    (
+        "unknown-protocol",
+        lambda c: with_value(c, ("compare", "protocols"), ["paper", "loo"]),
+        "protocols",
+        "'loo' is not one of",
+        "On instance['compare']['protocols']",
     ),
     (
         # `required` precedes `properties` in the schema, so a missing key is an error rather
@@ -309,7 +323,7 @@ def test_bad_config_is_rejected_naming_the_key(default_config, mutate, key, mess
 @pytest.mark.parametrize(
     ("path", "value"),
     [
-        (("model", "max_depth"), 12),
+        (("model", "learners", "random_forest", "max_depth"), 12),
         (("mcube", "source"), "path"),
         (("mcube", "root"), "/data/mcube"),
         (("datasets",), ["sim"]),

@@ -6,7 +6,6 @@ One tiny run (config/test.yaml) in a temp copy of the workflow with the repo's d
 
 from __future__ import annotations
 
-import hashlib
 import os
 import re
 import shutil
@@ -16,6 +15,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from _workflow import result_digests
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = (
@@ -69,10 +69,7 @@ def _planned_rules(work: Path) -> set[str]:
 
 
 def _final_hashes(work: Path) -> dict[str, str]:
-    files = sorted((work / "results/tables").glob("*.csv")) + sorted(
-        (work / "results/predictions").glob("*/*.csv")
-    )
-    return {str(f.relative_to(work)): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
+    return result_digests(work)
 
 
 def _stage_outs() -> list[str]:
@@ -195,7 +192,7 @@ def test_snakemake_after_pull_neither_simulates_nor_ingests(round_trip, case):
 
 def test_run_after_pull_reproduces_the_first_runs_tables_and_predictions(round_trip):
     first, second = round_trip["first_hashes"], round_trip["second_hashes"]
-    assert any(name.startswith("results/predictions/sim_to_mcube/") for name in first)
+    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in first)
     assert {f"results/tables/{t}.csv" for t in ("table1", "table2", "cross_sim_to_mcube")} <= set(first)
     assert second == first
     log = round_trip["second_run"].stdout + round_trip["second_run"].stderr

@@ -75,6 +75,9 @@ def test_summarize_matches_hand_computed_values():
         "bias_apd_pct",
         "mae",
         "mae_unit",
+        "offcentre_abs_apd_pct",
+        "coverage_pct",
+        "mean_width",
     ]
     sim = table[table["dataset"] == "sim"].set_index("parameter")
     assert sim.index.tolist() == ["mass", "inertia", "com_x", "com_y"]
@@ -100,6 +103,34 @@ def test_summarize_matches_hand_computed_values():
     real = table[table["dataset"] == "real"].set_index("parameter")
     assert (real["n_test"] == 1).all()
     np.testing.assert_array_equal(real[["mean_abs_apd_pct", "std_abs_apd_pct", "bias_apd_pct", "mae"]], 0.0)
+
+
+def test_com_y_is_also_scored_over_the_pushes_at_least_1_mm_off_centre():
+    table = summarize(_hand_predictions(), by=["dataset"]).set_index(["dataset", "parameter"])
+    # sim: ry = 0 (APD 0) and ry = -10 mm (APD -200): only the second counts off-centre
+    assert table.loc[("sim", "com_y"), "offcentre_abs_apd_pct"] == pytest.approx(200.0)
+    assert table.loc[("sim", "com_y"), "mean_abs_apd_pct"] == pytest.approx(100.0)
+    # the other parameters score every push either way
+    assert (
+        table.loc[("sim", "mass"), "offcentre_abs_apd_pct"] == table.loc[("sim", "mass"), "mean_abs_apd_pct"]
+    )
+    assert np.isnan(table.loc[("real", "com_y"), "offcentre_abs_apd_pct"])  # no push off-centre
+
+
+def test_coverage_and_width_come_from_the_interval_columns():
+    preds = _hand_predictions()
+    preds["lo_mass"], preds["hi_mass"] = [1.5, 0.5, 1.2], [2.5, 0.9, 1.4]  # covers 2.0; misses 1.0 twice
+    table = summarize(preds, by=[]).set_index("parameter")
+    assert table.at["mass", "coverage_pct"] == pytest.approx(100 / 3)
+    assert table.at["mass", "mean_width"] == pytest.approx((1.0 + 0.4 + 0.2) / 3)
+    assert np.isnan(table.at["inertia", "coverage_pct"])  # no interval given
+
+
+def test_friction_is_scored_when_predicted():
+    preds = _hand_predictions().assign(gt_friction=[0.2, 0.4, 0.6], pred_friction=[0.2, 0.4, 0.6])
+    table = summarize(preds, by=[])
+    assert table["parameter"].tolist() == ["mass", "inertia", "com_x", "com_y", "friction"]
+    assert table.set_index("parameter").at["friction", "mean_abs_apd_pct"] == 0.0
 
 
 def test_summarize_groups_only_by_parameter_when_by_is_empty():

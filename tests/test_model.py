@@ -1,4 +1,4 @@
-"""The multi-output random forest on a synthetic learnable problem (features = noisy targets)."""
+"""The learner registry and the estimator on a synthetic learnable problem (features = noisy targets)."""
 
 from __future__ import annotations
 
@@ -6,26 +6,34 @@ import numpy as np
 import pandas as pd
 import pytest
 from _factories import push_rows
-from sklearn.compose import TransformedTargetRegressor
 from sklearn.preprocessing import StandardScaler
 
-from pushinertia import model
-from pushinertia.metrics import PARAMETERS, TARGET_COLUMNS
+from pushinertia import evaluation, model, protocols
+from pushinertia.metrics import PARAMETERS
+from pushinertia.model import Estimator, Variant
 
 N = 600
 N_TEST = 60
 FOLDS = 5
-PARAMS = {"n_estimators": 20, "max_features": 0.33, "min_samples_leaf": 1, "max_depth": None}
+RF = {"n_estimators": 20, "max_features": 0.33, "min_samples_leaf": 1, "max_depth": None}
+SMALL = {
+    "random_forest": RF,
+    "extra_trees": RF,
+    "hist_gradient_boosting": {"max_iter": 50},
+    "lightgbm": {"n_estimators": 50, "min_child_samples": 5},
+    "constant": {},
+}
 
 
 def _problem(seed: int = 0):
-    """(features, pushes, split): independent targets at their physical scales, 8 features."""
+    """(features, pushes, folds): independent targets at their physical scales, 10 features."""
     rng = np.random.default_rng(seed)
     pushes = push_rows(range(100, 100 + N))
     pushes["mass_kg"] = rng.uniform(0.5, 5.0, N)
     pushes["izz_kgm2"] = rng.uniform(4e-4, 3e-2, N)  # ~1e-3 kg·m²: tiny next to the mass
     pushes["rx_m"] = rng.uniform(0.05, 0.1, N)
     pushes["ry_m"] = rng.uniform(-0.05, 0.05, N)
+    pushes["friction"] = rng.uniform(0.2, 0.6, N)
 
     def noisy(x, rel):
         return x * (1.0 + rng.normal(0.0, rel, N))
@@ -37,6 +45,7 @@ def _problem(seed: int = 0):
             "f_izz": noisy(pushes["izz_kgm2"].to_numpy() * 1e3, 0.05),
             "f_rx": noisy(pushes["rx_m"].to_numpy(), 0.05),
             "f_ry": pushes["ry_m"].to_numpy() + rng.normal(0.0, 0.002, N),
+            "f_mu": noisy(pushes["friction"].to_numpy(), 0.05),
             "f_mass2": noisy(pushes["mass_kg"].to_numpy() ** 2, 0.1),
             "junk1": rng.normal(size=N),
             "junk2": rng.normal(size=N),
@@ -45,15 +54,11 @@ def _problem(seed: int = 0):
     )
     test = np.zeros(N, bool)
     test[rng.choice(N, N_TEST, replace=False)] = True
-    split = pd.DataFrame(
-        {
-            "push_id": pushes["push_id"].to_numpy(),
-            "split": np.where(test, "test", "train"),
-            "fold": -1,
-        }
-    )
+    split = pd.DataFrame({"push_id": pushes["push_id"].to_numpy(), "split": np.where(test, "test", "train")})
+    split["fold"] = -1
     split.loc[~test, "fold"] = rng.permutation(np.arange((~test).sum()) % FOLDS)
-    return feats, pushes, split
+    folds = protocols.protocol_folds(split, pushes, "paper", FOLDS, seed)
+    return feats, pushes, folds
 
 
 @pytest.fixture(scope="module")
@@ -61,87 +66,154 @@ def problem():
     return _problem()
 
 
+def _variant(learner="random_forest", **kw):
+    return Variant(learner, SMALL[learner], **kw)
+
+
 @pytest.fixture(scope="module")
-def cv(problem):
-    return model.cross_validate(*problem, PARAMS, n_jobs=1, seed=0)
+def trained(problem):
+    return evaluation.train_bundle(*problem, _variant(), n_jobs=1, seed=0, coverage=0.9)
 
 
-def test_cross_validate_gives_one_row_per_fold_and_parameter(cv, problem):
-    _, _, split = problem
-    assert len(cv) == FOLDS * 4
+def _test_ids(folds):
+    return folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+
+
+def test_cross_validation_gives_one_row_per_fold_and_parameter_with_its_fit_time(trained, problem):
+    _, _, folds = problem
+    _, cv = trained
+    assert len(cv) == FOLDS * 5
     assert sorted(cv["fold"].unique()) == list(range(FOLDS))
     for fold, rows in cv.groupby("fold"):
         assert rows["parameter"].tolist() == list(PARAMETERS)
-        assert (rows["n_validation"] == (split["fold"] == fold).sum()).all()
-    assert {"mean_abs_apd_pct", "bias_apd_pct", "mae"} <= set(cv.columns)
+        assert (rows["n_validation"] == ((folds["fold"] == fold) & (folds["role"] == "cv")).sum()).all()
+    assert {"mean_abs_apd_pct", "bias_apd_pct", "mae", "fit_s"} <= set(cv.columns)
+    assert (cv["fit_s"] > 0).all()
 
 
-def test_cross_validation_beats_a_shuffled_target_baseline(cv, problem):
-    feats, pushes, split = problem
-    rng = np.random.default_rng(42)
-    shuffled = pushes.copy()
-    for column in TARGET_COLUMNS:
-        shuffled[column] = pushes[column].to_numpy()[rng.permutation(N)]
-    baseline = model.cross_validate(feats, shuffled, split, PARAMS, n_jobs=1, seed=0)
-    learned = cv.groupby("parameter")["mean_abs_apd_pct"].mean()
-    chance = baseline.groupby("parameter")["mean_abs_apd_pct"].mean()
-    for name in PARAMETERS:
-        assert learned[name] < 0.7 * chance[name], (name, learned[name], chance[name])
-    assert learned["mass"] < 20.0
+def test_every_learner_beats_the_constant_guess_on_every_parameter(problem):
+    feats, pushes, folds = problem
+    test = _test_ids(folds)
+
+    def errors(variant):
+        bundle, _ = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, calibration_folds=0)
+        preds = evaluation.predict_test(bundle, feats, pushes, test)
+        return {p: np.mean(np.abs(preds[f"gt_{p}"] - preds[f"pred_{p}"])) for p in PARAMETERS}
+
+    chance = errors(_variant("constant"))
+    for learner in ("random_forest", "extra_trees", "hist_gradient_boosting", "lightgbm"):
+        learned = errors(_variant(learner))
+        for name in PARAMETERS:
+            assert learned[name] < 0.7 * chance[name], (learner, name, learned[name], chance[name])
 
 
 def test_targets_are_standardised_so_small_targets_are_learned(problem):
     # Shallow trees that see every feature: on raw targets every split would serve the mass
     # (variance ~2 kg²) and Izz (~1e-4) would be predicted no better than chance.
-    feats, pushes, split = problem
-    params = {**PARAMS, "max_features": 1.0, "max_depth": 4}
-    forest = model.fit(feats, pushes, split, params, n_jobs=1, seed=0)
-    assert isinstance(forest, TransformedTargetRegressor)
-    assert isinstance(forest.transformer_, StandardScaler)
-    train = pushes.set_index("push_id").loc[split.loc[split["split"] == "train", "push_id"]]
-    np.testing.assert_allclose(forest.transformer_.mean_, train[TARGET_COLUMNS].mean(), rtol=1e-9)
-
-    preds = model.predict_test(forest, feats, pushes, split)
-    assert preds["pred_inertia"].std() > 0.2 * preds["gt_inertia"].std()
+    feats, pushes, folds = problem
+    variant = Variant("random_forest", {**RF, "max_features": 1.0, "max_depth": 4})
+    bundle, _ = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, calibration_folds=0)
+    columns, fitted = bundle.estimator.models_[0]
+    scaler = fitted.transformer_[-1]
+    assert isinstance(scaler, StandardScaler)
+    train = pushes.set_index("push_id").loc[folds.loc[folds["role"] != "test", "push_id"]]
+    np.testing.assert_allclose(scaler.mean_, train[["mass_kg", "izz_kgm2", "rx_m", "ry_m"]].mean(), rtol=1e-9)
+    preds = evaluation.predict_test(bundle, feats, pushes, _test_ids(folds))
     for name in ("inertia", "com_x", "com_y"):
         corr = np.corrcoef(preds[f"gt_{name}"], preds[f"pred_{name}"])[0, 1]
         assert corr > 0.7, (name, corr)
 
 
-def test_predict_test_gives_one_row_per_test_push_with_truth(problem):
-    feats, pushes, split = problem
-    forest = model.fit(feats, pushes, split, PARAMS, n_jobs=1, seed=0)
-    preds = model.predict_test(forest, feats, pushes, split)
-    test_ids = split.loc[split["split"] == "test", "push_id"].tolist()
-    assert preds["push_id"].tolist() == test_ids
+def test_log_targets_fit_log_mass_inertia_and_friction_only(problem):
+    feats, pushes, folds = problem
+    variant = _variant("hist_gradient_boosting", log_targets=True)
+    bundle, _ = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, calibration_folds=0)
+    ((columns, fitted),) = bundle.estimator.models_
+    assert fitted.transformer_[0].columns == (0, 1, 4)  # mass, inertia, friction
+    train = pushes.set_index("push_id").loc[folds.loc[folds["role"] != "test", "push_id"]]
+    expected = [np.log(train["mass_kg"]).mean(), np.log(train["izz_kgm2"]).mean(), train["rx_m"].mean()]
+    np.testing.assert_allclose(fitted.transformer_[-1].mean_[:3], expected, rtol=1e-9)
+    preds = evaluation.predict_test(bundle, feats, pushes, _test_ids(folds))
+    assert (preds[["pred_mass", "pred_inertia", "pred_friction"]] > 0).all().all()
+
+
+def test_friction_gets_its_own_forest_so_the_methods_four_outputs_are_unchanged(problem):
+    feats, pushes, folds = problem
+    test = _test_ids(folds)
+    with_mu, _ = evaluation.train_bundle(feats, pushes, folds, _variant(), 1, 0, 0.9, calibration_folds=0)
+    without, _ = evaluation.train_bundle(
+        feats, pushes, folds, _variant(friction_output=False), 1, 0, 0.9, calibration_folds=0
+    )
+    assert [c for c, _ in with_mu.estimator.models_] == [[0, 1, 2, 3], [4]]
+    a = evaluation.predict_test(with_mu, feats, pushes, test)
+    b = evaluation.predict_test(without, feats, pushes, test)
+    assert "pred_friction" in a and "pred_friction" not in b
+    for name in ("mass", "inertia", "com_x", "com_y"):
+        np.testing.assert_array_equal(a[f"pred_{name}"], b[f"pred_{name}"])
+
+
+def test_predict_test_gives_one_row_per_test_push_with_truth_and_an_interval(trained, problem):
+    feats, pushes, folds = problem
+    bundle, _ = trained
+    test_ids = _test_ids(folds)
+    preds = evaluation.predict_test(bundle, feats, pushes, test_ids)
+    assert preds["push_id"].tolist() == test_ids.tolist()
     assert len(preds) == N_TEST
     for name, (column, _, _) in PARAMETERS.items():
         truth = pushes.set_index("push_id").loc[test_ids, column].to_numpy()
         np.testing.assert_array_equal(preds[f"gt_{name}"], truth)
         assert np.isfinite(preds[f"pred_{name}"]).all()
-    for column in ("dataset", "object", "surface", "friction", "mass_kg", "start_m"):
+        assert (preds[f"lo_{name}"] < preds[f"pred_{name}"]).all()
+        assert (preds[f"pred_{name}"] < preds[f"hi_{name}"]).all()
+    for column in evaluation.META_COLUMNS:
         assert column in preds.columns
-    np.testing.assert_array_equal(preds["mass_kg"], preds["gt_mass"])
+    assert bundle.n_calibration == int((folds["role"] == "cv").sum())
 
 
 def test_fit_is_reproducible_for_a_seed(problem):
-    feats, pushes, split = problem
-    a = model.predict_test(model.fit(feats, pushes, split, PARAMS, 1, 3), feats, pushes, split)
-    b = model.predict_test(model.fit(feats, pushes, split, PARAMS, 1, 3), feats, pushes, split)
-    pd.testing.assert_frame_equal(a, b)
+    feats, pushes, folds = problem
+    test = _test_ids(folds)
+    runs = [
+        evaluation.predict_test(
+            evaluation.train_bundle(feats, pushes, folds, _variant(), 1, 3, 0.9, calibration_folds=1)[0],
+            feats,
+            pushes,
+            test,
+        )
+        for _ in range(2)
+    ]
+    pd.testing.assert_frame_equal(*runs)
 
 
-@pytest.mark.parametrize("which", ["train", "test"])
-def test_missing_features_for_a_push_raise_naming_it(problem, which):
-    feats, pushes, split = problem
-    victim = int(split.loc[split["split"] == which, "push_id"].iloc[3])
+def test_missing_features_for_a_push_raise_naming_it(trained, problem):
+    feats, pushes, folds = problem
+    victim = int(_test_ids(folds)[3])
     fewer = feats[feats["push_id"] != victim]
-    with pytest.raises(ValueError, match=rf"no features for {which} push ids \[{victim}\]"):
-        model.training_data(fewer, pushes, split, which)
-    if which == "train":
-        with pytest.raises(ValueError, match=str(victim)):
-            model.cross_validate(fewer, pushes, split, PARAMS, n_jobs=1, seed=0)
-    else:
-        forest = model.fit(feats, pushes, split, PARAMS, n_jobs=1, seed=0)
-        with pytest.raises(ValueError, match=str(victim)):
-            model.predict_test(forest, fewer, pushes, split)
+    with pytest.raises(ValueError, match=rf"no features for push ids \[{victim}\]"):
+        evaluation.predict_test(trained[0], fewer, pushes, _test_ids(folds))
+    with pytest.raises(ValueError, match=str(victim)):
+        evaluation.train_bundle(fewer, pushes, folds, _variant(), 1, 0, 0.9, calibration_folds=0)
+
+
+def test_make_estimator_names_an_unknown_learner_and_a_bad_parameter():
+    with pytest.raises(ValueError, match=r"unknown learner 'svm' \(config model.learner\)"):
+        model.make_estimator("svm", {})
+    with pytest.raises(ValueError, match=r"config model.learners.random_forest: .*n_trees"):
+        model.make_estimator("random_forest", {"n_trees": 3})
+
+
+def test_every_registered_learner_is_in_the_default_config():
+    import yaml
+    from _workflow import ROOT
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    assert set(config["model"]["learners"]) == set(model.LEARNERS)
+
+
+def test_a_saved_estimator_runs_on_one_thread():
+    rng = np.random.default_rng(0)
+    est = Estimator(_variant("lightgbm"), n_jobs=2).fit(rng.random((50, 3)), rng.random((50, 5)) + 0.1)
+    est.single_threaded()
+    assert est.n_jobs == 1
+    for _, fitted in est.models_:
+        assert all(e.get_params()["n_jobs"] == 1 for e in fitted.regressor_.estimators_)

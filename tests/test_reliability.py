@@ -24,8 +24,9 @@ PRODUCTS = (
     "results/tables/table1.csv",
     "results/tables/table2.csv",
     "results/tables/cross_sim_to_mcube.csv",
-    "results/predictions/sim/noise0.05.csv",
-    "results/predictions/mcube/noise0.12.csv",
+    "results/evaluations/sim/paper/model/noise0.05.csv",
+    "results/evaluations/mcube/paper/best/noise0.12.csv",
+    "results/evaluations/sim/heldout_objects/best/noise0.05.csv",
 )
 
 

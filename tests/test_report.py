@@ -128,7 +128,10 @@ def page(tmp_path, inputs):
 
 def test_self_contained(page):
     assert page.startswith("<!DOCTYPE html>")
-    assert 'src="http' not in page and "href=" not in page
+    assert 'src="http' not in page
+    links = re.findall(r'href="([^"]*)"', page)
+    assert links and all(link.startswith("#") for link in links)  # the contents only
+    assert all(f'id="{link[1:]}"' in page for link in links if link != "#mcube")
     assert re.search(r'src="data:image/png;base64,[A-Za-z0-9+/=]{1000,}"', page)
     assert "Synthetic &lt;data&gt; &amp; test" in page  # text is escaped
 
@@ -156,13 +159,11 @@ def test_flags_worse_than_paper(page, inputs):
     table = inputs["table"]
     com_y = table[(table["parameter"] == "com_y") & (table["noise_level"] == 0.05)].iloc[0]
     assert com_y["mean_abs_apd_pct"] > 20.61  # the fixture makes CoM y poor
-    expected = (
-        f"CoM y (sim, noise level 0.05): measured mean |APD| {com_y['mean_abs_apd_pct']:.2f} % "
-        "is worse than the paper&#x27;s 20.61 %"
-    )
-    assert expected in page
-    assert "Mass (sim, noise level 0.05): measured" not in page  # mass is near-perfect
-    assert 'class="num worse"' in page
+    # the cell shows the measured value and is red; one count, not a sentence per cell
+    assert f'<td class="num worse">{com_y["mean_abs_apd_pct"]:.2f} ± ' in page
+    mass = table[(table["parameter"] == "mass") & (table["noise_level"] == 0.05)].iloc[0]
+    assert f'<td class="num">{mass["mean_abs_apd_pct"]:.2f} ± ' in page  # mass is near-perfect
+    assert re.search(r"[1-9][0-9]* cell\(s\) worse than the paper", page)
 
 
 def test_cv_summary(page, inputs):
@@ -170,7 +171,7 @@ def test_cv_summary(page, inputs):
     sub = cv[(cv["noise_level"] == 0.12) & (cv["parameter"] == "com_x")]["mean_abs_apd_pct"]
     assert f"{sub.mean():.2f}" in page and f"{sub.std(ddof=1):.2f}" in page
     summary = report.cv_summary(cv)
-    assert len(summary) == 8 and set(summary["folds"]) == {4}
+    assert len(summary) == 2 * len(metrics.PARAMETERS) and set(summary["folds"]) == {4}
 
 
 def test_benchmarks(page, inputs):

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from _workflow import copy_workflow
+from _workflow import copy_workflow, result_digests
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = ROOT / "tests/slurm"
@@ -121,9 +121,8 @@ def local_and_slurm_runs(slurm_cluster, tmp_path_factory) -> tuple[Path, Path, s
     return local, cluster, log
 
 
-def _outputs(work: Path) -> list[str]:
-    files = [*(work / "results/tables").glob("*.csv"), *(work / "results/predictions").glob("*/*.csv")]
-    return sorted(str(path.relative_to(work)) for path in files)
+def _outputs(work: Path) -> dict[str, str]:
+    return result_digests(work)
 
 
 def test_slurm_run_submits_every_job_to_slurm(local_and_slurm_runs):
@@ -146,7 +145,9 @@ def test_slurm_run_submits_every_job_to_slurm(local_and_slurm_runs):
 def test_slurm_run_tables_and_predictions_equal_the_local_run(local_and_slurm_runs):
     local, cluster, _ = local_and_slurm_runs
     expected = _outputs(local)
-    assert len(expected) == 11  # 5 tables, 3 prediction sets x 2 noise levels
-    assert _outputs(cluster) == expected
-    differ = [name for name in expected if (local / name).read_bytes() != (cluster / name).read_bytes()]
+    assert len(expected) > 30  # tables, comparisons and every evaluation's predictions
+    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in expected)
+    got = _outputs(cluster)
+    assert sorted(got) == sorted(expected)
+    differ = [name for name in expected if got[name] != expected[name]]
     assert not differ, f"differ between the local and the SLURM run: {differ}"

@@ -10,7 +10,12 @@ import pytest
 import yaml
 from _factories import make_store
 
-from pushinertia import stages, store
+from pushinertia import store
+from pushinertia.feature_sets import physics_names
+from pushinertia.stages import features as features_stages
+from pushinertia.stages import mcube as mcube_stages
+from pushinertia.stages import results as results_stages
+from pushinertia.stages import simulate as simulate_stages
 from pushinertia.store import StoreError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,27 +41,27 @@ def tiny_store(tmp_path) -> Path:
 
 
 def test_planned_pushes_of_default_config_is_36000():
-    assert stages.planned_pushes(load_config("config.yaml")) == 36_000
+    assert results_stages.planned_pushes(load_config("config.yaml")) == 36_000
 
 
-def test_planned_pushes_of_test_config_is_16():
-    assert stages.planned_pushes(load_config("test.yaml")) == 16
+def test_planned_pushes_of_test_config_is_32():
+    assert results_stages.planned_pushes(load_config("test.yaml")) == 32  # two μ: heldout_friction needs two
 
 
 def test_cube_grid_and_profiles_stages_write_the_default_tables(tmp_path):
     config = load_config("config.yaml")
     cubes_csv, profiles_csv = tmp_path / "cubes.csv", tmp_path / "profiles.csv"
-    stages.cube_grid(str(cubes_csv), **config["cube_grid"])
-    stages.push_profiles(str(profiles_csv), **config["push_profiles"])
+    simulate_stages.cube_grid(str(cubes_csv), **config["cube_grid"])
+    simulate_stages.push_profiles(str(profiles_csv), **config["push_profiles"])
     cubes, table = pd.read_csv(cubes_csv), pd.read_csv(profiles_csv)
-    assert len(cubes) * len(table) == stages.planned_pushes(config)
+    assert len(cubes) * len(table) == results_stages.planned_pushes(config)
     assert list(cubes.columns) == ["cube_id", "mass_kg", "friction", "edge_m", "izz_kgm2"]
     assert (table["length_m"] == config["push_profiles"]["length_m"]).all()
 
 
 def test_push_status_counts_pushes_per_status(tiny_store, tmp_path):
     out = tmp_path / "status.csv"
-    stages.push_status(str(tiny_store), str(out))
+    features_stages.push_status(str(tiny_store), str(out))
     counts = pd.read_csv(out)
     assert list(counts.columns) == ["dataset", "status", "n_pushes"]
     assert counts.to_dict("records") == [
@@ -69,7 +74,7 @@ def test_push_status_counts_pushes_per_status(tiny_store, tmp_path):
 def test_split_stage_writes_the_split_of_ok_pushes(tiny_store, tmp_path):
     out = tmp_path / "split.csv"
     cfg = load_config("test.yaml")["split"]
-    stages.split_pushes(str(tiny_store), str(out), seed=5, **cfg)
+    features_stages.split_pushes(str(tiny_store), str(out), seed=5, **cfg)
     table = pd.read_csv(out)
     assert list(table.columns) == ["push_id", "mass_kg", "split", "fold"]
     assert table["push_id"].tolist() == list(range(32))  # failed pushes 32..34 left out
@@ -81,7 +86,7 @@ def test_split_stage_writes_the_split_of_ok_pushes(tiny_store, tmp_path):
     assert table.loc[~test, "fold"].value_counts().sort_index().tolist() == [8, 8, 8]
     # Rerunning gives the same file.
     again = tmp_path / "again.csv"
-    stages.split_pushes(str(tiny_store), str(again), seed=5, **cfg)
+    features_stages.split_pushes(str(tiny_store), str(again), seed=5, **cfg)
     assert again.read_text() == out.read_text()
 
 
@@ -91,14 +96,17 @@ def _feature_args(config: dict) -> dict:
         "statistics": config["features"]["statistics"],
         "savgol_window": config["signals"]["savgol_window"],
         "savgol_polyorder": config["signals"]["savgol_polyorder"],
+        "physics": config["features"]["physics"],
     }
 
 
 def test_features_stage_writes_one_row_per_ok_push(tiny_store, tmp_path):
     out = tmp_path / "features" / "noise0.05.h5"
-    stages.features(str(tiny_store), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml")))
+    features_stages.features(
+        str(tiny_store), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml"))
+    )
     frame = store.read_frame(out)
-    assert frame.shape == (32, 73)
+    assert frame.shape == (32, 73 + len(physics_names(4)))
     assert frame["push_id"].tolist() == list(range(32))
     assert np.isfinite(frame.drop(columns="push_id").to_numpy()).all()
 
@@ -109,7 +117,9 @@ def test_features_stage_on_corrupt_store_names_the_store(tmp_path):
     bad.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\x00garbage" * 64)
     out = tmp_path / "features.h5"
     with pytest.raises(StoreError) as err:
-        stages.features(str(bad), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml")))
+        features_stages.features(
+            str(bad), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml"))
+        )
     assert str(bad) in str(err.value)
     assert not out.exists()
 
@@ -117,7 +127,7 @@ def test_features_stage_on_corrupt_store_names_the_store(tmp_path):
 def test_features_stage_on_missing_store_names_the_store(tmp_path):
     missing = tmp_path / "pushes.h5"
     with pytest.raises(StoreError, match="does not exist") as err:
-        stages.features(
+        features_stages.features(
             str(missing), str(tmp_path / "f.h5"), 0.05, **_feature_args(load_config("config.yaml"))
         )
     assert str(missing) in str(err.value)
@@ -128,7 +138,7 @@ def test_merge_shards_stage_writes_one_sorted_store(tmp_path):
     store.write_store(a, make_store([3, 4, 5]))
     store.write_store(b, make_store([0, 1, 2]))
     out = tmp_path / "pushes.h5"
-    stages.merge_shards([str(a), str(b)], str(out))
+    simulate_stages.merge_shards([str(a), str(b)], str(out))
     merged = store.read_store(out)
     assert merged.pushes["push_id"].tolist() == [0, 1, 2, 3, 4, 5]
     assert len(merged.samples["t_s"]) == merged.pushes["n_samples"].sum()
@@ -163,11 +173,13 @@ def _prediction_csv(path: Path, noise: float, start_m: list[float], ry_pred: lis
 def test_results_table_has_one_row_per_noise_level_and_parameter_in_order(tmp_path):
     csvs = [_prediction_csv(tmp_path / f"p{n}.csv", n, [0.0, 0.01], [0.0, -0.01]) for n in (0.12, 0.05)]
     out = {k: str(tmp_path / f"table1.{k}") for k in ("csv", "md", "tex")}
-    stages.results_table(csvs, out["csv"], out["md"], out["tex"])
+    labels = [{"configuration": "model"}, {"configuration": "model"}]
+    results_stages.results_table(csvs, labels, out["csv"], out["md"], out["tex"])
     table = pd.read_csv(out["csv"])
     assert table[["noise_level", "parameter"]].values.tolist() == [
-        [level, p] for level in (0.05, 0.12) for p in ("mass", "inertia", "com_x", "com_y")
+        [level, p] for level in (0.12, 0.05) for p in ("mass", "inertia", "com_x", "com_y")
     ]
+    assert set(table["configuration"]) == {"model"}
     # mass is 10% over: APD = 2(1 - 1.1)/2.1 = -9.52%
     assert table.loc[table["parameter"] == "mass", "bias_apd_pct"].to_numpy() == pytest.approx(
         -200 * 0.1 / 2.1
@@ -178,7 +190,7 @@ def test_error_by_start_shows_the_face_centre_start_at_200_percent(tmp_path):
     # A centre start has ry = 0: any non-zero estimate is a 200% APD; the absolute error stays small.
     csv = _prediction_csv(tmp_path / "p.csv", 0.05, [0.0, 0.0, 0.02, 0.02], [0.001, -0.001, -0.02, -0.02])
     out = tmp_path / "by_start.csv"
-    stages.error_by_start([csv], str(out))
+    results_stages.error_by_start([csv], str(out))
     table = pd.read_csv(out).set_index("start_mm")
     assert table.loc[0.0, "mean_abs_apd_pct"] == pytest.approx(200.0)
     assert table.loc[0.0, "mae"] == pytest.approx(1.0)  # mm
@@ -196,7 +208,7 @@ def test_mcube_stages_ingest_shards_and_merge_them_with_their_self_check(tmp_pat
     shards = {"stores": [], "checks": [], "skipped": [], "groups": []}
     for k in range(2):
         paths = {kind: str(tmp_path / f"{k}_{kind}.{'h5' if kind == 'stores' else 'csv'}") for kind in shards}
-        stages.mcube_ingest_shard(
+        mcube_stages.mcube_ingest_shard(
             str(root),
             k,
             2,
@@ -214,7 +226,7 @@ def test_mcube_stages_ingest_shards_and_merge_them_with_their_self_check(tmp_pat
         name: str(tmp_path / name)
         for name in ("pushes.h5", "checks.csv", "skipped.csv", "counts.csv", "self.csv")
     }
-    stages.mcube_merge(str(root), shards, *out.values())
+    mcube_stages.mcube_merge(str(root), shards, *out.values())
     merged = store.read_store(out["pushes.h5"])
     assert merged.pushes["object"].tolist() == ["rect1", "rect1", "hex"] and set(merged.pushes["status"]) == {
         "ok"
@@ -241,4 +253,4 @@ def test_mcube_merge_of_nothing_usable_names_the_root(tmp_path):
     for kind, name in (("stores", "s.h5"), ("checks", "c.csv"), ("skipped", "k.csv"), ("groups", "g.csv")):
         shards[kind].append(str(tmp_path / name))
     with pytest.raises(Exception, match="no usable M-Cube push under /data/copy"):
-        stages.mcube_merge("/data/copy", shards, *(str(tmp_path / f"out{k}") for k in range(5)))
+        mcube_stages.mcube_merge("/data/copy", shards, *(str(tmp_path / f"out{k}") for k in range(5)))

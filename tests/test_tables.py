@@ -81,7 +81,7 @@ def test_comparison_with_paper(table, paper):
     assert mass["difference_pp"] == pytest.approx(mass["mean_abs_apd_pct"] - 7.59)
     assert mass["worse_than_paper"] == (mass["mean_abs_apd_pct"] > 7.59)
     # parameters come in the paper's order within each noise level
-    assert compared["parameter"].tolist()[:4] == list(metrics.PARAMETERS)
+    assert compared["parameter"].tolist()[:4] == list(metrics.METHOD_PARAMETERS)
     other = tables.comparison_with_paper(table, paper, "table2")
     com_y = other[other["parameter"] == "com_y"].iloc[0]
     assert com_y["paper_mean_abs_apd_pct"] == pytest.approx(13.32)
@@ -89,7 +89,7 @@ def test_comparison_with_paper(table, paper):
 
 def test_paper_csv_has_both_tables(paper):
     assert paper.groupby("table").size().to_dict() == {"table1": 4, "table2": 4}
-    assert set(paper["parameter"]) == set(metrics.PARAMETERS)
+    assert set(paper["parameter"]) == set(metrics.METHOD_PARAMETERS)
 
 
 def test_small_values_keep_their_digits():

@@ -58,6 +58,10 @@ def test_tiny_run_produces_every_final_output(tiny_run):
             assert (tiny_run / f"results/tables/{table}.{ext}").stat().st_size > 0
     for name in ("sim_com_y_by_start.csv", "mcube_com_y_by_start.csv"):
         assert (tiny_run / "results/tables" / name).stat().st_size > 0
+    for dataset in ("sim", "mcube"):
+        for comparison in ("protocols", "learners", "ablation"):
+            assert (tiny_run / f"results/tables/{dataset}_{comparison}.csv").stat().st_size > 0
+    assert (tiny_run / "results/figures/summary.png").stat().st_size > 0
     for panel in ("fig5a", "fig5b", "fig6a", "fig6b"):
         for noise in ("0.05", "0.12"):
             for ext in ("png", "pdf"):
@@ -67,18 +71,37 @@ def test_tiny_run_produces_every_final_output(tiny_run):
 @pytest.mark.parametrize("table_name", ["table1", "table2", "cross_sim_to_mcube"])
 def test_tiny_run_table_has_a_row_per_noise_level_and_parameter(tiny_run, table_name):
     table = pd.read_csv(tiny_run / f"results/tables/{table_name}.csv")
-    assert len(table) == 2 * 4
-    assert set(table["parameter"]) == {"mass", "inertia", "com_x", "com_y"}
+    assert len(table) == 2 * 2 * 5  # the method's model and the best, two noise levels, five outputs
+    assert set(table["configuration"]) == {"model", "best"}
+    assert set(table["parameter"]) == {"mass", "inertia", "com_x", "com_y", "friction"}
     assert set(table["noise_level"]) == {0.05, 0.12}
     assert table["mean_abs_apd_pct"].between(0, 200).all()
+    assert {"offcentre_abs_apd_pct", "coverage_pct", "mean_width"} <= set(table.columns)
+
+
+def test_tiny_run_protocol_table_has_each_protocol_with_the_constant_guess_beside(tiny_run):
+    table = pd.read_csv(tiny_run / "results/tables/sim_protocols.csv")
+    assert list(dict.fromkeys(table["protocol"])) == ["paper", "heldout_objects"]  # config/test.yaml
+    assert set(table["configuration"]) == {"model", "best", "baseline"}
+    assert table.groupby(["protocol", "configuration"]).size().eq(5).all()
+    # every push of the tiny set is predicted once under heldout_objects
+    held = pd.read_csv(tiny_run / "results/evaluations/sim/heldout_objects/model/noise0.05.csv")
+    status = pd.read_csv(tiny_run / "results/sim/status.csv")
+    assert len(held) == status.loc[status["status"] == "ok", "n_pushes"].sum()
+    learners = pd.read_csv(tiny_run / "results/tables/sim_learners.csv")
+    assert set(learners["learner"]) == {"random_forest", "hist_gradient_boosting"}
+    assert (learners["fit_s"] > 0).all()
 
 
 def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
     html = (tiny_run / "results/report.html").read_text()
-    for name in ("Mass", "Inertia", "CoM x", "CoM y"):
+    for name in ("Mass", "Inertia", "CoM x", "CoM y", "Friction μ"):
         assert name in html
+    # one-screen summary first, then the contents
+    assert html.index('id="summary"') < html.index("<nav>") < html.index('id="targets"')
+    assert "constant guess (training mean)" in html
     status = pd.read_csv(tiny_run / "results/sim/status.csv")
-    assert status["n_pushes"].sum() == 16
+    assert status["n_pushes"].sum() == 32
     assert 'src="http' not in html
     assert "STAND-IN, not the real dataset" in html  # says plainly where the M-Cube data came from
     for heading in ("Table II", "Cross-test", "M-Cube files skipped"):

@@ -8,6 +8,7 @@ import time
 import numpy as np
 import pandas as pd
 
+from .feature_sets import physics_features, physics_names
 from .noise import add_noise, noise_rng
 from .signals import SIGNALS, derive_signals
 from .store import PushStore
@@ -56,13 +57,19 @@ def store_features(
     statistics: tuple[str, ...] = ("mean", "std", "rms"),
     savgol_window: int = 11,
     savgol_polyorder: int = 2,
+    start_windows: int | None = 4,
+    start_s: float = 0.4,
+    impulse_s: float = 0.05,
 ) -> pd.DataFrame:
     """Features of every usable push (status "ok") of a store, with noise applied to the signals.
 
-    Returns a frame indexed by push_id with one column per feature name. Noise is drawn per push
-    from its stored seed, so a push's features do not depend on the other pushes in the store.
+    Returns a frame with push_id and one column per feature: the window statistics, then (unless
+    start_windows is None) the physics features of feature_sets. Noise is drawn per push from its
+    stored seed, so a push's features do not depend on the other pushes in the store.
     """
     names = feature_names(windows, list(statistics))
+    if start_windows is not None:
+        names += physics_names(start_windows)
     rows, ids = [], []
     began = time.perf_counter()
     pushes = store.pushes
@@ -74,7 +81,12 @@ def store_features(
             savgol_polyorder,
         )
         signals = add_noise(signals, noise_level, noise_rng(int(pushes["seed"].iat[row]), noise_level))
-        rows.append(window_features(signals, windows, list(statistics)))
+        row_features = window_features(signals, windows, list(statistics))
+        if start_windows is not None:
+            t_s = store.recording(row)["t_s"]
+            extra = physics_features(signals, t_s, start_windows, start_s, impulse_s)
+            row_features = np.concatenate([row_features, extra])
+        rows.append(row_features)
         ids.append(int(pushes["push_id"].iat[row]))
     log.info("features of %d pushes in %.1f s", len(ids), time.perf_counter() - began)
     frame = pd.DataFrame(np.asarray(rows).reshape(len(ids), len(names)), columns=names)

@@ -14,7 +14,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from pushinertia.metrics import LABELS, PARAMETERS, error_frame  # noqa: E402
+from pushinertia.metrics import LABELS, error_frame, predicted_parameters  # noqa: E402
 
 DPI = 150
 APD_LABEL = "Mean |APD| (%)"
@@ -22,7 +22,9 @@ APD_LABEL = "Mean |APD| (%)"
 MAX_MASS_LEVELS = 30
 MASS_BINS = 20
 
-_HUE_ORDER = [LABELS[name] for name in PARAMETERS]
+
+def _hue_order(predictions: pd.DataFrame) -> list[str]:
+    return [LABELS[name] for name in predicted_parameters(predictions)]
 
 
 def _errors(predictions: pd.DataFrame) -> pd.DataFrame:
@@ -75,7 +77,7 @@ def plot_by_group(
         y="abs_apd_pct",
         hue="Parameter",
         order=order,
-        hue_order=_HUE_ORDER,
+        hue_order=_hue_order(predictions),
         errorbar="sd",
         capsize=0.1,
         err_kws={"linewidth": 1.0},
@@ -86,7 +88,7 @@ def plot_by_group(
     ax.set_ylabel(APD_LABEL)
     ax.set_title(title)
     ax.set_ylim(bottom=0)
-    ax.legend(title="Parameter", ncols=4, loc="upper center", bbox_to_anchor=(0.5, -0.18))
+    ax.legend(title="Parameter", ncols=5, loc="upper center", bbox_to_anchor=(0.5, -0.18))
     ax.grid(axis="y", alpha=0.3)
     _save(fig, png_path, pdf_path)
 
@@ -132,8 +134,8 @@ def plot_by_mass(
         y="abs_apd_pct",
         hue="Parameter",
         style="Parameter",
-        hue_order=_HUE_ORDER,
-        style_order=_HUE_ORDER,
+        hue_order=_hue_order(predictions),
+        style_order=_hue_order(predictions),
         estimator="mean",
         errorbar=None,
         markers=True,
@@ -154,4 +156,52 @@ def plot_by_mass(
 def _gt_mass(predictions: pd.DataFrame) -> pd.Series:
     """Ground-truth mass repeated once per parameter, aligned with `error_frame`'s row order."""
     # error_frame drops gt_* columns, so rebuild them in its concatenation order.
-    return pd.Series(np.tile(predictions["gt_mass"].to_numpy(float), len(PARAMETERS)))
+    return pd.Series(np.tile(predictions["gt_mass"].to_numpy(float), len(predicted_parameters(predictions))))
+
+
+def plot_summary(protocols: pd.DataFrame, png_path, pdf_path) -> None:
+    """The report's opening figure: mean |APD| per parameter of each configuration (the method's
+    model, the best, the constant-guess baseline), one panel per dataset and protocol.
+
+    Parameters
+    ----------
+    protocols : the datasets' protocol tables (dataset, protocol, configuration, noise_level,
+        parameter, mean_abs_apd_pct); the lowest noise level is shown.
+    """
+    table = protocols[protocols["noise_level"] == protocols["noise_level"].min()].copy()
+    table["Parameter"] = table["parameter"].map(LABELS)
+    datasets = list(dict.fromkeys(table["dataset"]))
+    names = list(dict.fromkeys(table["protocol"]))
+    fig, axes = plt.subplots(
+        len(datasets),
+        len(names),
+        figsize=(3.2 * len(names) + 1, 2.8 * len(datasets)),
+        squeeze=False,
+        sharey="row",
+    )
+    hue_order = list(dict.fromkeys(table["configuration"]))
+    for i, dataset in enumerate(datasets):
+        for j, name in enumerate(names):
+            ax = axes[i][j]
+            part = table[(table["dataset"] == dataset) & (table["protocol"] == name)]
+            sns.barplot(
+                data=part,
+                x="Parameter",
+                y="mean_abs_apd_pct",
+                hue="configuration",
+                hue_order=hue_order,
+                palette="colorblind",
+                ax=ax,
+                legend=(i == 0 and j == len(names) - 1),
+            )
+            ax.set_title(f"{dataset}: {name}", fontsize=9)
+            ax.set_xlabel("")
+            ax.set_ylabel(APD_LABEL if j == 0 else "")
+            ax.tick_params(axis="x", labelrotation=45, labelsize=8)
+            ax.grid(axis="y", alpha=0.3)
+    if axes[0][-1].get_legend():
+        axes[0][-1].legend(title="Configuration", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    level = float(table["noise_level"].iloc[0]) if len(table) else float("nan")
+    fig.suptitle(f"Mean |APD| by protocol, noise ±{level:.0%}")
+    fig.tight_layout()
+    _save(fig, png_path, pdf_path)

@@ -5,15 +5,33 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-#: parameter -> (push-store column, display unit, factor from SI to the display unit)
+#: parameter -> (push-store column, display unit, factor from SI to the display unit); the
+#: method's four, then the friction coefficient μ, an optional fifth output (model.friction_output)
 PARAMETERS: dict[str, tuple[str, str, float]] = {
     "mass": ("mass_kg", "kg", 1.0),
     "inertia": ("izz_kgm2", "kg·m²", 1.0),
     "com_x": ("rx_m", "mm", 1000.0),
     "com_y": ("ry_m", "mm", 1000.0),
+    "friction": ("friction", "", 1.0),
 }
-TARGET_COLUMNS = [column for column, _, _ in PARAMETERS.values()]
-LABELS = {"mass": "Mass", "inertia": "Inertia", "com_x": "CoM x", "com_y": "CoM y"}
+METHOD_PARAMETERS = ("mass", "inertia", "com_x", "com_y")
+TARGET_COLUMNS = [PARAMETERS[name][0] for name in METHOD_PARAMETERS]
+LABELS = {"mass": "Mass", "inertia": "Inertia", "com_x": "CoM x", "com_y": "CoM y", "friction": "Friction μ"}
+#: strictly positive parameters: log targets and multiplicative intervals apply to these
+LOG_SCALE = ("mass", "inertia", "friction")
+#: CoM y is also scored over the pushes with |ry| at least this far from 0 (m): near the face
+#: centre ry -> 0 and any error is a large APD
+COM_Y_MIN_M = 0.001
+
+
+def parameter_columns(friction_output: bool) -> list[str]:
+    """The estimated parameters, in output order."""
+    return [*METHOD_PARAMETERS, "friction"] if friction_output else list(METHOD_PARAMETERS)
+
+
+def predicted_parameters(predictions: pd.DataFrame) -> list[str]:
+    """Parameters a prediction frame holds (gt_ and pred_ columns), in PARAMETERS order."""
+    return [p for p in PARAMETERS if f"gt_{p}" in predictions and f"pred_{p}" in predictions]
 
 
 def apd(truth, pred) -> np.ndarray:
@@ -35,20 +53,32 @@ def apd(truth, pred) -> np.ndarray:
 def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
     """Long frame, one row per push and parameter: apd_pct, abs_apd_pct, abs_error (display unit)."""
     rows = []
-    keep = [c for c in predictions.columns if not c.startswith(("gt_", "pred_"))]
-    for name, (_, unit, factor) in PARAMETERS.items():
+    keep = [c for c in predictions.columns if not c.startswith(("gt_", "pred_", "lo_", "hi_"))]
+    for name in predicted_parameters(predictions):
+        _, unit, factor = PARAMETERS[name]
         part = predictions[keep].copy()
         part["parameter"] = name
         part["apd_pct"] = apd(predictions[f"gt_{name}"], predictions[f"pred_{name}"])
         part["abs_apd_pct"] = part["apd_pct"].abs()
         part["abs_error"] = (predictions[f"gt_{name}"] - predictions[f"pred_{name}"]).abs() * factor
         part["unit"] = unit
+        if f"lo_{name}" in predictions and f"hi_{name}" in predictions:
+            lo, hi, gt = (predictions[f"{k}_{name}"] for k in ("lo", "hi", "gt"))
+            part["covered"] = ((lo <= gt) & (gt <= hi)).astype(float)
+            part["width"] = (hi - lo) * factor
+        else:
+            part["covered"] = part["width"] = np.nan
+        # CoM y's APD is also scored away from ry = 0, where it says little (see COM_Y_MIN_M)
+        offcentre = (name != "com_y") | (predictions[f"gt_{name}"].abs() >= COM_Y_MIN_M)
+        part["abs_apd_offcentre_pct"] = part["abs_apd_pct"].where(offcentre)
         rows.append(part)
     return pd.concat(rows, ignore_index=True)
 
 
 def summarize(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
-    """Mean and std of |APD|, the signed mean (bias) and the mean absolute error, grouped by `by`.
+    """Mean and std of |APD|, the signed mean (bias) and the mean absolute error, grouped by `by`;
+    with intervals (lo_/hi_ columns) their coverage (%) and mean width (display unit); and the
+    mean |APD| over the pushes with |ry| >= COM_Y_MIN_M (equal to the mean |APD| but for CoM y).
 
     Parameters
     ----------
@@ -64,5 +94,8 @@ def summarize(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
         bias_apd_pct=("apd_pct", "mean"),
         mae=("abs_error", "mean"),
         mae_unit=("unit", "first"),
+        offcentre_abs_apd_pct=("abs_apd_offcentre_pct", "mean"),
+        coverage_pct=("covered", lambda s: 100.0 * s.mean()),
+        mean_width=("width", "mean"),
     ).reset_index()
     return table

@@ -1,83 +1,174 @@
-"""The multi-output random forest (MORRF): features -> θ = [M, Izz, rx, ry]."""
+"""The estimators: features -> θ = [M, Izz, rx, ry(, μ)], one registry of learners.
+
+A newcomer adds a learner in LEARNERS (a function of its parameter block, threads and seed that
+returns a scikit-learn regressor for a 2-D target) and a parameter block under config
+model.learners; nothing else names learners.
+"""
 
 from __future__ import annotations
 
-import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
+from sklearn.base import BaseEstimator, RegressorMixin, TransformerMixin
 from sklearn.compose import TransformedTargetRegressor
-from sklearn.ensemble import RandomForestRegressor
+from sklearn.dummy import DummyRegressor
+from sklearn.ensemble import ExtraTreesRegressor, HistGradientBoostingRegressor, RandomForestRegressor
+from sklearn.multioutput import MultiOutputRegressor
+from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
+from threadpoolctl import threadpool_limits
 
-from .metrics import PARAMETERS, TARGET_COLUMNS, summarize
-
-log = logging.getLogger(__name__)
+from .metrics import LOG_SCALE, parameter_columns
 
 
-def make_forest(params: dict, n_jobs: int, seed: int) -> TransformedTargetRegressor:
-    """A multi-output RandomForestRegressor on standardised targets.
+def _forest(kind):
+    def make(params: dict, n_jobs: int, seed: int):
+        # One multi-output forest (the method's MORRF): its squared-error criterion sums over
+        # the outputs, so they are standardised first (see Estimator).
+        return kind(**params, n_jobs=n_jobs, random_state=seed)
 
-    Standardising matters: the forest's squared-error criterion sums over outputs, and unscaled
-    the mass (kg) would swamp Izz (~1e-3 kg·m²) and r (~0.05 m).
+    return make
+
+
+def _hist_gradient_boosting(params: dict, n_jobs: int, seed: int):
+    # Boosting fits one output at a time; its threads are OpenMP's, capped in Estimator.fit.
+    return MultiOutputRegressor(HistGradientBoostingRegressor(**params, random_state=seed))
+
+
+def _lightgbm(params: dict, n_jobs: int, seed: int):
+    from lightgbm import LGBMRegressor  # imported on use: the method's tables do not need it
+
+    return MultiOutputRegressor(LGBMRegressor(**params, n_jobs=n_jobs, random_state=seed, verbose=-1))
+
+
+def _constant(params: dict, n_jobs: int, seed: int):
+    return DummyRegressor(strategy="mean")
+
+
+#: learner name -> factory(params, n_jobs, seed); "constant" is the baseline (training mean)
+LEARNERS: dict[str, Callable] = {
+    "random_forest": _forest(RandomForestRegressor),
+    "extra_trees": _forest(ExtraTreesRegressor),
+    "hist_gradient_boosting": _hist_gradient_boosting,
+    "lightgbm": _lightgbm,
+    "constant": _constant,
+}
+
+
+def make_estimator(name: str, params: dict, n_jobs: int = 1, seed: int = 0):
+    """The registered learner `name` built from its parameter block."""
+    if name not in LEARNERS:
+        raise ValueError(f"unknown learner {name!r} (config model.learner); known: {sorted(LEARNERS)}")
+    try:
+        return LEARNERS[name](dict(params or {}), n_jobs, seed)
+    except TypeError as err:
+        raise ValueError(f"config model.learners.{name}: {err}") from err
+
+
+class LogColumns(TransformerMixin, BaseEstimator):
+    """Natural log of the chosen target columns (the positive ones: M, Izz, μ), others as they are."""
+
+    def __init__(self, columns: tuple[int, ...] = ()):
+        self.columns = columns
+
+    def fit(self, Y, y=None):
+        return self
+
+    def transform(self, Y):
+        Y = np.array(Y, dtype=float, copy=True)
+        cols = list(self.columns)
+        if cols and (Y[:, cols] <= 0).any():
+            raise ValueError("log target of a value <= 0")
+        Y[:, cols] = np.log(Y[:, cols])
+        return Y
+
+    def inverse_transform(self, Y):
+        Y = np.array(Y, dtype=float, copy=True)
+        Y[:, list(self.columns)] = np.exp(Y[:, list(self.columns)])
+        return Y
+
+
+@dataclass
+class Variant:
+    """One estimator configuration: learner, its parameters, feature set and target transform."""
+
+    learner: str
+    params: dict = field(default_factory=dict)
+    feature_set: str = "paper72"
+    log_targets: bool = False
+    friction_output: bool = True
+
+    @property
+    def parameters(self) -> list[str]:
+        return parameter_columns(self.friction_output)
+
+
+#: below this many training pushes a fit runs on one thread: thread start-up and OpenMP
+#: spinning cost more than they save (a 16-push boosting fit: 0.05 s on one thread, 0.5 s on two)
+SMALL_FIT = 2000
+
+#: learners that fit all outputs in one model with a shared criterion: μ gets a model of its
+#: own there, so adding it leaves the method's four-output MORRF as it was
+JOINT = ("random_forest", "extra_trees")
+
+
+class Estimator(RegressorMixin, BaseEstimator):
+    """A variant's learner on its targets: log where asked (M, Izz, μ), then standardised.
+
+    Standardising matters for the forests: their criterion sums over outputs, and unscaled the
+    mass (kg) would swamp Izz (~1e-3 kg·m²) and r (~0.05 m). The log makes a relative error
+    the loss, which is what APD scores.
     """
-    forest = RandomForestRegressor(
-        n_estimators=params["n_estimators"],
-        max_features=params["max_features"],
-        min_samples_leaf=params["min_samples_leaf"],
-        max_depth=params["max_depth"],
-        n_jobs=n_jobs,
-        random_state=seed,
-    )
-    return TransformedTargetRegressor(regressor=forest, transformer=StandardScaler())
 
+    def __init__(self, variant: Variant, n_jobs: int = 1, seed: int = 0):
+        self.variant = variant
+        self.n_jobs = n_jobs
+        self.seed = seed
 
-def training_data(features: pd.DataFrame, pushes: pd.DataFrame, split: pd.DataFrame, which: str):
-    """(push ids, X, Y) of the `which` split ("train" or "test"), rows in push-id order."""
-    ids = split.loc[split["split"] == which, "push_id"]
-    feats = features.set_index("push_id")
-    missing = ids[~ids.isin(feats.index)]
-    if len(missing):
-        raise ValueError(f"no features for {which} push ids {missing.tolist()[:20]}")
-    meta = pushes.set_index("push_id").loc[ids]
-    return ids.to_numpy(), feats.loc[ids].to_numpy(), meta[TARGET_COLUMNS].to_numpy(dtype=float)
+    def _groups(self) -> list[list[int]]:
+        names = self.variant.parameters
+        if self.variant.learner in JOINT and "friction" in names:
+            return [[j for j, p in enumerate(names) if p != "friction"], [names.index("friction")]]
+        return [list(range(len(names)))]
 
+    def _model(self, columns: list[int]) -> TransformedTargetRegressor:
+        v = self.variant
+        names = [v.parameters[j] for j in columns]
+        logged = tuple(j for j, p in enumerate(names) if v.log_targets and p in LOG_SCALE)
+        transformer = make_pipeline(LogColumns(logged), StandardScaler())
+        regressor = make_estimator(v.learner, v.params, self.threads_, self.seed)
+        return TransformedTargetRegressor(regressor=regressor, transformer=transformer, check_inverse=False)
 
-def prediction_frame(ids, truth, pred, pushes: pd.DataFrame) -> pd.DataFrame:
-    """One row per push: push id, its grouping metadata, gt_<parameter> and pred_<parameter>."""
-    meta = pushes.set_index("push_id").loc[ids]
-    out = pd.DataFrame({"push_id": ids})
-    for column in ("dataset", "object", "surface", "friction", "mass_kg", "start_m"):
-        out[column] = meta[column].to_numpy()
-    for j, name in enumerate(PARAMETERS):
-        out[f"gt_{name}"] = truth[:, j]
-        out[f"pred_{name}"] = pred[:, j]
-    return out
+    def fit(self, X, Y):
+        X, Y = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
+        began = time.perf_counter()
+        self.models_ = []
+        self.threads_ = 1 if len(X) < SMALL_FIT else self.n_jobs
+        with threadpool_limits(self.threads_):
+            for columns in self._groups():
+                # one output as a 1-D target: the forests warn on a column vector
+                y = Y[:, columns[0]] if len(columns) == 1 else Y[:, columns]
+                self.models_.append((columns, self._model(columns).fit(X, y)))
+        self.fit_seconds_ = time.perf_counter() - began
+        return self
 
+    def predict(self, X):
+        X = np.asarray(X, dtype=float)
+        out = np.empty((len(X), len(self.variant.parameters)))
+        with threadpool_limits(1 if len(X) < SMALL_FIT else self.n_jobs):
+            for columns, fitted in self.models_:
+                out[:, columns] = fitted.predict(X).reshape(len(X), -1)
+        return out
 
-def cross_validate(features, pushes, split, params: dict, n_jobs: int, seed: int) -> pd.DataFrame:
-    """k-fold CV on the training set (folds from the split); one row per fold × parameter."""
-    ids, X, Y = training_data(features, pushes, split, "train")
-    folds = split.set_index("push_id").loc[ids, "fold"].to_numpy()
-    rows = []
-    for fold in np.unique(folds):
-        held = folds == fold
-        model = make_forest(params, n_jobs, seed).fit(X[~held], Y[~held])
-        preds = prediction_frame(ids[held], Y[held], model.predict(X[held]), pushes)
-        stats = summarize(preds, by=[]).rename(columns={"n_test": "n_validation"})
-        stats.insert(0, "fold", int(fold))
-        rows.append(stats)
-        log.info("fold %d: mean |APD| %s", fold, stats["mean_abs_apd_pct"].round(2).tolist())
-    return pd.concat(rows, ignore_index=True)
-
-
-def fit(features, pushes, split, params: dict, n_jobs: int, seed: int) -> TransformedTargetRegressor:
-    """The final MORRF, fitted on the whole training set."""
-    _, X, Y = training_data(features, pushes, split, "train")
-    return make_forest(params, n_jobs, seed).fit(X, Y)
-
-
-def predict_test(model, features, pushes, split) -> pd.DataFrame:
-    """Predictions for every test push, with ground truth (SI units)."""
-    ids, X, Y = training_data(features, pushes, split, "test")
-    return prediction_frame(ids, Y, model.predict(X), pushes)
+    def single_threaded(self) -> Estimator:
+        """This estimator set to one thread: a saved model should not assume the job's threads."""
+        self.n_jobs = self.threads_ = 1
+        for _, fitted in self.models_:
+            inner = fitted.regressor_
+            for est in [inner, *getattr(inner, "estimators_", [])]:
+                if hasattr(est, "get_params") and "n_jobs" in est.get_params(deep=False):
+                    est.set_params(n_jobs=1)
+        return self

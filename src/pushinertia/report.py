@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from pushinertia import tables as tables_module
 from pushinertia.metrics import LABELS, PARAMETERS
 from pushinertia.tables import HEADERS, comparison_with_paper, fixed2, format_value
 
@@ -35,7 +36,15 @@ PACKAGES = [
     "seaborn",
     "matplotlib",
     "dvc",
+    "lightgbm",
 ]
+
+#: the report's names of the estimator variants (workflow/rules/common.smk variant_spec)
+CONFIGURATION_LABELS = {
+    "model": "configured model",
+    "best": "best configuration",
+    "baseline": "constant guess (training mean)",
+}
 
 _CSS = """
 body { font-family: system-ui, sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em;
@@ -48,6 +57,7 @@ td.worse { background: #fde0dc; } tr.total td { font-weight: bold; }
 .warn { color: #a00; } pre { background: #f6f6f9; padding: 0.8em; overflow-x: auto; }
 figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-style: italic; }
+nav ol { columns: 2; } .summary { background: #f7f8fc; padding: 0.2em 1em 0.8em; border: 1px solid #ccd; }
 """
 
 
@@ -122,7 +132,7 @@ def paper_table_name(key: str, available) -> str | None:
 
 def _overview(statuses: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> str:
     """Datasets, pushes per status, exclusions and test-set sizes."""
-    parts = ["<h2>Overview</h2>"]
+    parts = []
     datasets = list(dict.fromkeys(statuses["dataset"].tolist() if len(statuses) else []))
     for frame in tables.values():
         datasets += [d for d in dict.fromkeys(frame["dataset"]) if d not in datasets]
@@ -179,11 +189,11 @@ def _test_sizes(dataset, tables: dict[str, pd.DataFrame], n_ok: int | None) -> s
     return _table(header, body, numeric=[False, True, True, True])
 
 
-def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame) -> str:
-    """Measured |APD|, bias and MAE per noise level side by side with the paper's numbers."""
+def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame, anchor: str) -> str:
+    """Measured |APD|, bias and MAE per configuration and noise level beside the paper's numbers."""
     paper_name = paper_table_name(name, paper["table"].unique())
     compared = comparison_with_paper(table, paper, paper_name or "")
-    parts = [f"<h2>{esc(name)}</h2>"]
+    parts = [f'<h2 id="{anchor}">{esc(name)}</h2>']
     if paper_name:
         source = paper.loc[paper["table"] == paper_name, "source"]
         ref = f" Source: {source.iloc[0]}." if "source" in paper and len(source) else ""
@@ -194,67 +204,73 @@ def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame) -> 
         "<p>|APD|: absolute average percent difference per test push, mean ± std (ddof 0) "
         "over the test pushes. Bias: mean signed APD (positive = under-estimation). "
         "Δ: measured − paper mean |APD| in percentage points; red cells are worse than "
-        "the paper.</p>"
+        "the paper. Coverage: share of test pushes inside their 90% interval.</p>"
     )
-    flags = []
-    for dataset, by_dataset in compared.groupby("dataset", sort=False):
-        levels = sorted(by_dataset["noise_level"].unique())
-        group_header = [("", 1)] + [(f"Noise level {_noise(lv)}", 4) for lv in levels]
-        group_header.append(("Paper", 1))
-        header = ["Parameter"] + ["|APD| (%)", "Bias (%)", "MAE", "Δ (pp)"] * len(levels)
-        header.append("|APD| (%)")
-        body, classes = [], []
-        for parameter in PARAMETERS:
-            rows = by_dataset[by_dataset["parameter"] == parameter]
-            if not len(rows):
-                continue
-            row, cls = [LABELS[parameter]], [""]
-            for level in levels:
-                hit = rows[rows["noise_level"] == level]
-                if not len(hit):
-                    row += [""] * 4
-                    cls += [""] * 4
-                    continue
-                r = hit.iloc[0]
-                worse = bool(r["worse_than_paper"])
-                row += [
-                    f"{r['mean_abs_apd_pct']:.2f} ± {r['std_abs_apd_pct']:.2f}",
-                    fixed2(r["bias_apd_pct"]),
-                    f"{format_value('mae', r['mae'])} {r['mae_unit']}",
-                    "" if pd.isna(r["difference_pp"]) else f"{r['difference_pp']:+.2f}",
-                ]
-                cls += ["worse" if worse else "", "", "", "worse" if worse else ""]
-                if worse:
-                    flags.append(
-                        f"{LABELS[parameter]} ({dataset}, noise level {_noise(level)}): "
-                        f"measured mean |APD| {r['mean_abs_apd_pct']:.2f} % is worse than "
-                        f"the paper's {r['paper_mean_abs_apd_pct']:.2f} % "
-                        f"(+{r['difference_pp']:.2f} percentage points)."
-                    )
-            first = rows.iloc[0]
-            has_paper = not pd.isna(first["paper_mean_abs_apd_pct"])
-            row.append(
-                f"{first['paper_mean_abs_apd_pct']:.2f} ± {first['paper_std_abs_apd_pct']:.2f}"
-                if has_paper
-                else "—"
-            )
-            cls.append("")
-            body.append(row)
-            classes.append(cls)
-        parts.append(f"<h3>Dataset {esc(dataset)}</h3>")
-        numeric = [False] + [True] * (len(header) - 1)
-        parts.append(_table(header, body, group_header=group_header, numeric=numeric, cell_classes=classes))
-    if flags:
-        parts.append('<p class="warn"><strong>Worse than the paper:</strong></p>')
-        parts.append("<ul>" + "".join(f'<li class="warn">{esc(f)}</li>' for f in flags) + "</ul>")
-    elif paper_name:
-        parts.append("<p>No parameter is worse than the paper at any noise level.</p>")
+    n_worse = 0
+    configurations = compared["configuration"].unique() if "configuration" in compared else [None]
+    for configuration in configurations:
+        sub = compared if configuration is None else compared[compared["configuration"] == configuration]
+        for dataset, by_dataset in sub.groupby("dataset", sort=False):
+            html_table, worse = _paper_table(by_dataset)
+            n_worse += worse
+            label = f" — {CONFIGURATION_LABELS.get(configuration, configuration)}" if configuration else ""
+            parts.append(f"<h3>Dataset {esc(dataset)}{esc(label)}</h3>")
+            parts.append(html_table)
+    if paper_name:
+        parts.append(
+            f'<p class="{"warn" if n_worse else ""}">{n_worse} cell(s) worse than the paper (red).</p>'
+        )
     return "\n".join(parts)
+
+
+def _paper_table(by_dataset: pd.DataFrame) -> tuple[str, int]:
+    levels = sorted(by_dataset["noise_level"].unique())
+    group_header = [("", 1)] + [(f"Noise level {_noise(lv)}", 5) for lv in levels]
+    group_header.append(("Paper", 1))
+    header = ["Parameter"] + ["|APD| (%)", "Bias (%)", "MAE", "Δ (pp)", "Coverage (%)"] * len(levels)
+    header.append("|APD| (%)")
+    body, classes, n_worse = [], [], 0
+    for parameter in PARAMETERS:
+        rows = by_dataset[by_dataset["parameter"] == parameter]
+        if not len(rows):
+            continue
+        row, cls = [LABELS[parameter]], [""]
+        for level in levels:
+            hit = rows[rows["noise_level"] == level]
+            if not len(hit):
+                row += [""] * 5
+                cls += [""] * 5
+                continue
+            r = hit.iloc[0]
+            worse = bool(r["worse_than_paper"])
+            n_worse += worse
+            coverage = r.get("coverage_pct", float("nan"))
+            row += [
+                f"{r['mean_abs_apd_pct']:.2f} ± {r['std_abs_apd_pct']:.2f}",
+                fixed2(r["bias_apd_pct"]),
+                f"{format_value('mae', r['mae'])} {r['mae_unit']}".strip(),
+                "" if pd.isna(r["difference_pp"]) else f"{r['difference_pp']:+.2f}",
+                "" if pd.isna(coverage) else f"{coverage:.1f}",
+            ]
+            cls += ["worse" if worse else "", "", "", "worse" if worse else "", ""]
+        first = rows.iloc[0]
+        has_paper = not pd.isna(first["paper_mean_abs_apd_pct"])
+        row.append(
+            f"{first['paper_mean_abs_apd_pct']:.2f} ± {first['paper_std_abs_apd_pct']:.2f}"
+            if has_paper
+            else "—"
+        )
+        cls.append("")
+        body.append(row)
+        classes.append(cls)
+    numeric = [False] + [True] * (len(header) - 1)
+    return _table(header, body, group_header=group_header, numeric=numeric, cell_classes=classes), n_worse
 
 
 def cv_summary(cv: pd.DataFrame) -> pd.DataFrame:
     """Mean, std (ddof 1) over folds of the fold mean |APD| (%) per noise level, parameter."""
-    grouped = cv.groupby(["dataset", "noise_level", "parameter"], sort=True)
+    keys = ["dataset", "variant", "noise_level"] if "variant" in cv else ["dataset", "noise_level"]
+    grouped = cv.groupby([*keys, "parameter"], sort=True)
     summary = grouped.agg(
         folds=("fold", "nunique"),
         n_validation=("n_validation", "sum"),
@@ -264,21 +280,23 @@ def cv_summary(cv: pd.DataFrame) -> pd.DataFrame:
     ).reset_index()
     order = {name: i for i, name in enumerate(PARAMETERS)}
     summary["_o"] = summary["parameter"].map(order)
-    return summary.sort_values(["dataset", "noise_level", "_o"]).drop(columns="_o")
+    return summary.sort_values([*keys, "_o"]).drop(columns="_o")
 
 
 def _cv_section(cv_csvs: list[str]) -> str:
-    parts = ["<h2>Cross-validation</h2>"]
+    parts = ['<h2 id="cv">Cross-validation</h2>']
     if not cv_csvs:
         return parts[0] + "\n<p>No cross-validation results were given.</p>"
     summary = cv_summary(pd.concat([pd.read_csv(p) for p in cv_csvs], ignore_index=True))
     parts.append(
         "<p>k-fold cross-validation on the training pushes: for each fold the mean |APD| over "
         "its validation pushes; shown is the mean and the standard deviation (ddof 1) of that "
-        "value over the folds. n validation: validation pushes summed over folds.</p>"
+        "value over the folds. n validation: validation pushes summed over folds. A configuration "
+        "with compare.best.calibration_folds runs only that many folds (for its intervals).</p>"
     )
     header = [
         "Dataset",
+        "Configuration",
         "Noise level",
         "Parameter",
         "Folds",
@@ -290,6 +308,7 @@ def _cv_section(cv_csvs: list[str]) -> str:
     body = [
         [
             str(r.dataset),
+            CONFIGURATION_LABELS.get(getattr(r, "variant", ""), getattr(r, "variant", "")),
             _noise(r.noise_level),
             LABELS.get(r.parameter, r.parameter),
             str(int(r.folds)),
@@ -300,7 +319,7 @@ def _cv_section(cv_csvs: list[str]) -> str:
         ]
         for r in summary.itertuples()
     ]
-    parts.append(_table(header, body, numeric=[False, True, False] + [True] * 5))
+    parts.append(_table(header, body, numeric=[False, False, True, False] + [True] * 5))
     return "\n".join(parts)
 
 
@@ -326,7 +345,7 @@ def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:
     if not self_check_csv:
         return ""
     checks = pd.read_csv(self_check_csv)
-    parts = ["<h2>M-Cube ingest self-check</h2>"]
+    parts = ['<h2 id="mcube">M-Cube ingest self-check</h2>']
     if not len(checks):
         return parts[0] + "\n<p>No M-Cube file was found.</p>"
     n_files, rate = mcube_ingest_rate(checks, benchmarks)
@@ -410,7 +429,7 @@ def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
 
 
 def _health_section(benchmarks: list[str]) -> str:
-    parts = ["<h2>Run health (Snakemake benchmarks)</h2>"]
+    parts = ['<h2 id="health">Run health (Snakemake benchmarks)</h2>']
     summary = benchmark_summary(benchmarks)
     if not len(summary):
         return parts[0] + "\n<p>No benchmark files were given.</p>"
@@ -451,6 +470,157 @@ def software_versions() -> dict[str, str]:
     return versions
 
 
+def describe(variant: dict) -> str:
+    """One line naming a configuration: learner, feature set, targets."""
+    targets = "log M, log Izz, log μ" if variant.get("log_targets") else "raw targets"
+    return f"{variant['learner']}, {variant['features']} features, {targets}"
+
+
+def _pivot(frame: pd.DataFrame, keys: list[str]) -> tuple[list[str], list[list[str]]]:
+    """One row per label: mean |APD| per parameter, CoM y MAE and off-centre |APD|, coverage."""
+    parameters = [p for p in PARAMETERS if p in set(frame["parameter"])]
+    header = [HEADERS.get(k, k) for k in keys] + [f"{LABELS[p]} |APD| (%)" for p in parameters]
+    header += [
+        "CoM y MAE (mm)",
+        "CoM y |APD|, |ry| ≥ 1 mm (%)",
+        "Coverage (%) " + "/".join(LABELS[p] for p in parameters),
+    ]
+    if "fit_s" in frame:
+        header.append("Fit time (s)")
+    body = []
+    for values, part in frame.groupby(keys, sort=False):
+        values = values if isinstance(values, tuple) else (values,)
+        by = part.set_index("parameter")
+        row = [format_value(k, v) for k, v in zip(keys, values, strict=True)]
+        row += [f"{by.at[p, 'mean_abs_apd_pct']:.2f} ± {by.at[p, 'std_abs_apd_pct']:.2f}" for p in parameters]
+        row.append(f"{by.at['com_y', 'mae']:.3f}" if "com_y" in by.index else "")
+        row.append(f"{by.at['com_y', 'offcentre_abs_apd_pct']:.2f}" if "com_y" in by.index else "")
+        cover = [by.at[p, "coverage_pct"] for p in parameters]
+        row.append("/".join("–" if pd.isna(c) else f"{c:.0f}" for c in cover))
+        if "fit_s" in frame:
+            row.append(f"{part['fit_s'].iloc[0]:.1f}")
+        body.append(row)
+    return header, body
+
+
+def _headline(protocols: pd.DataFrame, paper: pd.DataFrame, level: float) -> str:
+    """The headline table of one dataset: each protocol's configurations, and the paper's."""
+    parts = []
+    table = protocols[protocols["noise_level"].round(6) == round(level, 6)].copy()
+    table["configuration"] = table["configuration"].map(lambda c: CONFIGURATION_LABELS.get(c, c))
+    for dataset, sub in table.groupby("dataset", sort=False):
+        header, body = _pivot(sub, ["protocol", "configuration"])
+        paper_name = {"sim": "table1", "mcube": "table2"}.get(dataset)
+        ref = paper[paper["table"] == paper_name].set_index("parameter") if paper_name else pd.DataFrame()
+        if len(ref):
+            row = ["paper", "the method's MORRF, as published"]
+            for h in header[2:]:
+                name = next((p for p in PARAMETERS if h == f"{LABELS[p]} |APD| (%)"), None)
+                hit = name is not None and name in ref.index
+                row.append(
+                    f"{ref.at[name, 'mean_abs_apd_pct']:.2f} ± {ref.at[name, 'std_abs_apd_pct']:.2f}"
+                    if hit
+                    else "—"
+                )
+            body.append(row)
+        parts.append(f"<h3>Dataset {esc(dataset)}</h3>")
+        parts.append(_table(header, body, numeric=[False, False] + [True] * (len(header) - 2)))
+    return "\n".join(parts)
+
+
+def _summary_section(
+    protocol_csvs: list[str], paper: pd.DataFrame, figure: str | None, config: dict, checks: pd.DataFrame
+) -> str:
+    parts = ['<section class="summary"><h2 id="summary">Summary</h2>']
+    if not protocol_csvs:
+        return parts[0] + "<p>No protocol comparison was run.</p></section>"
+    protocols = pd.concat([pd.read_csv(p) for p in protocol_csvs], ignore_index=True)
+    level = float(protocols["noise_level"].min())
+    model = dict(config.get("model", {}), features=config.get("features", {}).get("set", "paper72"))
+    best = (config.get("compare") or {}).get("best")
+    text = f"Noise ±{level:.0%}. Configured model: {describe(model)}"
+    if model.get("learner") == "random_forest" and model["features"] == "paper72":
+        text += " (the method's MORRF)"
+    if best:
+        text += f". Best configuration (compare.best): {describe(best)}"
+    text += (
+        ". Mean |APD| ± std over the pushes each protocol tests; the constant guess predicts the "
+        "training mean and shows what the estimators add beyond it."
+    )
+    parts.append(f"<p>{esc(text)}</p>")
+    if len(checks):
+        met = int(checks["met"].sum())
+        parts.append(
+            f'<p class="{"" if met == len(checks) else "warn"}">Accuracy targets: {met} of {len(checks)} met '
+            '(see <a href="#targets">Accuracy targets</a>).</p>'
+        )
+    parts.append(_headline(protocols, paper, level))
+    if figure:
+        data = base64.b64encode(Path(figure).read_bytes()).decode("ascii")
+        parts.append(
+            f'<figure><img src="data:image/png;base64,{data}" alt="summary">'
+            "<figcaption>Mean |APD| per parameter by protocol and configuration.</figcaption></figure>"
+        )
+    parts.append("</section>")
+    return "\n".join(parts)
+
+
+def _targets_section(checks: pd.DataFrame) -> str:
+    parts = ['<h2 id="targets">Accuracy targets</h2>']
+    if not len(checks):
+        return parts[0] + "\n<p>No target applies to the datasets and noise levels of this run.</p>"
+    parts.append(
+        "<p>Targets of the estimator issue, read from this run's own tables "
+        "(resources/accuracy_targets.csv); increase_pp is the mean |APD| at this noise level "
+        "minus the lowest level's.</p>"
+    )
+    header = ["Dataset", "Protocol", "Noise level", "Parameter", "Metric", "Target", "Measured", "Met"]
+    body, classes = [], []
+    for r in checks.itertuples(index=False):
+        body.append(
+            [
+                r.dataset,
+                r.protocol,
+                _noise(r.noise_level),
+                LABELS[r.parameter],
+                r.metric,
+                f"{r.target:g}",
+                f"{r.measured:.2f}",
+                "yes" if r.met else "no",
+            ]
+        )
+        classes.append([""] * 6 + ["" if r.met else "worse"] * 2)
+    parts.append(_table(header, body, numeric=[False] * 5 + [True, True, False], cell_classes=classes))
+    return "\n".join(parts)
+
+
+def _comparisons_section(comparison_tables: dict[str, str]) -> str:
+    parts = ['<h2 id="comparisons">Comparisons: protocols, learners, feature ablation</h2>']
+    parts.append(
+        "<p>Protocols: paper (the method's split), heldout_objects (grouped folds by object), "
+        "heldout_friction (one μ level / M-Cube surface left out), heldout_mass (interior mass levels held "
+        "out). Learners: the best configuration's features and targets, one fit on the paper split, fit "
+        "time of that fit. Ablation: the best configuration's learner on each feature set. Coverage: share "
+        "of tested pushes inside their 90% split-conformal interval (– where not calibrated).</p>"
+    )
+    for heading, path in comparison_tables.items():
+        frame = pd.read_csv(path)
+        keys = [c for c in ("protocol", "configuration", "learner", "feature_set") if c in frame]
+        frame = frame.assign(**{c: frame[c].map(lambda v: CONFIGURATION_LABELS.get(v, v)) for c in keys})
+        for level, sub in frame.groupby("noise_level", sort=True):
+            header, body = _pivot(sub, keys)
+            parts.append(f"<h3>{esc(heading)}, noise ±{float(level):.0%}</h3>")
+            parts.append(
+                _table(header, body, numeric=[False] * len(keys) + [True] * (len(header) - len(keys)))
+            )
+    return "\n".join(parts)
+
+
+def _toc(sections: list[tuple[str, str]]) -> str:
+    items = "".join(f'<li><a href="#{anchor}">{esc(title)}</a></li>' for anchor, title in sections)
+    return f"<nav><h2>Contents</h2><ol>{items}</ol></nav>"
+
+
 # --------------------------------------------------------------------------- entry point
 
 
@@ -464,27 +634,34 @@ def build_report(
     status_csvs: list[str] | None = None,
     cv_csvs: list[str] | None = None,
     extra_tables: dict[str, str] | None = None,
+    comparison_tables: dict[str, str] | None = None,
+    summary_figure: str | None = None,
+    targets_csv: str | None = None,
     benchmarks: list[str] | None = None,
     config: dict | None = None,
     notes: list[str] | None = None,
     mcube_self_check: str | None = None,
 ) -> None:
-    """Write one self-contained HTML report.
+    """Write one self-contained HTML report: a one-screen summary, contents, then the detail.
 
     Parameters
     ----------
     out_html : output file.
     title : page title.
-    tables : heading -> summary CSV (``metrics.summarize`` by dataset, noise_level). A heading
-        naming a paper table ("table1", "Table 1", "Table I") is compared with that table.
+    tables : heading -> Table I / II / cross-test CSV (per configuration, noise level,
+        parameter). A heading naming a paper table ("Table I") is compared with that table.
     paper_csv : resources/paper_results.csv.
     figures : caption -> PNG, embedded as base64.
     status_csvs : per-dataset push status summaries (dataset, status, n_pushes[, reason]).
     cv_csvs : per-fold cross-validation summaries.
     extra_tables : heading -> CSV shown as is (numbers formatted).
+    comparison_tables : heading -> comparison CSV (protocols, learners, ablation); the
+        headings containing "Protocols" feed the summary.
+    summary_figure : the opening figure (PNG).
+    targets_csv : resources/accuracy_targets.csv, checked against the best configuration.
     benchmarks : Snakemake benchmark TSVs under results/benchmarks/<rule>/.
     config : the Snakemake config, shown as YAML.
-    notes : free-text remarks, listed at the top.
+    notes : free-text remarks on the data.
     mcube_self_check : results/mcube/self_check.csv (one row per surface × shape), if M-Cube ran.
     """
     paper = pd.read_csv(paper_csv)
@@ -495,18 +672,49 @@ def build_report(
         if status_list
         else pd.DataFrame(columns=["dataset", "status", "n_pushes"])
     )
+    comparison_tables = dict(comparison_tables or {})
+    protocol_csvs = [p for h, p in comparison_tables.items() if "Protocols" in h]
+    checks = pd.DataFrame()
+    if targets_csv and protocol_csvs:
+        protocols = pd.concat([pd.read_csv(p) for p in protocol_csvs], ignore_index=True)
+        paper_tables = [f for f in table_frames.values() if "configuration" in f]
+        combined = pd.concat(paper_tables, ignore_index=True) if paper_tables else pd.DataFrame()
+        checks = tables_module.target_check(pd.read_csv(targets_csv), protocols, combined, "best")
+    sections = [(f"table-{i}", name) for i, name in enumerate(table_frames)]
+    anchors = [
+        ("targets", "Accuracy targets"),
+        *sections,
+        ("comparisons", "Comparisons: protocols, learners, feature ablation"),
+        ("cv", "Cross-validation"),
+        ("data", "Data: pushes used and excluded"),
+        ("mcube", "M-Cube ingest self-check"),
+        ("extra", "Further tables"),
+        ("figures", "Figures"),
+        ("health", "Run health"),
+        ("config", "Configuration and software"),
+    ]
+    config = config or {}
     body = [f"<h1>{esc(title)}</h1>"]
-    if notes:
-        body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>")
-    body.append(_overview(statuses, table_frames))
-    body += [_comparison_section(name, frame, paper) for name, frame in table_frames.items()]
+    body.append(_summary_section(protocol_csvs, paper, summary_figure, config, checks))
+    body.append(_toc(anchors if mcube_self_check else [a for a in anchors if a[0] != "mcube"]))
+    body.append(_targets_section(checks))
+    body += [
+        _comparison_section(name, frame, paper, anchor)
+        for (anchor, _), (name, frame) in zip(sections, table_frames.items(), strict=True)
+    ]
+    body.append(_comparisons_section(comparison_tables))
     body.append(_cv_section(list(cv_csvs or [])))
+    data = ['<h2 id="data">Data: pushes used and excluded</h2>']
+    if notes:
+        data.append("<ul>" + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>")
+    data.append(_overview(statuses, table_frames))
+    body.append("\n".join(data))
     body.append(_mcube_section(mcube_self_check, list(benchmarks or [])))
-    body.append(_extra_section(dict(extra_tables or {})))
-    body.append(_figure_section(dict(figures or {})))
+    body.append('<div id="extra"></div>' + _extra_section(dict(extra_tables or {})))
+    body.append('<div id="figures"></div>' + _figure_section(dict(figures or {})))
     body.append(_health_section(list(benchmarks or [])))
-    config_yaml = yaml.safe_dump(_plain(config or {}), sort_keys=False, allow_unicode=True)
-    body.append(f"<h2>Configuration</h2>\n<pre>{esc(config_yaml)}</pre>")
+    config_yaml = yaml.safe_dump(_plain(config), sort_keys=False, allow_unicode=True)
+    body.append(f'<h2 id="config">Configuration</h2>\n<pre>{esc(config_yaml)}</pre>')
     versions = software_versions()
     body.append("<h2>Software versions</h2>")
     body.append(_table(["Package", "Version"], [[k, v] for k, v in versions.items()]))

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from pushinertia.metrics import LABELS, PARAMETERS
+from pushinertia.metrics import LABELS, PARAMETERS, summarize
 
 #: column -> human-readable header (units in the header, not in the cells)
 HEADERS = {
@@ -34,6 +34,14 @@ HEADERS = {
     "paper_std_abs_apd_pct": "Paper std |APD| (%)",
     "difference_pp": "Difference (pp)",
     "worse_than_paper": "Worse than paper",
+    "configuration": "Configuration",
+    "protocol": "Protocol",
+    "learner": "Learner",
+    "feature_set": "Feature set",
+    "offcentre_abs_apd_pct": "Mean |APD|, |ry| ≥ 1 mm (%)",
+    "coverage_pct": "Interval coverage (%)",
+    "mean_width": "Mean interval width",
+    "fit_s": "Fit time (s)",
     # the M-Cube ingest's self-check (mcube.ingest.check_summary)
     "shape": "Shape",
     "n_files": "Files in store",
@@ -73,7 +81,7 @@ def format_value(column: str, value) -> str:
         return str(int(value))
     if isinstance(value, float) or (hasattr(value, "dtype") and value.dtype.kind == "f"):
         value = float(value)
-        if column == "mae" or column.startswith("mae_") or column.endswith("_mae"):
+        if column in ("mae", "mean_width") or column.startswith("mae_") or column.endswith("_mae"):
             return f"{value:.3g}"
         if column == "noise_level":
             return f"{value:g}"
@@ -196,3 +204,69 @@ def comparison_with_paper(table: pd.DataFrame, paper: pd.DataFrame, table_name: 
     merged["_order"] = merged["parameter"].map(order)
     merged = merged.sort_values([*keys, "_order"], kind="stable").drop(columns="_order")
     return merged.reset_index(drop=True)
+
+
+def labelled_summary(
+    frames: list[pd.DataFrame], labels: list[dict], by: list[str], fits: list[pd.DataFrame] | None = None
+) -> pd.DataFrame:
+    """``metrics.summarize`` of each prediction frame, its labels as leading columns, in entry order.
+
+    fits : per frame, the fit records of the run that made it (fold, n_train, fit_s); adds fit_s,
+        the seconds of the fit behind the predictions: the final fit (fold −1) for a test set,
+        the mean over folds for out-of-fold predictions.
+    """
+    order = {name: i for i, name in enumerate(PARAMETERS)}
+    rows = []
+    for i, (frame, label) in enumerate(zip(frames, labels, strict=True)):
+        table = summarize(frame, by=by)
+        table = table.sort_values(
+            [*by, "parameter"], key=lambda c: c.map(order) if c.name == "parameter" else c, kind="stable"
+        )
+        for k, (name, value) in enumerate(label.items()):
+            table.insert(k, name, value)
+        if fits is not None:
+            record = fits[i]
+            final = record[record["fold"] == -1]
+            tested_by_final = "fold" in frame and (frame["fold"] == -1).all()
+            source = final if tested_by_final and len(final) else record[record["fold"] >= 0]
+            table["fit_s"] = float(source["fit_s"].mean()) if len(source) else float("nan")
+        rows.append(table)
+    return pd.concat(rows, ignore_index=True)
+
+
+def target_check(
+    targets: pd.DataFrame, protocols: pd.DataFrame, table: pd.DataFrame, configuration: str
+) -> pd.DataFrame:
+    """Each accuracy target beside what the run measured for `configuration`.
+
+    targets : resources/accuracy_targets.csv (dataset, protocol, noise_level, parameter, metric,
+        target). metric is a column of the summaries (mean_abs_apd_pct, mae) or increase_pp: the
+        mean |APD| at this noise level minus the one at the lowest level (Table I / II).
+    protocols : the datasets' protocol tables; table : the datasets' Tables I / II.
+    Rows whose dataset, protocol or noise level did not run are left out.
+    """
+    rows = []
+    for t in targets.itertuples(index=False):
+        if t.metric == "increase_pp":
+            part = table[(table["dataset"] == t.dataset) & (table["configuration"] == configuration)]
+            part = part[part["parameter"] == t.parameter]
+            low = part[part["noise_level"] == part["noise_level"].min()]
+            here = part[part["noise_level"].round(6) == round(float(t.noise_level), 6)]
+            if not len(low) or not len(here):
+                continue
+            measured = float(here["mean_abs_apd_pct"].iloc[0] - low["mean_abs_apd_pct"].iloc[0])
+        else:
+            part = protocols[
+                (protocols["dataset"] == t.dataset)
+                & (protocols["protocol"] == t.protocol)
+                & (protocols["configuration"] == configuration)
+                & (protocols["parameter"] == t.parameter)
+                & (protocols["noise_level"].round(6) == round(float(t.noise_level), 6))
+            ]
+            if not len(part):
+                continue
+            measured = float(part[t.metric].iloc[0])
+        rows.append(
+            {**t._asdict(), "configuration": configuration, "measured": measured, "met": measured <= t.target}
+        )
+    return pd.DataFrame(rows)

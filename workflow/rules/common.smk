@@ -1,6 +1,8 @@
-# Shared helpers: config validation, wildcard constraints and the input functions the rules use.
+# Shared helpers: config validation, the dataset sheet, estimator variants, wildcard
+# constraints and the input functions the rules use.
 from pathlib import Path
 
+import pandas as pd
 from snakemake.utils import validate
 
 validate(config, schema="../schemas/config.schema.yaml")
@@ -13,33 +15,114 @@ if MCUBE["source"] == "path" and not MCUBE["root"]:
 if MCUBE["source"] == "path" and not Path(MCUBE["root"]).is_dir():
     raise ValueError(f"config key mcube.root: {MCUBE['root']} is not a directory")
 
-# Table and figure numbers follow the paper: the simulated set is Table I / Fig. 5,
-# the M-Cube set Table II / Fig. 6. The cross-test trains on sim and tests on M-Cube.
-TABLE_OF = {"sim": "table1", "mcube": "table2", "sim_to_mcube": "cross_sim_to_mcube"}
-FIGURE_OF = {"sim": "fig5", "mcube": "fig6"}
-TITLE_OF = {
-    "sim": "Table I",
-    "mcube": "Table II",
-    "sim_to_mcube": "Cross-test: trained on sim, tested on every M-Cube push",
-}
-DATASET_OF_TABLE = {table: dataset for dataset, table in TABLE_OF.items()}
-DATASET_OF_FIGURE = {figure: dataset for dataset, figure in FIGURE_OF.items()}
-GROUP_LABEL = {
-    "sim": "Cube–table friction coefficient μ",
-    "mcube": "Surface",
-}
+# The dataset sheet: one row per dataset (and per cross-test), with its table and figure
+# keys, titles and grouping columns. A new dataset is a new row there (see the README).
+SHEET_FILE = "config/datasets.tsv"
+SHEET = pd.read_csv(SHEET_FILE, sep="\t", dtype=str, keep_default_na=False).set_index(
+    "dataset"
+)
 DATASETS = config["datasets"]
-# prediction sets: every dataset, and the cross-test when both datasets run
-PREDICTED = DATASETS + (["sim_to_mcube"] if {"sim", "mcube"} <= set(DATASETS) else [])
+for _dataset in DATASETS:
+    if _dataset not in SHEET.index or SHEET.at[_dataset, "trains_on"] != _dataset:
+        raise ValueError(
+            f"config key datasets: {_dataset!r} has no row in {SHEET_FILE}"
+        )
+# prediction sets: every dataset, and each cross-test whose two datasets both run
+PREDICTED = [
+    d
+    for d in SHEET.index
+    if d in DATASETS
+    or (
+        SHEET.at[d, "trains_on"] != d
+        and {SHEET.at[d, "trains_on"], SHEET.at[d, "tests_on"]} <= set(DATASETS)
+    )
+]
+CROSS = [d for d in PREDICTED if d not in DATASETS]
 NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
+
+MODEL = config["model"]
+COMPARE = config["compare"]
+COMPARE_NOISE = [f"{level:g}" for level in COMPARE["noise_levels"]]
+if not set(COMPARE_NOISE) <= set(NOISE):
+    raise ValueError(
+        f"config key compare.noise_levels: {COMPARE['noise_levels']} must be among "
+        f"noise.levels {config['noise']['levels']}"
+    )
+if MODEL["learner"] == "constant":
+    raise ValueError(
+        "config key model.learner: 'constant' is the baseline, not a model"
+    )
+PROTOCOLS = COMPARE["protocols"]
+# the report's headline configurations, and the baseline computed the same way
+CONFIGURATIONS = ["model", "best"]
+HEADLINE = CONFIGURATIONS + ["baseline"]
+
+
+def _variant(learner, feature_set, log_targets, calibration_folds):
+    return {
+        "learner": learner,
+        "params": dict(MODEL["learners"][learner]),
+        "feature_set": feature_set,
+        "log_targets": log_targets,
+        "friction_output": MODEL["friction_output"],
+        "calibration_folds": calibration_folds,
+    }
+
+
+def variant_spec(name):
+    """An estimator variant by its wildcard name: model (the configured estimator, the
+    method's MORRF by default), best (compare.best), baseline (the training mean),
+    learner_<name> and features_<set> (best with one thing changed, fitted once)."""
+    best = COMPARE["best"]
+    if name == "model":
+        return _variant(
+            MODEL["learner"],
+            config["features"]["set"],
+            MODEL["log_targets"],
+            MODEL["calibration_folds"],
+        )
+    if name == "best":
+        return _variant(
+            best["learner"],
+            best["features"],
+            best["log_targets"],
+            best["calibration_folds"],
+        )
+    if name == "baseline":
+        return _variant("constant", "paper72", False, MODEL["calibration_folds"])
+    if name.startswith("learner_"):
+        return _variant(
+            name[len("learner_") :], best["features"], best["log_targets"], 0
+        )
+    if name.startswith("features_"):
+        return _variant(
+            best["learner"], name[len("features_") :], best["log_targets"], 0
+        )
+    raise ValueError(f"unknown estimator variant {name!r}")
+
+
+def learner_variant(learner):
+    return "best" if learner == COMPARE["best"]["learner"] else f"learner_{learner}"
+
+
+def ablation_variant(feature_set):
+    return (
+        "best"
+        if feature_set == COMPARE["best"]["features"]
+        else f"features_{feature_set}"
+    )
 
 
 wildcard_constraints:
-    dataset="sim|mcube",
+    dataset="|".join(DATASETS) or "none",
+    cross="|".join(CROSS) or "none",
     scatteritem=r"[0-9]+-of-[0-9]+",
     noise=r"[0-9.]+",
-    table="|".join(DATASET_OF_TABLE),
-    figure="|".join(DATASET_OF_FIGURE),
+    protocol="|".join(["paper", "heldout_objects", "heldout_friction", "heldout_mass"]),
+    variant=r"model|best|baseline|learner_[a-z_]+|features_[a-z0-9_]+",
+    comparison="protocols|learners|ablation",
+    table="|".join(SHEET["table"]),
+    figure="|".join(f for f in SHEET["figure"] if f),
 
 
 scattergather:
@@ -51,6 +134,14 @@ scattergather:
 def shard_index(wildcards):
     """Zero-based shard number from Snakemake's scatter item '<k>-of-<n>'."""
     return int(wildcards.scatteritem.split("-of-")[0]) - 1
+
+
+def sheet(dataset, column):
+    return SHEET.at[dataset, column]
+
+
+def dataset_of(column, value):
+    return SHEET.index[SHEET[column] == value][0]
 
 
 def mcube_ingest_settings():
@@ -69,32 +160,128 @@ def mcube_shard_files(kind, ext):
     return gather.mcube(f"results/mcube/shards/{{scatteritem}}_{kind}.{ext}")
 
 
-def predictions_of(dataset):
-    return expand(
-        "results/predictions/{dataset}/noise{noise}.csv", dataset=dataset, noise=NOISE
-    )
+def predictions(dataset, variant, noise, protocol="paper"):
+    """Predictions of one variant: a dataset's under a protocol, or a cross-test's."""
+    if dataset in CROSS:
+        return f"results/evaluations/{dataset}/{variant}/noise{noise}.csv"
+    return f"results/evaluations/{dataset}/{protocol}/{variant}/noise{noise}.csv"
+
+
+def noise_level(wildcards):
+    return float(wildcards.noise)
+
+
+# ------------------------------------------------------------------ estimator rules
+
+
+def variant_params(wildcards):
+    return variant_spec(wildcards.variant)
+
+
+def evaluate_model(wildcards):
+    """The paper protocol predicts the test set with the trained bundle; the held-out
+    protocols fit their own folds."""
+    if wildcards.protocol != "paper":
+        return []
+    return f"results/models/{wildcards.dataset}/{wildcards.variant}/noise{wildcards.noise}.joblib"
+
+
+def cross_model(wildcards):
+    dataset = sheet(wildcards.cross, "trains_on")
+    return f"results/models/{dataset}/{wildcards.variant}/noise{wildcards.noise}.joblib"
+
+
+def cross_features(wildcards):
+    return f"results/features/{sheet(wildcards.cross, 'tests_on')}/noise{wildcards.noise}.h5"
+
+
+def cross_pushes(wildcards):
+    return f"results/{sheet(wildcards.cross, 'tests_on')}/pushes.h5"
+
+
+# ------------------------------------------------------------------ tables and figures
+
+
+def table_entries(table):
+    """(predictions file, labels) of Table I / II / a cross-test: model and best per level."""
+    dataset = dataset_of("table", table)
+    return [
+        (predictions(dataset, variant, noise), {"configuration": variant})
+        for variant in CONFIGURATIONS
+        for noise in NOISE
+    ]
+
+
+def comparison_entries(dataset, comparison):
+    """(predictions file, labels) of one comparison table of a dataset."""
+    if comparison == "protocols":
+        return [
+            (
+                predictions(dataset, v, n, protocol),
+                {"protocol": protocol, "configuration": v},
+            )
+            for protocol in PROTOCOLS
+            for v in HEADLINE
+            for n in COMPARE_NOISE
+        ]
+    if comparison == "learners":
+        return [
+            (predictions(dataset, learner_variant(name), n), {"learner": name})
+            for name in COMPARE["learners"]
+            for n in COMPARE_NOISE
+        ]
+    return [
+        (predictions(dataset, ablation_variant(name), n), {"feature_set": name})
+        for name in COMPARE["ablation"]
+        for n in COMPARE_NOISE
+    ]
+
+
+def fits_of(prediction_csv):
+    return prediction_csv.replace(".csv", "_fits.csv")
 
 
 def table_predictions(wildcards):
-    return predictions_of(DATASET_OF_TABLE[wildcards.table])
+    return [path for path, _ in table_entries(wildcards.table)]
+
+
+def table_labels(wildcards):
+    return [labels for _, labels in table_entries(wildcards.table)]
+
+
+def comparison_predictions(wildcards):
+    return [p for p, _ in comparison_entries(wildcards.dataset, wildcards.comparison)]
+
+
+def comparison_fits(wildcards):
+    return [
+        fits_of(p)
+        for p, _ in comparison_entries(wildcards.dataset, wildcards.comparison)
+        if wildcards.dataset not in CROSS
+    ]
+
+
+def comparison_labels(wildcards):
+    return [l for _, l in comparison_entries(wildcards.dataset, wildcards.comparison)]
+
+
+def model_predictions_of_dataset(wildcards):
+    return [predictions(wildcards.dataset, "model", n) for n in NOISE]
 
 
 def figure_predictions(wildcards):
-    return f"results/predictions/{DATASET_OF_FIGURE[wildcards.figure]}/noise{wildcards.noise}.csv"
+    return predictions(dataset_of("figure", wildcards.figure), "model", wildcards.noise)
 
 
 def _figure_title(wildcards, panel, what):
-    dataset = DATASET_OF_FIGURE[wildcards.figure]
+    dataset = dataset_of("figure", wildcards.figure)
     number = wildcards.figure.replace("fig", "Fig. ")
     return f"{number}{panel}: {what} ({dataset}, noise ±{float(wildcards.noise):.0%})"
 
 
 def title_by_group(wildcards):
-    return _figure_title(
-        wildcards,
-        "a",
-        f"error by {GROUP_LABEL[DATASET_OF_FIGURE[wildcards.figure]].lower()}",
-    )
+    label = sheet(dataset_of("figure", wildcards.figure), "group_label")
+    return _figure_title(wildcards, "a", f"error by {label.lower()}")
 
 
 def title_by_mass(wildcards):
@@ -102,22 +289,41 @@ def title_by_mass(wildcards):
 
 
 def figure_group_label(wildcards):
-    return GROUP_LABEL[DATASET_OF_FIGURE[wildcards.figure]]
+    return sheet(dataset_of("figure", wildcards.figure), "group_label")
+
+
+def figure_group_column(wildcards):
+    return sheet(dataset_of("figure", wildcards.figure), "group_column")
 
 
 def figure_files(dataset, ext="png"):
     return expand(
         "results/figures/{figure}{panel}_noise{noise}.{ext}",
-        figure=FIGURE_OF[dataset],
+        figure=sheet(dataset, "figure"),
         panel=["a", "b"],
         noise=NOISE,
         ext=ext,
     )
 
 
+def comparison_tables():
+    """Heading -> comparison table CSV, for the report."""
+    titles = {
+        "protocols": "Protocols",
+        "learners": "Learners",
+        "ablation": "Feature ablation",
+    }
+    return {
+        f"{titles[c]} ({d})": f"results/tables/{d}_{c}.csv"
+        for d in DATASETS
+        for c in ("protocols", "learners", "ablation")
+    }
+
+
 def report_tables():
     return {
-        f"{TITLE_OF[d]} ({d})": f"results/tables/{TABLE_OF[d]}.csv" for d in PREDICTED
+        f"{sheet(d, 'title')} ({d})": f"results/tables/{sheet(d, 'table')}.csv"
+        for d in PREDICTED
     }
 
 
@@ -128,48 +334,87 @@ def report_figures():
     }
     out = {}
     for dataset in DATASETS:
+        figure = sheet(dataset, "figure")
         for noise in NOISE:
             for panel in "ab":
-                figure = FIGURE_OF[dataset]
                 key = f"{figure.replace('fig', 'Fig. ')}{panel} ({dataset}, noise ±{float(noise):.0%}): {captions[panel]}"
                 out[key] = f"results/figures/{figure}{panel}_noise{noise}.png"
     return out
 
 
+def evaluation_keys():
+    """(dataset, protocol, variant, noise) of every evaluation the default targets run."""
+    keys = set()
+    for dataset in DATASETS:
+        for comparison in ("protocols", "learners", "ablation"):
+            for path, _ in comparison_entries(dataset, comparison):
+                keys.add(
+                    tuple(Path(path).parts[2:5]) + (Path(path).stem[len("noise") :],)
+                )
+        keys.update((dataset, "paper", v, n) for v in CONFIGURATIONS for n in NOISE)
+    return sorted(keys)
+
+
 def benchmark_files():
     """Every benchmark the report summarises (all rules but the report itself)."""
-    files = expand("results/benchmarks/cube_grid/sim.tsv") if "sim" in DATASETS else []
+    files = []
     if "sim" in DATASETS:
-        files += expand("results/benchmarks/push_profiles/sim.tsv")
+        files += ["results/benchmarks/cube_grid/sim.tsv"]
+        files += ["results/benchmarks/push_profiles/sim.tsv"]
         files += gather.shard("results/benchmarks/simulate/{scatteritem}.tsv")
         files += ["results/benchmarks/merge_shards/sim.tsv"]
-    for rule_name in ("features", "cross_validate", "train", "evaluate"):
-        files += expand(
-            f"results/benchmarks/{rule_name}/{{dataset}}_noise{{noise}}.tsv",
-            dataset=DATASETS,
-            noise=NOISE,
-        )
+    files += expand(
+        "results/benchmarks/features/{dataset}_noise{noise}.tsv",
+        dataset=DATASETS,
+        noise=NOISE,
+    )
+    keys = evaluation_keys()
+    files += [
+        f"results/benchmarks/evaluate/{d}_{p}_{v}_noise{n}.tsv" for d, p, v, n in keys
+    ]
+    files += sorted(
+        {
+            f"results/benchmarks/train/{d}_{v}_noise{n}.tsv"
+            for d, p, v, n in keys
+            if p == "paper"
+        }
+    )
     files += expand("results/benchmarks/split/{dataset}.tsv", dataset=DATASETS)
+    files += expand(
+        "results/benchmarks/protocol_folds/{dataset}_{protocol}.tsv",
+        dataset=DATASETS,
+        protocol=sorted(set(PROTOCOLS) | {"paper"}),
+    )
     files += expand("results/benchmarks/push_status/{dataset}.tsv", dataset=DATASETS)
     files += expand(
         "results/benchmarks/results_table/{table}.tsv",
-        table=[TABLE_OF[d] for d in PREDICTED],
+        table=[sheet(d, "table") for d in PREDICTED],
+    )
+    files += expand(
+        "results/benchmarks/comparison_table/{dataset}_{comparison}.tsv",
+        dataset=DATASETS,
+        comparison=["protocols", "learners", "ablation"],
     )
     if "mcube" in DATASETS:
         if MCUBE["source"] == "synthetic":
             files += ["results/benchmarks/mcube_synthesize/mcube.tsv"]
         files += gather.mcube("results/benchmarks/mcube_ingest/{scatteritem}.tsv")
         files += ["results/benchmarks/mcube_merge/mcube.tsv"]
-    if "sim_to_mcube" in PREDICTED:
-        files += expand("results/benchmarks/cross_test/noise{noise}.tsv", noise=NOISE)
+    files += expand(
+        "results/benchmarks/cross_test/{cross}_{variant}_noise{noise}.tsv",
+        cross=CROSS,
+        variant=CONFIGURATIONS,
+        noise=NOISE,
+    )
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
     for dataset in DATASETS:
         files += expand(
             "results/benchmarks/figure_{panel}/{figure}_noise{noise}.tsv",
             panel=["by_group", "by_mass"],
-            figure=FIGURE_OF[dataset],
+            figure=sheet(dataset, "figure"),
             noise=NOISE,
         )
+    files += ["results/benchmarks/figure_summary/summary.tsv"]
     return files
 
 
@@ -178,20 +423,26 @@ def final_outputs():
     for dataset in PREDICTED:
         outputs += expand(
             "results/tables/{table}.{ext}",
-            table=TABLE_OF[dataset],
+            table=sheet(dataset, "table"),
             ext=["csv", "md", "tex"],
         )
     for dataset in DATASETS:
         outputs += [f"results/tables/{dataset}_com_y_by_start.csv"]
+        outputs += expand(
+            "results/tables/{dataset}_{comparison}.{ext}",
+            dataset=dataset,
+            comparison=["protocols", "learners", "ablation"],
+            ext=["csv", "md", "tex"],
+        )
         outputs += figure_files(dataset, "png") + figure_files(dataset, "pdf")
         outputs += expand(
-            "results/models/{dataset}/noise{noise}.joblib", dataset=dataset, noise=NOISE
+            "results/models/{dataset}/{variant}/noise{noise}.joblib",
+            dataset=dataset,
+            variant=CONFIGURATIONS,
+            noise=NOISE,
         )
+    outputs += ["results/figures/summary.png", "results/figures/summary.pdf"]
     return outputs
-
-
-def noise_level(wildcards):
-    return float(wildcards.noise)
 
 
 def status_files():
@@ -200,8 +451,15 @@ def status_files():
 
 def cv_files():
     return expand(
-        "results/cv/{dataset}/noise{noise}.csv", dataset=DATASETS, noise=NOISE
+        "results/cv/{dataset}/{variant}/noise{noise}.csv",
+        dataset=DATASETS,
+        variant=CONFIGURATIONS,
+        noise=NOISE,
     )
+
+
+def protocol_tables():
+    return expand("results/tables/{dataset}_protocols.csv", dataset=DATASETS)
 
 
 def extra_tables():
@@ -238,29 +496,26 @@ def mcube_ingest_input(wildcards):
 
 
 def report_notes():
-    """Plain statements of where the data came from, for the top of the report."""
+    """Plain statements of where the data came from, for the report."""
     notes = []
     if "mcube" in DATASETS:
         if MCUBE["source"] == "synthetic":
             notes.append(
                 "The M-Cube section used the STAND-IN, not the real dataset: "
                 f"{MCUBE['n_pushes']} pushes simulated in pybullet with the dataset's protocol "
-                "and written in its exact file format (mcube.source: synthetic)."
+                "and written in its exact file format (mcube.source: synthetic). Its "
+                "cross-test therefore measures sim → sim, not transfer to reality."
             )
         else:
             notes.append(
                 f"The M-Cube section used the real dataset at {MCUBE['root']}."
             )
-    if "sim_to_mcube" in PREDICTED:
+    if CROSS:
         notes.append(
-            "Cross-test: the forest trained on the simulated cubes predicts every usable M-Cube "
-            "push; the paper reports 40–60% error for this and leaves it out of its scope."
+            "Cross-test: the estimators trained on the simulated cubes predict every usable "
+            "M-Cube push; the paper reports 40–60% error for this and leaves it out of its scope."
         )
     return notes
-
-
-def predictions_of_dataset(wildcards):
-    return predictions_of(wildcards.dataset)
 
 
 def report_table_files(wildcards):
@@ -273,3 +528,7 @@ def report_figure_files(wildcards):
 
 def extra_table_files(wildcards):
     return list(extra_tables().values())
+
+
+def comparison_table_files(wildcards):
+    return list(comparison_tables().values())

@@ -46,6 +46,7 @@ rule features:
         statistics=config["features"]["statistics"],
         savgol_window=config["signals"]["savgol_window"],
         savgol_polyorder=config["signals"]["savgol_polyorder"],
+        physics=config["features"]["physics"],
     script:
         "../scripts/features.py"
 
@@ -70,3 +71,28 @@ rule split:
         seed=config["seed"],
     script:
         "../scripts/split.py"
+
+
+rule protocol_folds:
+    input:
+        pushes="results/{dataset}/pushes.h5",
+        split="results/{dataset}/split.csv",
+    output:
+        "results/{dataset}/folds/{protocol}.csv",
+    log:
+        "results/logs/protocol_folds/{dataset}_{protocol}.log",
+    benchmark:
+        "results/benchmarks/protocol_folds/{dataset}_{protocol}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        folds=COMPARE["heldout_folds"],
+        seed=config["seed"],
+        friction_group=lambda w: sheet(w.dataset, "friction_group"),
+        object_group=lambda w: sheet(w.dataset, "object_group"),
+    script:
+        "../scripts/protocol_folds.py"

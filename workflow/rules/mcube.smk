@@ -91,31 +91,3 @@ rule mcube_merge:
         root=mcube_root(),
     script:
         "../scripts/mcube_merge.py"
-
-
-rule cross_test:
-    input:
-        model="results/models/sim/noise{noise}.joblib",
-        features="results/features/mcube/noise{noise}.h5",
-        pushes="results/mcube/pushes.h5",
-    output:
-        report(
-            "results/predictions/sim_to_mcube/noise{noise}.csv",
-            caption="../report/predictions.rst",
-            category="Predictions",
-            labels={"dataset": "sim → mcube", "noise": "{noise}"},
-        ),
-    log:
-        "results/logs/cross_test/noise{noise}.log",
-    benchmark:
-        "results/benchmarks/cross_test/noise{noise}.tsv"
-    conda:
-        "../../envs/pushinertia.yaml"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=10,
-    params:
-        noise_level=noise_level,
-    script:
-        "../scripts/cross_test.py"

@@ -1,22 +1,28 @@
-# The MORRF: 10-fold cross-validation on the training set, the final fit, and test predictions.
+# Estimators: the paper protocol's cross-validation and final fit (train), the predictions of
+# every protocol with their conformal intervals (evaluate); `variant` names the configuration.
 
 
-rule cross_validate:
+rule train:
     input:
         features="results/features/{dataset}/noise{noise}.h5",
         pushes="results/{dataset}/pushes.h5",
-        split="results/{dataset}/split.csv",
+        folds="results/{dataset}/folds/paper.csv",
     output:
-        report(
-            "results/cv/{dataset}/noise{noise}.csv",
+        model="results/models/{dataset}/{variant}/noise{noise}.joblib",
+        cv=report(
+            "results/cv/{dataset}/{variant}/noise{noise}.csv",
             caption="../report/cv.rst",
             category="Cross-validation",
-            labels={"dataset": "{dataset}", "noise": "{noise}"},
+            labels={
+                "dataset": "{dataset}",
+                "variant": "{variant}",
+                "noise": "{noise}",
+            },
         ),
     log:
-        "results/logs/cross_validate/{dataset}_noise{noise}.log",
+        "results/logs/train/{dataset}_{variant}_noise{noise}.log",
     benchmark:
-        "results/benchmarks/cross_validate/{dataset}_noise{noise}.tsv"
+        "results/benchmarks/train/{dataset}_{variant}_noise{noise}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 2
@@ -24,54 +30,68 @@ rule cross_validate:
         mem_mb=4000,
         runtime=60,
     params:
-        model=config["model"],
+        variant=variant_params,
+        coverage=MODEL["interval_coverage"],
         seed=config["seed"],
         noise_level=noise_level,
-    script:
-        "../scripts/cross_validate.py"
-
-
-rule train:
-    input:
-        features="results/features/{dataset}/noise{noise}.h5",
-        pushes="results/{dataset}/pushes.h5",
-        split="results/{dataset}/split.csv",
-    output:
-        "results/models/{dataset}/noise{noise}.joblib",
-    log:
-        "results/logs/train/{dataset}_noise{noise}.log",
-    benchmark:
-        "results/benchmarks/train/{dataset}_noise{noise}.tsv"
-    conda:
-        "../../envs/pushinertia.yaml"
-    threads: 2
-    resources:
-        mem_mb=4000,
-        runtime=30,
-    params:
-        model=config["model"],
-        seed=config["seed"],
     script:
         "../scripts/train.py"
 
 
 rule evaluate:
     input:
-        model="results/models/{dataset}/noise{noise}.joblib",
         features="results/features/{dataset}/noise{noise}.h5",
         pushes="results/{dataset}/pushes.h5",
-        split="results/{dataset}/split.csv",
+        folds="results/{dataset}/folds/{protocol}.csv",
+        model=evaluate_model,
     output:
-        report(
-            "results/predictions/{dataset}/noise{noise}.csv",
+        predictions=report(
+            "results/evaluations/{dataset}/{protocol}/{variant}/noise{noise}.csv",
             caption="../report/predictions.rst",
             category="Predictions",
-            labels={"dataset": "{dataset}", "noise": "{noise}"},
+            labels={
+                "dataset": "{dataset}",
+                "protocol": "{protocol}",
+                "variant": "{variant}",
+                "noise": "{noise}",
+            },
+        ),
+        fits="results/evaluations/{dataset}/{protocol}/{variant}/noise{noise}_fits.csv",
+    log:
+        "results/logs/evaluate/{dataset}_{protocol}_{variant}_noise{noise}.log",
+    benchmark:
+        "results/benchmarks/evaluate/{dataset}_{protocol}_{variant}_noise{noise}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    params:
+        variant=variant_params,
+        coverage=MODEL["interval_coverage"],
+        seed=config["seed"],
+        noise_level=noise_level,
+    script:
+        "../scripts/evaluate.py"
+
+
+rule cross_test:
+    input:
+        model=cross_model,
+        features=cross_features,
+        pushes=cross_pushes,
+    output:
+        report(
+            "results/evaluations/{cross}/{variant}/noise{noise}.csv",
+            caption="../report/predictions.rst",
+            category="Predictions",
+            labels={"dataset": "{cross}", "variant": "{variant}", "noise": "{noise}"},
         ),
     log:
-        "results/logs/evaluate/{dataset}_noise{noise}.log",
+        "results/logs/cross_test/{cross}_{variant}_noise{noise}.log",
     benchmark:
-        "results/benchmarks/evaluate/{dataset}_noise{noise}.tsv"
+        "results/benchmarks/cross_test/{cross}_{variant}_noise{noise}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -80,5 +100,6 @@ rule evaluate:
         runtime=10,
     params:
         noise_level=noise_level,
+        train_dataset=lambda w: sheet(w.cross, "trains_on"),
     script:
-        "../scripts/evaluate.py"
+        "../scripts/cross_test.py"

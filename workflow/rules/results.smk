@@ -23,13 +23,69 @@ rule results_table:
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        labels=table_labels,
     script:
         "../scripts/results_table.py"
 
 
+rule comparison_table:
+    input:
+        predictions=comparison_predictions,
+        fits=comparison_fits,
+    output:
+        csv=report(
+            "results/tables/{dataset}_{comparison}.csv",
+            caption="../report/comparison.rst",
+            category="Comparisons",
+            labels={"dataset": "{dataset}", "table": "{comparison}"},
+        ),
+        md="results/tables/{dataset}_{comparison}.md",
+        tex="results/tables/{dataset}_{comparison}.tex",
+    log:
+        "results/logs/comparison_table/{dataset}_{comparison}.log",
+    benchmark:
+        "results/benchmarks/comparison_table/{dataset}_{comparison}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        labels=comparison_labels,
+    script:
+        "../scripts/comparison_table.py"
+
+
+rule figure_summary:
+    input:
+        protocol_tables(),
+    output:
+        png=report(
+            "results/figures/summary.png",
+            caption="../report/fig_summary.rst",
+            category="Figures",
+            labels={"figure": "summary"},
+        ),
+        pdf="results/figures/summary.pdf",
+    log:
+        "results/logs/figure_summary/summary.log",
+    benchmark:
+        "results/benchmarks/figure_summary/summary.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/figure_summary.py"
+
+
 rule error_by_start:
     input:
-        predictions_of_dataset,
+        model_predictions_of_dataset,
     output:
         report(
             "results/tables/{dataset}_com_y_by_start.csv",
@@ -75,6 +131,7 @@ rule figure_by_group:
     params:
         title=title_by_group,
         group_label=figure_group_label,
+        group_column=figure_group_column,
     script:
         "../scripts/figure_by_group.py"
 
@@ -113,6 +170,9 @@ rule report:
         figures=report_figure_files,
         status=status_files(),
         cv=cv_files(),
+        comparisons=comparison_table_files,
+        summary_figure="results/figures/summary.png",
+        targets="resources/accuracy_targets.csv",
         extra=extra_table_files,
         mcube_self_check=mcube_self_check(),
         benchmarks=benchmark_files(),
@@ -138,6 +198,7 @@ rule report:
         tables=report_tables(),
         figures=report_figures(),
         extra=extra_tables(),
+        comparisons=comparison_tables(),
         config=config,
         notes=report_notes(),
     script:

@@ -13,7 +13,7 @@ description: >-
   checked by the code that uses them.
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, mcube]
+required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, compare, mcube]
 properties:
   datasets:
     description: >-
@@ -319,8 +319,37 @@ properties:
     description: "Feature extraction from the processed signals."
     type: object
     additionalProperties: false
-    required: [windows, statistics]
+    required: [set, windows, statistics, physics]
     properties:
+      set:
+        description: >-
+          Feature set of the configured model (model.learner): paper72 is exactly the method's
+          72 window statistics; physics adds the physics features (pushinertia.feature_sets).
+          Unit: none (name).
+        type: string
+        enum: [paper72, physics, physics_start, forces, kinematics, no_window1]
+        default: paper72
+      physics:
+        description: "Windows of the physics features, in seconds of the recording's clock."
+        type: object
+        additionalProperties: false
+        required: [start_windows, start_s, impulse_s]
+        properties:
+          start_windows:
+            description: "Equal windows over the first start_s seconds (physics_start). Unit: none (count)."
+            type: integer
+            minimum: 1
+            default: 4
+          start_s:
+            description: "Length of the start phase cut into start_windows. Unit: s."
+            type: number
+            exclusiveMinimum: 0
+            default: 0.4
+          impulse_s:
+            description: "Length of the start impulse window. Unit: s."
+            type: number
+            exclusiveMinimum: 0
+            default: 0.05
       windows:
         description: >-
           Number of equal time windows the post-contact push is cut into; statistics
@@ -372,33 +401,141 @@ properties:
         default: 10
 
   model:
-    description: "scikit-learn RandomForestRegressor hyperparameters."
+    description: "The configured estimator (Tables I and II): a registered learner and its targets."
     type: object
     additionalProperties: false
-    required: [n_estimators, max_features, min_samples_leaf, max_depth]
+    required: [learner, log_targets, friction_output, interval_coverage, calibration_folds, learners]
     properties:
-      n_estimators:
-        description: "Number of trees. Unit: none (count)."
-        type: integer
-        minimum: 1
-        default: 50
-      max_features:
-        description: >-
-          Fraction of the features considered at each split. Unit: none (fraction).
+      learner:
+        description: "Registered learner (pushinertia.model.LEARNERS). Unit: none (name)."
+        type: string
+        enum: [random_forest, extra_trees, hist_gradient_boosting, lightgbm, constant]
+        default: random_forest
+      log_targets:
+        description: "Fit log M, log Izz (and log μ) instead of the raw values. Unit: none (flag)."
+        type: boolean
+        default: false
+      friction_output:
+        description: "Estimate the friction coefficient μ as a fifth output. Unit: none (flag)."
+        type: boolean
+        default: true
+      interval_coverage:
+        description: "Nominal coverage of the split-conformal prediction intervals. Unit: none (fraction)."
         type: number
         exclusiveMinimum: 0
-        maximum: 1
-        default: 0.33
-      min_samples_leaf:
-        description: "Minimum number of samples in a leaf. Unit: none (count)."
-        type: integer
-        minimum: 1
-        default: 1
-      max_depth:
-        description: "Maximum tree depth; null grows trees until leaves are pure. Unit: none (levels)."
+        exclusiveMaximum: 1
+        default: 0.9
+      calibration_folds:
+        description: >-
+          Cross-validation folds run before the final fit (their out-of-fold residuals set the
+          intervals); null runs all split.folds, as the method. Unit: none (count).
         type: [integer, "null"]
         minimum: 1
         default: null
+      learners:
+        description: "One parameter block per learner, passed to its scikit-learn or LightGBM class."
+        type: object
+        required: [random_forest, extra_trees, hist_gradient_boosting, lightgbm, constant]
+        additionalProperties:
+          type: object
+        properties:
+          random_forest:
+            description: "The method's MORRF (scikit-learn RandomForestRegressor)."
+            type: object
+            additionalProperties: false
+            required: [n_estimators, max_features, min_samples_leaf, max_depth]
+            properties:
+              n_estimators:
+                description: "Number of trees. Unit: none (count)."
+                type: integer
+                minimum: 1
+                default: 10
+              max_features:
+                description: "Fraction of the features considered at each split. Unit: none (fraction)."
+                type: number
+                exclusiveMinimum: 0
+                maximum: 1
+                default: 0.33
+              min_samples_leaf:
+                description: "Minimum number of samples in a leaf. Unit: none (count)."
+                type: integer
+                minimum: 1
+                default: 1
+              max_depth:
+                description: "Maximum tree depth; null grows trees until leaves are pure. Unit: none (levels)."
+                type: [integer, "null"]
+                minimum: 1
+                default: null
+
+  compare:
+    description: "The comparisons the report shows beside Tables I and II."
+    type: object
+    additionalProperties: false
+    required: [noise_levels, protocols, heldout_folds, best, learners, ablation]
+    properties:
+      noise_levels:
+        description: >-
+          Noise levels of the protocol, learner and ablation comparisons (each one of
+          noise.levels). Unit: none (fraction).
+        type: array
+        items: {type: number}
+        default: [0.05]
+      protocols:
+        description: "Evaluation protocols (pushinertia.protocols). Unit: none (names)."
+        type: array
+        uniqueItems: true
+        items:
+          type: string
+          enum: [paper, heldout_objects, heldout_friction, heldout_mass]
+        default: [paper, heldout_objects, heldout_friction, heldout_mass]
+      heldout_folds:
+        description: "Folds of heldout_objects and heldout_mass. Unit: none (count)."
+        type: integer
+        minimum: 2
+        default: 5
+      best:
+        description: "The best configuration, shown beside the configured model everywhere."
+        type: object
+        additionalProperties: false
+        required: [learner, features, log_targets, calibration_folds]
+        properties:
+          learner:
+            description: "Its registered learner (its parameters: model.learners). Unit: none (name)."
+            type: string
+            enum: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
+            default: hist_gradient_boosting
+          features:
+            description: "Its feature set (as features.set). Unit: none (name)."
+            type: string
+            enum: [paper72, physics, physics_start, forces, kinematics, no_window1]
+            default: physics
+          log_targets:
+            description: "Fit log M, log Izz and log μ. Unit: none (flag)."
+            type: boolean
+            default: true
+          calibration_folds:
+            description: >-
+              Cross-validation folds run for its intervals before the final fit (null: all
+              split.folds). Unit: none (count).
+            type: [integer, "null"]
+            minimum: 1
+            default: 2
+      learners:
+        description: "Learners compared on the best configuration's features and split. Unit: none (names)."
+        type: array
+        uniqueItems: true
+        items:
+          type: string
+          enum: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
+        default: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
+      ablation:
+        description: "Feature sets compared with the best configuration's learner. Unit: none (names)."
+        type: array
+        uniqueItems: true
+        items:
+          type: string
+          enum: [paper72, physics, physics_start, forces, kinematics, no_window1]
+        default: [forces, kinematics, no_window1, paper72, physics, physics_start]
 
   mcube:
     description: "The M-Cube real pushing dataset: where it comes from and how it is read."

@@ -1,15 +1,16 @@
-"""Snakemake glue for rule cross_test (train on sim, test on M-Cube)."""
+"""Snakemake glue for rule cross_test (train on one dataset, test on another)."""
 
-from pushinertia import stages
+from pushinertia.stages import model, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.cross_test,
+    run(
+        model.cross_test,
         snakemake.log[0],
         model_file=snakemake.input.model,
         features_h5=snakemake.input.features,
         store_h5=snakemake.input.pushes,
         out_csv=snakemake.output[0],
         noise_level=snakemake.params.noise_level,
-        train_dataset="sim",
+        train_dataset=snakemake.params.train_dataset,
+        name=snakemake.wildcards.variant,
     )

@@ -1,10 +1,10 @@
 """Snakemake glue for rule cube_grid."""
 
-from pushinertia import stages
+from pushinertia.stages import run, simulate
 
 if __name__ == "__main__":
-    stages.run(
-        stages.cube_grid,
+    run(
+        simulate.cube_grid,
         snakemake.log[0],
         out_csv=snakemake.output[0],
         mass_kg=snakemake.params.mass_kg,

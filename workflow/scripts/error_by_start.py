@@ -1,10 +1,10 @@
 """Snakemake glue for rule error_by_start."""
 
-from pushinertia import stages
+from pushinertia.stages import results, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.error_by_start,
+    run(
+        results.error_by_start,
         snakemake.log[0],
         prediction_csvs=list(snakemake.input),
         out_csv=snakemake.output[0],

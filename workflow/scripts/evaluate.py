@@ -1,15 +1,22 @@
 """Snakemake glue for rule evaluate."""
 
-from pushinertia import stages
+from pushinertia.stages import model, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.evaluate,
+    run(
+        model.evaluate,
         snakemake.log[0],
-        model_file=snakemake.input.model,
         features_h5=snakemake.input.features,
         store_h5=snakemake.input.pushes,
-        split_csv=snakemake.input.split,
-        out_csv=snakemake.output[0],
+        folds_csv=snakemake.input.folds,
+        model_file=snakemake.input.model or None,
+        out_csv=snakemake.output.predictions,
+        out_fits_csv=snakemake.output.fits,
+        variant=dict(snakemake.params.variant),
+        protocol=snakemake.wildcards.protocol,
+        threads=snakemake.threads,
+        seed=snakemake.params.seed,
+        coverage=snakemake.params.coverage,
         noise_level=snakemake.params.noise_level,
+        name=snakemake.wildcards.variant,
     )

@@ -1,10 +1,10 @@
 """Snakemake glue for rule features."""
 
-from pushinertia import stages
+from pushinertia.stages import features, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.features,
+    run(
+        features.features,
         snakemake.log[0],
         store_h5=snakemake.input[0],
         out_h5=snakemake.output[0],
@@ -13,4 +13,5 @@ if __name__ == "__main__":
         statistics=list(snakemake.params.statistics),
         savgol_window=snakemake.params.savgol_window,
         savgol_polyorder=snakemake.params.savgol_polyorder,
+        physics=dict(snakemake.params.physics),
     )

@@ -1,10 +1,10 @@
 """Snakemake glue for rule figure_by_mass (Fig. 5b / 6b)."""
 
-from pushinertia import stages
+from pushinertia.stages import results, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.figure_by_mass,
+    run(
+        results.figure_by_mass,
         snakemake.log[0],
         prediction_csv=snakemake.input[0],
         out_png=snakemake.output.png,

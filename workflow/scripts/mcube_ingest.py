@@ -1,10 +1,10 @@
 """Snakemake glue for rule mcube_ingest (one surface × shape at the default 44 shards)."""
 
-from pushinertia import stages
+from pushinertia.stages import mcube, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.mcube_ingest_shard,
+    run(
+        mcube.mcube_ingest_shard,
         snakemake.log[0],
         root=snakemake.params.root,
         shard=snakemake.params.shard,

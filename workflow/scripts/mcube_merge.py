@@ -1,10 +1,10 @@
 """Snakemake glue for rule mcube_merge."""
 
-from pushinertia import stages
+from pushinertia.stages import mcube, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.mcube_merge,
+    run(
+        mcube.mcube_merge,
         snakemake.log[0],
         root=snakemake.params.root,
         shards={k: list(snakemake.input[k]) for k in ("stores", "checks", "skipped", "groups")},

@@ -1,10 +1,10 @@
 """Snakemake glue for rule mcube_synthesize."""
 
-from pushinertia import stages
+from pushinertia.stages import mcube, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.mcube_synthesize,
+    run(
+        mcube.mcube_synthesize,
         snakemake.log[0],
         out_dir=snakemake.output[0],
         n_pushes=snakemake.params.n_pushes,

@@ -1,10 +1,10 @@
 """Snakemake glue for rule report."""
 
-from pushinertia import stages
+from pushinertia.stages import results, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.build_report,
+    run(
+        results.build_report,
         snakemake.log[0],
         out_html=snakemake.output[0],
         tables=dict(snakemake.params.tables),
@@ -13,6 +13,9 @@ if __name__ == "__main__":
         status_csvs=list(snakemake.input.status),
         cv_csvs=list(snakemake.input.cv),
         extra_tables=dict(snakemake.params.extra),
+        comparison_tables=dict(snakemake.params.comparisons),
+        summary_figure=snakemake.input.summary_figure,
+        targets_csv=snakemake.input.targets,
         benchmarks=list(snakemake.input.benchmarks),
         config=dict(snakemake.params.config),
         notes=list(snakemake.params.notes),

@@ -1,10 +1,10 @@
 """Snakemake glue for rule simulate (one shard)."""
 
-from pushinertia import stages
+from pushinertia.stages import run, simulate
 
 if __name__ == "__main__":
-    stages.run(
-        stages.simulate_shard,
+    run(
+        simulate.simulate_shard,
         snakemake.log[0],
         cubes_csv=snakemake.input.cubes,
         profiles_csv=snakemake.input.profiles,

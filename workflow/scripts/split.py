@@ -1,10 +1,10 @@
 """Snakemake glue for rule split."""
 
-from pushinertia import stages
+from pushinertia.stages import features, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.split_pushes,
+    run(
+        features.split_pushes,
         snakemake.log[0],
         store_h5=snakemake.input[0],
         out_csv=snakemake.output[0],

@@ -1,16 +1,20 @@
 """Snakemake glue for rule train."""
 
-from pushinertia import stages
+from pushinertia.stages import model, run
 
 if __name__ == "__main__":
-    stages.run(
-        stages.train,
+    run(
+        model.train,
         snakemake.log[0],
         features_h5=snakemake.input.features,
         store_h5=snakemake.input.pushes,
-        split_csv=snakemake.input.split,
-        out_model=snakemake.output[0],
-        model_params=dict(snakemake.params.model),
+        folds_csv=snakemake.input.folds,
+        out_model=snakemake.output.model,
+        out_cv_csv=snakemake.output.cv,
+        variant=dict(snakemake.params.variant),
         threads=snakemake.threads,
         seed=snakemake.params.seed,
+        coverage=snakemake.params.coverage,
+        noise_level=snakemake.params.noise_level,
+        name=snakemake.wildcards.variant,
     )

@@ -1,0 +1,191 @@
+"""Fitting and scoring one estimator configuration under one protocol, with conformal intervals.
+
+The same functions serve every learner, feature set, protocol and dataset: the paper's
+cross-validation and final fit (train_bundle), and the held-out protocols (heldout).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from . import feature_sets
+from .metrics import PARAMETERS, summarize
+from .model import Estimator, Variant
+from .protocols import half_widths, intervals, residuals
+
+log = logging.getLogger(__name__)
+
+#: push-table columns carried into every prediction frame (for grouping and figures)
+META_COLUMNS = ("dataset", "object", "surface", "friction", "mass_kg", "speed_mps", "start_m")
+
+
+@dataclass
+class Bundle:
+    """A fitted configuration: the estimator, the feature columns it reads, and its intervals.
+
+    widths : conformal half-width per parameter (log ratio for M, Izz, μ; m for the CoM), from
+        the out-of-fold residuals of the paper's cross-validation; NaN if not calibrated.
+    """
+
+    estimator: Estimator
+    variant: Variant
+    columns: list[str]
+    coverage: float
+    widths: np.ndarray
+    n_calibration: int = 0
+    fits: list[dict] = field(default_factory=list)
+
+    @property
+    def parameters(self) -> list[str]:
+        return self.variant.parameters
+
+    def predict(self, features: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(prediction, lo, hi) for each row of a feature frame holding this bundle's columns."""
+        missing = [c for c in self.columns if c not in features]
+        if missing:
+            raise ValueError(f"features lack {len(missing)} column(s) the model needs: {missing[:5]}")
+        pred = self.estimator.predict(features[self.columns].to_numpy(dtype=float))
+        lo, hi = intervals(self.parameters, pred, self.widths)
+        return pred, lo, hi
+
+
+def targets(pushes: pd.DataFrame, ids, parameters: list[str]) -> np.ndarray:
+    """Ground truth of `parameters` for the pushes `ids`, in SI units."""
+    meta = pushes.set_index("push_id").loc[ids]
+    return meta[[PARAMETERS[p][0] for p in parameters]].to_numpy(dtype=float)
+
+
+def design(features: pd.DataFrame, ids, columns: list[str]) -> np.ndarray:
+    feats = features.set_index("push_id")
+    missing = pd.Index(ids).difference(feats.index)
+    if len(missing):
+        raise ValueError(f"no features for push ids {missing.tolist()[:20]}")
+    return feats.loc[ids, columns].to_numpy(dtype=float)
+
+
+def prediction_frame(ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame) -> pd.DataFrame:
+    """One row per push: push id, grouping metadata, gt_/pred_/lo_/hi_<parameter> (SI units);
+    without lo_/hi_ if lo is None."""
+    meta = pushes.set_index("push_id").loc[ids]
+    out = pd.DataFrame({"push_id": np.asarray(ids)})
+    for column in META_COLUMNS:
+        out[column] = meta[column].to_numpy()
+    for j, name in enumerate(parameters):
+        out[f"gt_{name}"] = truth[:, j]
+        out[f"pred_{name}"] = pred[:, j]
+        if lo is not None:
+            out[f"lo_{name}"] = lo[:, j]
+            out[f"hi_{name}"] = hi[:, j]
+    return out
+
+
+def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed):
+    """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records."""
+    oof = np.full(Y.shape, np.nan)
+    fits = []
+    for k in use_folds:
+        train = (role == "train") | ((role == "cv") & (fold != k))
+        held = (role == "cv") & (fold == k)
+        est = Estimator(variant, n_jobs, seed).fit(X[train], Y[train])
+        oof[held] = est.predict(X[held])
+        fits.append(
+            {
+                "fold": int(k),
+                "n_train": int(train.sum()),
+                "n_predicted": int(held.sum()),
+                "fit_s": est.fit_seconds_,
+            }
+        )
+        log.info("fold %s: fitted on %d pushes in %.1f s", k, train.sum(), est.fit_seconds_)
+    return oof, fits
+
+
+def _inputs(features, pushes, folds, variant):
+    columns = feature_sets.select(list(features.columns), variant.feature_set)
+    ids = folds["push_id"].to_numpy()
+    X, Y = design(features, ids, columns), targets(pushes, ids, variant.parameters)
+    return columns, ids, X, Y, folds["role"].to_numpy(), folds["fold"].to_numpy(dtype=int)
+
+
+def train_bundle(
+    features: pd.DataFrame,
+    pushes: pd.DataFrame,
+    folds: pd.DataFrame,
+    variant: Variant,
+    n_jobs: int,
+    seed: int,
+    coverage: float,
+    calibration_folds: int | None = None,
+) -> tuple[Bundle, pd.DataFrame]:
+    """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
+
+    calibration_folds : how many of the folds to cross-validate (None: all, as the method;
+        0: none, so no intervals). Their out-of-fold residuals set the intervals.
+
+    Returns the bundle and the per-fold table (metrics.summarize of each validated fold, with
+    the fold's fit time).
+    """
+    columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
+    cv_folds = np.unique(fold[role == "cv"])
+    use = cv_folds if calibration_folds is None else cv_folds[: max(int(calibration_folds), 0)]
+    oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed)
+    done = ~np.isnan(oof).any(axis=1)
+    widths = half_widths(residuals(variant.parameters, Y[done], oof[done]), coverage)
+    rows = []
+    for record in fits:
+        held = (role == "cv") & (fold == record["fold"])
+        preds = prediction_frame(ids[held], variant.parameters, Y[held], oof[held], None, None, pushes)
+        stats = summarize(preds, by=[]).rename(columns={"n_test": "n_validation"})
+        stats = stats.drop(columns=["coverage_pct", "mean_width"])
+        stats.insert(0, "fold", record["fold"])
+        stats["fit_s"] = record["fit_s"]
+        rows.append(stats)
+    trainable = role != "test"
+    final = Estimator(variant, n_jobs, seed).fit(X[trainable], Y[trainable])
+    fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
+    log.info("final fit on %d pushes in %.1f s", trainable.sum(), final.fit_seconds_)
+    bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits)
+    table = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
+    return bundle, table
+
+
+def predict_test(bundle: Bundle, features: pd.DataFrame, pushes: pd.DataFrame, ids) -> pd.DataFrame:
+    """The bundle's predictions and intervals for the pushes `ids`, with their ground truth."""
+    X = design(features, ids, bundle.columns)
+    pred = bundle.estimator.predict(X)
+    lo, hi = intervals(bundle.parameters, pred, bundle.widths)
+    return prediction_frame(
+        ids, bundle.parameters, targets(pushes, ids, bundle.parameters), pred, lo, hi, pushes
+    )
+
+
+def heldout(
+    features: pd.DataFrame,
+    pushes: pd.DataFrame,
+    folds: pd.DataFrame,
+    variant: Variant,
+    n_jobs: int,
+    seed: int,
+    coverage: float,
+) -> tuple[pd.DataFrame, list[dict]]:
+    """Every "cv" push predicted by a model that did not see its fold; intervals from the other
+    folds' residuals. Returns the prediction frame (with a fold column) and the fit records."""
+    columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
+    cv_folds = np.unique(fold[role == "cv"])
+    oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed)
+    res = residuals(variant.parameters, Y, np.where(np.isnan(oof), 1.0, oof))
+    lo, hi = np.full(Y.shape, np.nan), np.full(Y.shape, np.nan)
+    for k in cv_folds:
+        held = (role == "cv") & (fold == k)
+        others = (role == "cv") & (fold != k)
+        lo[held], hi[held] = intervals(variant.parameters, oof[held], half_widths(res[others], coverage))
+    tested = role == "cv"
+    out = prediction_frame(
+        ids[tested], variant.parameters, Y[tested], oof[tested], lo[tested], hi[tested], pushes
+    )
+    out.insert(1, "fold", fold[tested])
+    return out, fits

@@ -1,0 +1,126 @@
+"""Evaluation protocols and split-conformal intervals.
+
+A protocol says which pushes a model may train on when it predicts a push:
+
+    paper             the method's split: 10% test set (extreme masses over-represented), the
+                      rest in k folds for cross-validation.
+    heldout_objects   grouped folds by object (a cube of the grid, an M-Cube object): every push
+                      of an object is predicted by a model that never saw that object.
+    heldout_friction  leave one friction level out (sim: one μ; M-Cube: one surface).
+    heldout_mass      whole mass levels held out, interior levels only (interpolation): the
+                      lightest and heaviest level always train.
+
+Each push gets a role: "cv" (predicted out of fold, in fold `fold`), "test" (the paper's test
+set, predicted by the model fitted on every other push) or "train" (trains, never predicted).
+
+Intervals are split-conformal on out-of-fold residuals: the half-width is the ⌈(n+1)(1−α)⌉-th
+smallest |residual| of n pushes the model did not train on, which covers a new exchangeable
+push with probability ≥ 1 − α for any learner (quantile forests would tie the intervals to one
+learner). Residuals are log(truth/prediction) for the positive parameters (M, Izz, μ), so
+their intervals are relative, like APD; and truth − prediction (m) for the CoM. Under a
+held-out protocol a fold's interval comes from the other folds' residuals only.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pandas as pd
+
+from .metrics import LOG_SCALE
+
+log = logging.getLogger(__name__)
+
+PROTOCOLS = ("paper", "heldout_objects", "heldout_friction", "heldout_mass")
+
+
+def _group_folds(groups: pd.Series, n_folds: int, seed: int) -> np.ndarray:
+    """Fold of each row: its group's rank in a seeded shuffle of the groups, modulo n_folds."""
+    names = np.array(sorted(groups.unique(), key=str), dtype=object)
+    order = np.random.default_rng(seed).permutation(len(names))
+    fold_of = {names[i]: rank % n_folds for rank, i in enumerate(order)}
+    return groups.map(fold_of).to_numpy(dtype=int)
+
+
+def protocol_folds(
+    split: pd.DataFrame,
+    pushes: pd.DataFrame,
+    protocol: str,
+    folds: int,
+    seed: int,
+    friction_group: str = "friction",
+    object_group: str = "object",
+) -> pd.DataFrame:
+    """push_id, role and fold of every push in the split (the usable pushes) under `protocol`.
+
+    folds : folds of heldout_objects and heldout_mass (fewer if there are fewer groups).
+    friction_group : the column whose values heldout_friction leaves out one at a time.
+    """
+    meta = pushes.set_index("push_id").loc[split["push_id"]]
+    out = pd.DataFrame({"push_id": split["push_id"].to_numpy()})
+    if protocol == "paper":
+        out["role"] = np.where(split["split"].to_numpy() == "test", "test", "cv")
+        out["fold"] = split["fold"].to_numpy(dtype=int)
+        return out
+    if protocol == "heldout_objects":
+        groups = meta[object_group].reset_index(drop=True)
+        out["role"] = "cv"
+        out["fold"] = _group_folds(groups, min(folds, groups.nunique()), seed)
+    elif protocol == "heldout_friction":
+        groups = meta[friction_group].reset_index(drop=True)
+        levels = sorted(groups.unique(), key=lambda v: (str(type(v)), v))
+        out["role"] = "cv"
+        out["fold"] = groups.map({v: i for i, v in enumerate(levels)}).to_numpy(dtype=int)
+    elif protocol == "heldout_mass":
+        mass = meta["mass_kg"].to_numpy()
+        levels = np.unique(mass)
+        if len(levels) < 3:
+            raise ValueError(f"heldout_mass needs 3 or more mass levels, found {len(levels)}")
+        interior = levels[1:-1]
+        # round-robin over the sorted interior levels: each fold spans the whole mass range
+        fold_of = {level: i % min(folds, len(interior)) for i, level in enumerate(interior)}
+        inside = np.isin(mass, interior)
+        out["role"] = np.where(inside, "cv", "train")
+        out["fold"] = [fold_of.get(m, -1) for m in mass]
+    else:
+        raise ValueError(f"unknown protocol {protocol!r}; known: {list(PROTOCOLS)}")
+    if out.loc[out["role"] == "cv", "fold"].nunique() < 2:
+        raise ValueError(f"protocol {protocol}: fewer than two groups to hold out")
+    return out
+
+
+def residuals(parameters: list[str], truth: np.ndarray, pred: np.ndarray) -> np.ndarray:
+    """Conformity residuals per column: log ratio for the positive parameters, else difference."""
+    out = np.empty_like(np.asarray(truth, dtype=float))
+    for j, name in enumerate(parameters):
+        if name in LOG_SCALE:
+            out[:, j] = np.log(truth[:, j]) - np.log(np.maximum(pred[:, j], 1e-12))
+        else:
+            out[:, j] = truth[:, j] - pred[:, j]
+    return out
+
+
+def half_widths(res: np.ndarray, coverage: float) -> np.ndarray:
+    """Split-conformal half-width per column from out-of-fold residuals; inf if too few."""
+    res = np.abs(np.asarray(res, dtype=float))
+    n = len(res)
+    if n == 0:
+        return np.full(res.shape[1], np.nan)
+    k = int(np.ceil((n + 1) * coverage))
+    if k > n:
+        return np.full(res.shape[1], np.inf)
+    return np.sort(res, axis=0)[k - 1]
+
+
+def intervals(parameters: list[str], pred: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) of each prediction: relative for the positive parameters, absolute otherwise."""
+    pred = np.asarray(pred, dtype=float)
+    lo, hi = np.empty_like(pred), np.empty_like(pred)
+    for j, name in enumerate(parameters):
+        if name in LOG_SCALE:
+            base = np.maximum(pred[:, j], 1e-12)
+            lo[:, j], hi[:, j] = base * np.exp(-widths[..., j]), base * np.exp(widths[..., j])
+        else:
+            lo[:, j], hi[:, j] = pred[:, j] - widths[..., j], pred[:, j] + widths[..., j]
+    return lo, hi

@@ -1,0 +1,73 @@
+"""Stages of workflow/rules/features.smk."""
+
+from __future__ import annotations
+
+from .. import features as feats
+from .. import protocols, split, store
+from . import log, read_csv
+
+
+def push_status(store_h5: str, out_csv: str) -> None:
+    pushes = store.read_store(store_h5, samples=False).pushes
+    counts = pushes.groupby(["dataset", "status"]).size().rename("n_pushes").reset_index()
+    counts.to_csv(out_csv, index=False)
+
+
+def features(
+    store_h5: str,
+    out_h5: str,
+    noise_level: float,
+    windows: int,
+    statistics: list[str],
+    savgol_window: int,
+    savgol_polyorder: int,
+    physics: dict,
+) -> None:
+    """The window statistics and physics features of every usable push (all feature sets)."""
+    frame = feats.store_features(
+        store.read_store(store_h5),
+        noise_level,
+        windows,
+        tuple(statistics),
+        savgol_window,
+        savgol_polyorder,
+        physics["start_windows"],
+        physics["start_s"],
+        physics["impulse_s"],
+    )
+    feats.check_finite(frame)
+    store.write_frame(out_h5, frame)
+
+
+def split_pushes(
+    store_h5: str,
+    out_csv: str,
+    test_fraction: float,
+    extreme_levels: int,
+    extreme_fraction_per_level: float,
+    folds: int,
+    seed: int,
+) -> None:
+    pushes = store.read_store(store_h5, samples=False).pushes
+    table = split.split_pushes(pushes, test_fraction, extreme_levels, extreme_fraction_per_level, folds, seed)
+    table.to_csv(out_csv, index=False)
+    log.info("split: %s", table["split"].value_counts().to_dict())
+
+
+def protocol_folds(
+    store_h5: str,
+    split_csv: str,
+    out_csv: str,
+    protocol: str,
+    folds: int,
+    seed: int,
+    friction_group: str,
+    object_group: str,
+) -> None:
+    """Role and fold of every usable push under one evaluation protocol."""
+    pushes = store.read_store(store_h5, samples=False).pushes
+    table = protocols.protocol_folds(
+        read_csv(split_csv, "split"), pushes, protocol, folds, seed, friction_group, object_group
+    )
+    table.to_csv(out_csv, index=False)
+    log.info("%s: %s", protocol, table.groupby(["role", "fold"]).size().to_dict())

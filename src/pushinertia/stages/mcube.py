@@ -1,0 +1,87 @@
+"""Stages of workflow/rules/mcube.smk."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from .. import store
+from ..mcube import ingest as mcube_ingest
+from ..mcube import standin
+from . import log, read_csv
+
+
+def mcube_synthesize(out_dir: str, n_pushes: int, seed: int, objects_csv: str, surfaces_csv: str) -> None:
+    """The M-Cube stand-in, in the real dataset's layout under out_dir."""
+    plan = standin.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv)
+    log.info("wrote %d stand-in push files under %s", len(plan), out_dir)
+
+
+def mcube_ingest_shard(
+    root: str,
+    shard: int,
+    n_shards: int,
+    out_h5: str,
+    out_checks_csv: str,
+    out_skipped_csv: str,
+    out_groups_csv: str,
+    objects_csv: str,
+    surfaces_csv: str,
+    settings: dict,
+) -> None:
+    """Read one shard of an M-Cube root (real or stand-in; one surface × shape at the default 44
+    shards) into a shard store, with its per-file checks, skipped files and self-check figures."""
+    shard_store, result = mcube_ingest.build_shard(
+        root, shard, n_shards, mcube_ingest.IngestSettings(**settings), objects_csv, surfaces_csv
+    )
+    store.write_store(out_h5, shard_store)
+    result.checks.to_csv(out_checks_csv, index=False)
+    result.skipped.to_csv(out_skipped_csv, index=False)
+    result.groups.to_csv(out_groups_csv, index=False)
+    for g in result.groups.itertuples():
+        log.info(
+            "%s/%s: %d file(s) in the store (%d ok), %d skipped; first-contact gap median %.2f mm, "
+            "max %.2f mm; %d failing the force sign; %d tracker flip(s) corrected in %d file(s)",
+            g.surface,
+            g.shape,
+            g.n_files,
+            g.n_ok,
+            g.n_skipped,
+            g.median_gap_mm,
+            g.max_gap_mm,
+            g.n_force_sign,
+            g.n_flips,
+            g.n_files_flipped,
+        )
+
+
+def mcube_merge(
+    root: str,
+    shards: dict[str, list[str]],
+    out_h5: str,
+    out_checks_csv: str,
+    out_skipped_csv: str,
+    out_skipped_counts_csv: str,
+    out_groups_csv: str,
+) -> None:
+    """Merge the ingest shards into the M-Cube push store, and their checks, skipped files and
+    self-check figures into one table each. Fails naming the root if no push is usable.
+
+    shards : "stores", "checks", "skipped", "groups" -> the shards' files.
+    """
+    checks, skipped, groups = (
+        pd.concat([read_csv(p, f"M-Cube {what}") for p in shards[what]], ignore_index=True)
+        for what in ("checks", "skipped", "groups")
+    )
+    n_found = int(groups["n_files"].sum() + groups["n_skipped"].sum())
+    result = mcube_ingest.IngestResult(n_found, checks, skipped, groups)
+    mcube_ingest.require_usable(result, root)
+    n = store.merge_store_files(shards["stores"], out_h5)
+    checks.to_csv(out_checks_csv, index=False)
+    skipped.to_csv(out_skipped_csv, index=False)
+    counts = result.skipped_counts()
+    counts.insert(0, "dataset", "mcube")
+    counts.to_csv(out_skipped_counts_csv, index=False)
+    groups[groups["n_files"] + groups["n_skipped"] > 0].to_csv(out_groups_csv, index=False)
+    log.info(
+        "merged %d shards: %d pushes in the store, %d files skipped", len(shards["stores"]), n, len(skipped)
+    )

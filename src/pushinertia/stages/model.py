@@ -1,0 +1,113 @@
+"""Stages of workflow/rules/model.smk."""
+
+from __future__ import annotations
+
+import joblib
+import pandas as pd
+
+from .. import evaluation, store
+from .. import features as feats
+from ..model import Variant
+from . import load_model, log, read_csv
+
+
+def _variant(spec: dict) -> tuple[Variant, int | None]:
+    spec = dict(spec)
+    calibration_folds = spec.pop("calibration_folds")
+    return Variant(**spec), calibration_folds
+
+
+def _inputs(features_h5: str, store_h5: str, folds_csv: str):
+    frame = store.read_frame(features_h5)
+    feats.check_finite(frame)
+    return frame, store.read_store(store_h5, samples=False).pushes, read_csv(folds_csv, "protocol folds")
+
+
+def _label(frame: pd.DataFrame, **columns) -> pd.DataFrame:
+    for i, (name, value) in enumerate(columns.items()):
+        frame.insert(1 + i, name, value)
+    return frame
+
+
+def train(
+    features_h5: str,
+    store_h5: str,
+    folds_csv: str,
+    out_model: str,
+    out_cv_csv: str,
+    variant: dict,
+    threads: int,
+    seed: int,
+    coverage: float,
+    noise_level: float,
+    name: str,
+) -> None:
+    """Cross-validate one variant on the paper protocol, fit it on the training set, save it."""
+    frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
+    spec, calibration_folds = _variant(variant)
+    bundle, cv = evaluation.train_bundle(
+        frame, pushes, folds, spec, threads, seed, coverage, calibration_folds
+    )
+    bundle.estimator.single_threaded()
+    joblib.dump(bundle, out_model, compress=3)
+    if not len(cv):  # no cross-validation asked (calibration_folds 0): the columns alone
+        cv = pd.DataFrame(columns=["fold", "parameter", "n_validation", "mean_abs_apd_pct", "fit_s"])
+    cv.insert(0, "noise_level", noise_level)
+    cv.insert(0, "variant", name)
+    cv.insert(0, "dataset", pushes["dataset"].iat[0] if len(pushes) else "")
+    cv.to_csv(out_cv_csv, index=False)
+    log.info("%s: %d calibration residuals, half-widths %s", name, bundle.n_calibration, bundle.widths)
+
+
+def evaluate(
+    features_h5: str,
+    store_h5: str,
+    folds_csv: str,
+    model_file: str | None,
+    out_csv: str,
+    out_fits_csv: str,
+    variant: dict,
+    protocol: str,
+    threads: int,
+    seed: int,
+    coverage: float,
+    noise_level: float,
+    name: str,
+) -> None:
+    """Predictions with intervals for the pushes a protocol tests: the paper's test set by the
+    trained bundle, or every held-out fold by a model fitted without it."""
+    frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
+    if protocol == "paper":
+        bundle = load_model(model_file)
+        test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+        preds = evaluation.predict_test(bundle, frame, pushes, test)
+        preds.insert(1, "fold", -1)
+        fits = bundle.fits
+    else:
+        spec, _ = _variant(variant)
+        preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage)
+    preds = _label(preds, protocol=protocol, variant=name, noise_level=noise_level)
+    preds.to_csv(out_csv, index=False)
+    pd.DataFrame(fits).to_csv(out_fits_csv, index=False)
+    log.info("%s/%s: %d pushes predicted", protocol, name, len(preds))
+
+
+def cross_test(
+    model_file: str,
+    features_h5: str,
+    store_h5: str,
+    out_csv: str,
+    noise_level: float,
+    train_dataset: str,
+    name: str,
+) -> None:
+    """Predict every usable push of one dataset with a model trained on another (sim → real)."""
+    frame = store.read_frame(features_h5)
+    feats.check_finite(frame)
+    pushes = store.read_store(store_h5, samples=False).pushes
+    bundle = load_model(model_file)
+    preds = evaluation.predict_test(bundle, frame, pushes, frame["push_id"].to_numpy())
+    preds["dataset"] = f"{train_dataset}→{pushes['dataset'].iat[0]}"
+    preds = _label(preds, fold=-1, protocol="transfer", variant=name, noise_level=noise_level)
+    preds.to_csv(out_csv, index=False)
+    log.info("%d pushes predicted by the %s model", len(preds), train_dataset)

@@ -1,0 +1,43 @@
+"""Stages of workflow/rules/simulate.smk."""
+
+from __future__ import annotations
+
+from .. import grid, profiles, simulate, store
+from . import log, read_csv
+
+
+def cube_grid(out_csv: str, mass_kg: dict, friction: dict, edge_m: dict) -> None:
+    cubes = grid.cube_grid(mass_kg, friction, edge_m)
+    cubes.to_csv(out_csv, index=False)
+    log.info("%d cubes", len(cubes))
+
+
+def push_profiles(out_csv: str, start_fraction, end_fraction, speed_mps, length_m: float) -> None:
+    table = profiles.push_profiles(start_fraction, end_fraction, speed_mps, length_m)
+    table.to_csv(out_csv, index=False)
+    log.info("%d push profiles", len(table))
+
+
+def simulate_shard(
+    cubes_csv: str,
+    profiles_csv: str,
+    out_h5: str,
+    shard: int,
+    n_shards: int,
+    simulate_cfg: dict,
+    contact_force_n: float,
+    seed: int,
+) -> None:
+    plan = profiles.push_plan(read_csv(cubes_csv, "cube grid"), read_csv(profiles_csv, "push profiles"))
+    part = profiles.shard_pushes(plan, shard, n_shards)
+    log.info("shard %d of %d: %d of %d pushes", shard + 1, n_shards, len(part), len(plan))
+    params = simulate.SimParams.from_config(simulate_cfg, contact_force_n)
+    pushes, recordings = simulate.simulate_pushes(part, params, seed, dataset="sim")
+    store.write_store(out_h5, store.from_recordings(pushes, recordings, {"dataset": "sim"}))
+    log.info("status counts: %s", pushes["status"].value_counts().to_dict())
+
+
+def merge_shards(shard_h5s: list[str], out_h5: str) -> None:
+    """Merge shard stores on disk (one shard in memory at a time)."""
+    n = store.merge_store_files(shard_h5s, out_h5)
+    log.info("merged %d shards, %d pushes", len(shard_h5s), n)

@@ -1,0 +1,134 @@
+"""Physics features (what each measures on a push whose physics is known) and the named feature sets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from _factories import make_store
+
+from pushinertia import feature_sets, features
+from pushinertia.feature_sets import SCALARS, physics_features, physics_names
+
+RATE = 100.0
+G = 9.81
+
+
+def _push(mass=2.0, mu=0.4, speed=0.04, n=300, rise_samples=0, omega=0.0):
+    """Signals of an idealised quasi-static push: the pusher hits the resting object, giving it
+    M·v in the first sample, then slides it at μMg."""
+    t = np.arange(n) / RATE
+    fx = np.full(n, mu * mass * G)
+    fx[0] += mass * speed * RATE  # the start impulse, M v, delivered within one sample
+    ux = np.full(n, speed)
+    if rise_samples:
+        ux[:rise_samples] = np.linspace(0.0, 0.8 * speed, rise_samples)
+    signals = {
+        "fx": fx,
+        "fy": 0.1 * fx,
+        "m": np.full(n, 0.02),
+        "ux": ux,
+        "uy": np.full(n, 0.001),
+        "omega": np.full(n, omega),
+        "upx": np.full(n, speed),
+        "upy": np.zeros(n),
+    }
+    return signals, t
+
+
+def _named(signals, t):
+    return dict(zip(physics_names(4), physics_features(signals, t), strict=True))
+
+
+def test_the_start_impulse_over_the_speed_is_the_mass():
+    for mass in (0.5, 2.0, 5.0):
+        f = _named(*_push(mass=mass))
+        assert f["phys_impulse_per_speed"] == pytest.approx(mass, rel=1e-9)
+
+
+def test_the_sliding_force_is_mu_m_g_before_and_after_turning():
+    f = _named(*_push(mass=3.0, mu=0.3))
+    assert f["phys_early_fx"] == pytest.approx(0.3 * 3.0 * G)
+    assert f["phys_steady_fx"] == pytest.approx(0.3 * 3.0 * G)
+    assert f["phys_fy_over_fx"] == pytest.approx(0.1)
+    assert f["phys_m_over_fx"] == pytest.approx(0.02 / (0.3 * 3.0 * G))
+
+
+def test_rise_time_turning_rate_and_kinematic_ratios():
+    f = _named(*_push(speed=0.05, rise_samples=10, omega=0.1))
+    assert f["phys_rise_time_s"] == pytest.approx(0.10)  # first sample at 90% of the speed
+    assert f["phys_omega_early_per_speed"] == pytest.approx(2.0)  # rad per metre pushed
+    for k in (1, 2, 3):
+        assert f[f"phys_omega_per_speed_t{k}"] == pytest.approx(2.0)
+    assert f["phys_uy_over_ux"] == pytest.approx(0.001 / 0.05)
+    assert f["phys_speed_mps"] == pytest.approx(0.05)
+    assert f["phys_duration_s"] == pytest.approx(2.99)
+
+
+def test_start_windows_average_the_first_start_s_seconds():
+    signals, t = _push()
+    f = _named(signals, t)
+    # 0.4 s = 40 samples in 4 windows of 10: window 1 holds the impulse sample
+    assert f["phys_start_fx_s1"] == pytest.approx(signals["fx"][:10].mean())
+    assert f["phys_start_fx_s2"] == pytest.approx(signals["fx"][10:20].mean())
+
+
+def test_a_push_without_motion_gives_zeros_not_nans():
+    signals, t = _push(speed=0.0)
+    values = physics_features(signals, t)
+    assert np.isfinite(values).all()
+
+
+def test_too_short_a_push_is_refused():
+    with pytest.raises(ValueError, match="too few for 4 start windows"):
+        physics_features(*_push(n=10))
+
+
+NAMES = ["push_id", *features.feature_names(3, ["mean", "std", "rms"]), *physics_names(4)]
+
+
+@pytest.mark.parametrize(
+    ("name", "size"),
+    [
+        ("paper72", 72),
+        ("physics", 72 + len(SCALARS)),
+        ("physics_start", 72 + len(SCALARS) + 32),
+        ("forces", 27),
+        ("kinematics", 45),
+        ("no_window1", 48),
+    ],
+)
+def test_feature_sets_select_their_columns(name, size):
+    chosen = feature_sets.select(NAMES, name)
+    assert len(chosen) == size == len(set(chosen))
+    assert "push_id" not in chosen
+
+
+def test_feature_set_contents():
+    assert all(c.split("_")[0] in ("fx", "fy", "m") for c in feature_sets.select(NAMES, "forces"))
+    assert not any(c.split("_")[0] in ("fx", "fy", "m") for c in feature_sets.select(NAMES, "kinematics"))
+    assert not any("_w1_" in c for c in feature_sets.select(NAMES, "no_window1"))
+    assert feature_sets.select(NAMES, "paper72") == NAMES[1:73]
+
+
+def test_unknown_set_and_physics_without_physics_features_are_refused():
+    with pytest.raises(ValueError, match="unknown feature set 'fancy'"):
+        feature_sets.select(NAMES, "fancy")
+    with pytest.raises(ValueError, match="needs the physics features"):
+        feature_sets.select(NAMES[:73], "physics")
+
+
+def test_features_do_not_read_the_ground_truth():
+    # the same recordings with other masses, frictions, sizes and CoMs give the same features
+    a = make_store([0, 1, 2], lengths=[60, 70, 80])
+    b = make_store([0, 1, 2], lengths=[60, 70, 80])
+    for column, factor in (
+        ("mass_kg", 3.0),
+        ("friction", 2.0),
+        ("size_m", 1.5),
+        ("rx_m", 0.5),
+        ("ry_m", -1.0),
+    ):
+        b.pushes[column] = b.pushes[column] * factor
+    fa = features.store_features(a, 0.05)
+    fb = features.store_features(b, 0.05)
+    np.testing.assert_array_equal(fa.to_numpy(), fb.to_numpy())

@@ -1,0 +1,128 @@
+"""Evaluation protocols (who may train on whom) and the split-conformal intervals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from _factories import push_rows
+
+from pushinertia import evaluation, protocols
+from pushinertia.model import Variant
+
+MASSES = np.linspace(0.5, 5.0, 8)
+
+
+@pytest.fixture(scope="module")
+def pushes():
+    """240 pushes: 8 masses × 3 frictions × 10 pushes; one object per mass × friction."""
+    rows = push_rows(range(240))
+    rows["mass_kg"] = np.repeat(MASSES, 30)
+    rows["friction"] = np.tile(np.repeat([0.2, 0.4, 0.6], 10), 8)
+    rows["object"] = [f"cube{m:.2f}_{f:.1f}" for m, f in zip(rows["mass_kg"], rows["friction"], strict=True)]
+    rows["izz_kgm2"] = rows["mass_kg"] * 0.15**2 / 6
+    return rows
+
+
+@pytest.fixture(scope="module")
+def split(pushes):
+    rng = np.random.default_rng(0)
+    test = np.zeros(len(pushes), bool)
+    test[rng.choice(len(pushes), 24, replace=False)] = True
+    out = pd.DataFrame({"push_id": pushes["push_id"], "split": np.where(test, "test", "train"), "fold": -1})
+    out.loc[~test, "fold"] = np.arange((~test).sum()) % 4
+    return out
+
+
+def _folds(split, pushes, protocol, folds=3):
+    return protocols.protocol_folds(split, pushes, protocol, folds, seed=1)
+
+
+def test_paper_protocol_is_the_methods_split(split, pushes):
+    folds = _folds(split, pushes, "paper")
+    assert (folds["role"] == np.where(split["split"] == "test", "test", "cv")).all()
+    assert (folds["fold"] == split["fold"]).all()
+
+
+def test_heldout_objects_never_splits_an_object_across_folds(split, pushes):
+    folds = _folds(split, pushes, "heldout_objects").merge(pushes[["push_id", "object"]])
+    assert (folds["role"] == "cv").all()
+    assert folds.groupby("object")["fold"].nunique().max() == 1
+    assert sorted(folds["fold"].unique()) == [0, 1, 2]
+
+
+def test_heldout_friction_leaves_one_level_out_per_fold(split, pushes):
+    folds = _folds(split, pushes, "heldout_friction").merge(pushes[["push_id", "friction"]])
+    by_fold = folds.groupby("fold")["friction"].unique()
+    assert [list(v) for v in by_fold] == [[0.2], [0.4], [0.6]]
+
+
+def test_heldout_mass_holds_out_interior_levels_and_always_trains_on_the_extremes(split, pushes):
+    folds = _folds(split, pushes, "heldout_mass").merge(pushes[["push_id", "mass_kg"]])
+    extremes = folds["mass_kg"].isin([MASSES[0], MASSES[-1]])
+    assert (folds.loc[extremes, "role"] == "train").all() and (folds.loc[extremes, "fold"] == -1).all()
+    interior = folds[~extremes]
+    assert (interior["role"] == "cv").all()
+    assert interior.groupby("mass_kg")["fold"].nunique().max() == 1  # whole levels
+    # round-robin over the sorted levels: every fold spans the range (interpolation)
+    levels = interior.groupby("fold")["mass_kg"].agg(["min", "max"])
+    assert (levels["min"] < MASSES.mean()).all() and (levels["max"] > MASSES.mean()).all()
+
+
+def test_heldout_friction_on_mcube_leaves_a_surface_out(split, pushes):
+    folds = protocols.protocol_folds(split, pushes, "heldout_friction", 3, 1, friction_group="surface")
+    merged = folds.merge(pushes[["push_id", "surface"]])
+    assert merged.groupby("surface")["fold"].nunique().max() == 1
+    assert merged["fold"].nunique() == pushes["surface"].nunique()
+
+
+def test_unknown_protocol_and_a_single_group_are_refused(split, pushes):
+    with pytest.raises(ValueError, match="unknown protocol 'leave_one_out'"):
+        _folds(split, pushes, "leave_one_out")
+    one_mu = pushes.assign(friction=0.3)
+    with pytest.raises(ValueError, match="heldout_friction: fewer than two groups"):
+        _folds(split, one_mu, "heldout_friction")
+
+
+def test_conformal_half_width_is_the_finite_sample_quantile():
+    res = np.arange(1, 20, dtype=float)[:, None]  # 19 residuals 1..19
+    # ⌈(19 + 1) · 0.9⌉ = 18th smallest
+    assert protocols.half_widths(res, 0.9)[0] == 18.0
+    assert protocols.half_widths(res[:5], 0.9)[0] == np.inf  # too few for 90%
+    assert np.isnan(protocols.half_widths(np.zeros((0, 2)), 0.9)).all()
+
+
+def test_conformal_intervals_cover_90_percent_of_new_exchangeable_pushes():
+    rng = np.random.default_rng(5)
+    names = ["mass", "com_x"]
+    truth = np.column_stack([rng.uniform(0.5, 5, 20000), rng.uniform(0.05, 0.1, 20000)])
+    pred = truth * np.exp(rng.normal(0, 0.1, truth.shape))
+    calibration, new = slice(0, 2000), slice(2000, None)
+    widths = protocols.half_widths(protocols.residuals(names, truth[calibration], pred[calibration]), 0.9)
+    lo, hi = protocols.intervals(names, pred[new], widths)
+    covered = ((lo <= truth[new]) & (truth[new] <= hi)).mean(axis=0)
+    assert covered == pytest.approx([0.9, 0.9], abs=0.015)
+    # relative for the mass: the interval scales with the prediction
+    np.testing.assert_allclose(hi[:, 0] / pred[new][:, 0], np.exp(widths[0]))
+    np.testing.assert_allclose(hi[:, 1] - pred[new][:, 1], widths[1])
+
+
+def test_heldout_predicts_every_push_once_with_intervals_from_the_other_folds(split, pushes):
+    rng = np.random.default_rng(2)
+    feats = pd.DataFrame(
+        {"push_id": pushes["push_id"], "f_mass": pushes["mass_kg"] * rng.uniform(0.9, 1.1, 240)}
+    )
+    folds = _folds(split, pushes, "heldout_objects")
+    variant = Variant("random_forest", {"n_estimators": 5}, friction_output=False)
+    preds, fits = evaluation.heldout(feats, pushes, folds, variant, 1, 0, 0.9)
+    assert sorted(preds["push_id"]) == sorted(pushes["push_id"])
+    assert [f["n_train"] + f["n_predicted"] for f in fits] == [240] * 3
+    # a fold's interval width is set by the residuals of the other folds alone
+    widths = (
+        preds.assign(w=np.log(preds["hi_mass"] / preds["pred_mass"]).round(9)).groupby("fold")["w"].unique()
+    )
+    assert all(len(w) == 1 for w in widths)
+    res = np.abs(np.log(preds["gt_mass"] / preds["pred_mass"]))
+    for k, w in widths.items():
+        expected = protocols.half_widths(res[preds["fold"] != k].to_numpy()[:, None], 0.9)[0]
+        assert w[0] == pytest.approx(expected)
