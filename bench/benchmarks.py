@@ -4,7 +4,8 @@
 
 Wall times of parallel jobs add up, so the simulation rate is given per job (pushes per second
 of one shard's wall time) and for the whole simulation phase on `--cores` cores; the M-Cube
-ingest rate as files per second of ingest-job wall time.
+ingest rate as files per second of ingest-job wall time; each estimator's train job (the
+paper protocol's cross-validation plus the final fit) on its own line.
 """
 
 from __future__ import annotations
@@ -33,6 +34,13 @@ def main(results: Path, cores: int) -> None:
         rate = pushes / wall
         print(f"\n{pushes} pushes simulated in {wall:.0f} s of shard wall time: {rate:.1f} pushes/s per job,")
         print(f"about {cores * rate:.1f} pushes/s on {cores} cores.")
+    trains = sorted((results / "benchmarks" / "train").glob("*.tsv"))
+    if trains:
+        print("\n| estimator (train: cross-validation + final fit) | wall time (s) | peak RSS (MB) |")
+        print("|---|---:|---:|")
+        for path in trains:
+            row = pd.read_csv(path, sep="\t").iloc[-1]
+            print(f"| {path.stem} | {float(row['s']):.1f} | {float(row['max_rss']):.0f} |")
     self_check = results / "mcube" / "self_check.csv"
     if self_check.exists():
         n_files, rate = mcube_ingest_rate(pd.read_csv(self_check), files)

@@ -61,14 +61,14 @@ model:
     random_forest: {n_estimators: 10, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
     extra_trees: {n_estimators: 50, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
     hist_gradient_boosting: {max_iter: 500, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20}
-    lightgbm: {n_estimators: 500, learning_rate: 0.06, num_leaves: 31, colsample_bytree: 0.5, max_bin: 63}
+    lightgbm: {n_estimators: 600, learning_rate: 0.08, num_leaves: 63, colsample_bytree: 0.5, max_bin: 127}
     constant: {}
 
 compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
   heldout_folds: 5
-  best: {learner: hist_gradient_boosting, features: physics, log_targets: true, calibration_folds: 2}
+  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2}
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
   ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]
 

@@ -70,8 +70,8 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects]
   heldout_folds: 2
-  best: {learner: hist_gradient_boosting, features: physics, log_targets: true, calibration_folds: 2}
-  learners: [random_forest, hist_gradient_boosting]
+  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2}
+  learners: [random_forest, lightgbm]
   ablation: [paper72, physics]
 
 mcube:

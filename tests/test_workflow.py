@@ -89,7 +89,7 @@ def test_tiny_run_protocol_table_has_each_protocol_with_the_constant_guess_besid
     status = pd.read_csv(tiny_run / "results/sim/status.csv")
     assert len(held) == status.loc[status["status"] == "ok", "n_pushes"].sum()
     learners = pd.read_csv(tiny_run / "results/tables/sim_learners.csv")
-    assert set(learners["learner"]) == {"random_forest", "hist_gradient_boosting"}
+    assert set(learners["learner"]) == {"random_forest", "lightgbm"}
     assert (learners["fit_s"] > 0).all()
 
 

@@ -21,6 +21,28 @@ The physics features, and why each carries information (face frame: x along the 
     uy_over_ux         lateral over normal object velocity: sliding sideways at the contact.
     speed_mps          the pusher's measured speed.
     duration_s         the push's duration.
+
+From the contact kinematics (a sticking contact moves with the object: the tip's velocity is the
+object's plus ω × the lever from the tracked frame to the contact):
+
+    lever_half, lever_last5  median of (uy − upy)/ω over the last half / fifth: the normal lever
+                       d from the tracked frame to the pushed face, ≈ a/2 (so Izz ∝ M d², CoM x).
+    lever_ls_half      the least-squares d over the last half, weighted to fast turning.
+    lever_spread       the interquartile range of that ratio over |d|: a sliding contact's d is
+                       unreliable, and this says so.
+    offset_ls_<part>   least-squares (ux − upx)/ω over the first tenth, quarter, half and the
+                       whole push: the contact's offset along the face, ≈ −ry, and its drift.
+
+From the start impulse J = ∫(fx − fx_early) dt over the first impulse_s:
+
+    impulse_per_ux     J over the object's own early speed: M Δu, exact also for an off-centre
+                       hit, whose effective mass is lower than M.
+    peak_per_speed     (fx[0] − fx_early) over the pusher's speed: the impact spike, ∝ M.
+    peak_ratio, second_ratio  fx[0] and fx[1] over fx_early: impact over friction, ∝ 1/μ.
+    mu_estimate        steady fx over (g · J / speed): μMg over the impulse's mass, μ — which
+                       separates M and μ, confounded in the steady force alone.
+    mu_estimate_turning  the same with the effective mass of an off-centre hit,
+                       1/m_eff = 1/M + yc²/Izz with Izz ≈ (2/3) M d².
     start_<signal>_s<k>  signal means over `start_windows` equal windows of the first `start_s`
                        seconds, where the object is accelerated (the method's first window is a
                        third of the push and averages this away).
@@ -52,7 +74,22 @@ SCALARS = (
     "uy_over_ux",
     "speed_mps",
     "duration_s",
+    "lever_half",
+    "lever_last5",
+    "lever_ls_half",
+    "lever_spread",
+    "offset_ls_tenth",
+    "offset_ls_quarter",
+    "offset_ls_half",
+    "offset_ls_all",
+    "impulse_per_ux",
+    "peak_per_speed",
+    "peak_ratio",
+    "second_ratio",
+    "mu_estimate",
+    "mu_estimate_turning",
 )
+G = 9.81  # m/s²: turns a force and a mass into a friction coefficient
 
 
 def physics_names(start_windows: int) -> list[str]:
@@ -63,7 +100,35 @@ def physics_names(start_windows: int) -> list[str]:
 
 def _ratio(num: float, den: float) -> float:
     """num / den, 0 where den is 0: a push with no force or motion has no direction either."""
-    return float(num / den) if den != 0 else 0.0
+    return float(num / den) if den != 0 and np.isfinite(den) else 0.0
+
+
+def _least_squares(a: np.ndarray, b: np.ndarray, part: slice) -> float:
+    """The k minimising Σ (a − k b)² over `part`; 0 if b is 0 there."""
+    den = float(np.sum(b[part] ** 2))
+    return float(np.sum(a[part] * b[part]) / den) if den > 0 else 0.0
+
+
+def _kinematic(signals: dict[str, np.ndarray]) -> list[float]:
+    """The lever and offset features (see the module docstring), in SCALARS order."""
+    ux, uy, omega, upx, upy = (np.asarray(signals[s], float) for s in ("ux", "uy", "omega", "upx", "upy"))
+    n = len(ux)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lever = np.nan_to_num((uy - upy) / omega, nan=0.0, posinf=0.0, neginf=0.0)
+    late = slice(n // 2, n)
+    lever_half = float(np.median(lever[late]))
+    q75, q25 = np.percentile(lever[late], [75, 25])
+    slip = ux - upx
+    return [
+        lever_half,
+        float(np.median(lever[n - max(n // 5, 3) :])),
+        _least_squares(uy - upy, omega, late),
+        _ratio(float(q75 - q25), abs(lever_half)),
+        _least_squares(slip, omega, slice(3, max(n // 10, 8))),
+        _least_squares(slip, omega, slice(0, n // 4)),
+        _least_squares(slip, omega, slice(0, n // 2)),
+        _least_squares(slip, omega, slice(0, n)),
+    ]
 
 
 def physics_features(
@@ -110,6 +175,21 @@ def physics_features(
         _ratio(float(np.median(uy)), float(np.median(ux))),
         speed,
         float(since[-1]),
+        *_kinematic(signals),
+    ]
+    lever_half = scalars[SCALARS.index("lever_half")]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        offset = np.nan_to_num((ux - upx) / omega, nan=0.0, posinf=0.0, neginf=0.0)
+    tenth = np.array_split(np.arange(n), 10)[1]
+    q = _ratio(float(np.median(offset[tenth])), max(lever_half, 0.0))
+    impulse_mass = _ratio(impulse, speed)
+    scalars += [
+        _ratio(impulse, float(np.median(ux[early]))),
+        _ratio(float(fx[0] - early_fx), speed),
+        _ratio(float(fx[0]), early_fx),
+        _ratio(float(fx[1]), early_fx),
+        _ratio(steady, G * impulse_mass),
+        _ratio(steady, G * impulse_mass * (1 + 1.5 * q * q)),
     ]
     stop = max(int(np.sum(since < start_s)), start_windows)
     bounds = np.linspace(0, stop, start_windows + 1).round().astype(int)

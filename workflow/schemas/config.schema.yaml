@@ -503,7 +503,7 @@ properties:
             description: "Its registered learner (its parameters: model.learners). Unit: none (name)."
             type: string
             enum: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
-            default: hist_gradient_boosting
+            default: lightgbm
           features:
             description: "Its feature set (as features.set). Unit: none (name)."
             type: string

@@ -1,0 +1,42 @@
+"""The estimator issue's accuracy targets against a run's own tables.
+
+    python bench/accuracy.py [results]
+
+Reads resources/accuracy_targets.csv and the run's protocol tables and Tables I / II, and prints
+each target beside what the best configuration measured (the report's "Accuracy targets").
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import pandas as pd
+
+from pushinertia.tables import target_check
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main(results: Path) -> int:
+    protocols = pd.concat([pd.read_csv(p) for p in sorted((results / "tables").glob("*_protocols.csv"))])
+    paper_tables = [results / "tables" / f"table{k}.csv" for k in (1, 2)]
+    tables = pd.concat([pd.read_csv(p) for p in paper_tables if p.exists()])
+    checks = target_check(pd.read_csv(ROOT / "resources" / "accuracy_targets.csv"), protocols, tables, "best")
+    print("| dataset | protocol | noise | parameter | metric | target | measured | met |")
+    print("|---|---|---:|---|---|---:|---:|---|")
+    for r in checks.itertuples():
+        met = "yes" if r.met else "**no**"
+        print(
+            f"| {r.dataset} | {r.protocol} | {r.noise_level:g} | {r.parameter} | {r.metric} | "
+            f"{r.target:g} | {r.measured:.2f} | {met} |"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("results", nargs="?", type=Path, default=Path("results"))
+    raise SystemExit(main(parser.parse_args().results))
