@@ -132,3 +132,26 @@ def test_features_do_not_read_the_ground_truth():
     fa = features.store_features(a, 0.05)
     fb = features.store_features(b, 0.05)
     np.testing.assert_array_equal(fa.to_numpy(), fb.to_numpy())
+
+
+def test_sticking_contact_kinematics_give_the_lever_and_the_contact_offset():
+    # A sticking contact moves with the object: tip = object + ω × (d, yc) in the face frame, so
+    # upy = uy − ω d and upx = ux − ω yc (signs as in derive_signals' face frame).
+    signals, t = _push(speed=0.04, omega=0.2)
+    d, yc = 0.075, -0.02
+    signals["upy"] = signals["uy"] - signals["omega"] * d
+    signals["upx"] = signals["ux"] - signals["omega"] * yc
+    f = _named(signals, t)
+    for name in ("phys_lever_half", "phys_lever_last5", "phys_lever_ls_half"):
+        assert f[name] == pytest.approx(d, rel=1e-9), name
+    assert f["phys_lever_spread"] == pytest.approx(0.0, abs=1e-9)
+    for part in ("tenth", "quarter", "half", "all"):
+        assert f[f"phys_offset_ls_{part}"] == pytest.approx(yc, rel=1e-9), part
+
+
+def test_the_impulse_and_the_sliding_force_give_mu():
+    f = _named(*_push(mass=2.5, mu=0.35, speed=0.06))
+    assert f["phys_mu_estimate"] == pytest.approx(0.35, rel=1e-9)
+    assert f["phys_impulse_per_ux"] == pytest.approx(2.5, rel=1e-9)
+    assert f["phys_peak_per_speed"] == pytest.approx(2.5 * RATE, rel=1e-9)  # M v over one sample
+    assert f["phys_peak_ratio"] > 1 and f["phys_second_ratio"] == pytest.approx(1.0)

@@ -229,3 +229,54 @@ def test_the_mcube_section_shows_the_self_check_figures_and_the_ingest_rate(tmp_
     assert "M-Cube ingest self-check" in page and "2.0 files/s of ingest-job wall time" in page
     assert "1 of 6 checked file(s) push with the force against" in page
     assert "largest single file 12.00 mm" in page and "6 sample(s) in 2 file(s)" in page
+
+
+def _protocol_table(tmp_path, preds):
+    """A protocol comparison of the fixture's predictions: the model, best and baseline."""
+    rows = []
+    for protocol in ("paper", "heldout_objects"):
+        for configuration, factor in (("model", 1.0), ("best", 0.5), ("baseline", 3.0)):
+            part = preds[preds["noise_level"] == 0.05].copy()
+            for name in ("mass", "inertia", "com_x", "com_y"):
+                part[f"pred_{name}"] = part[f"gt_{name}"] + factor * (part[f"pred_{name}"] - part[f"gt_{name}"])
+                part[f"lo_{name}"] = part[f"pred_{name}"] * 0.8
+                part[f"hi_{name}"] = part[f"pred_{name}"] * 1.2
+            summary = metrics.summarize(part, by=["dataset", "noise_level"])
+            summary.insert(0, "configuration", configuration)
+            summary.insert(0, "protocol", protocol)
+            rows.append(summary)
+    path = tmp_path / "sim_protocols.csv"
+    pd.concat(rows).to_csv(path, index=False)
+    return path
+
+
+def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
+    protocols_csv = _protocol_table(tmp_path, inputs["preds"])
+    out = tmp_path / "report.html"
+    config = {"model": {"learner": "random_forest"}, "features": {"set": "paper72"}}
+    config["compare"] = {"best": {"learner": "lightgbm", "features": "physics", "log_targets": True}}
+    report.build_report(
+        out,
+        **{
+            **inputs["kwargs"],
+            "comparison_tables": {"Protocols (sim)": str(protocols_csv)},
+            "summary_figure": inputs["kwargs"]["figures"]["Error by surface"],
+            "targets_csv": str(PAPER_CSV.parent / "accuracy_targets.csv"),
+            "config": config,
+        },
+    )
+    page = out.read_text(encoding="utf-8")
+    body = page[page.index("<body>") :]
+    assert body.index('id="summary"') < body.index("<nav>") < body.index('id="targets"') < body.index('id="data"')
+    summary = body[body.index('id="summary"') : body.index("<nav>")]
+    assert "random_forest, paper72 features, raw targets (the method&#x27;s MORRF)" in summary
+    assert "Best configuration (compare.best): lightgbm, physics features, log M, log Izz, log μ" in summary
+    for label in ("configured model", "best configuration", "constant guess (training mean)"):
+        assert summary.count(f"<td>{label}</td>") == 2  # one row per protocol
+    assert "the method&#x27;s MORRF, as published" in summary and "7.59 ± 11.04" in summary
+    assert "data:image/png;base64," in summary
+    # the targets that apply to what ran: the paper protocol's and held-out cubes' at noise 0.05
+    assert "Accuracy targets:" in summary and "(see" in summary
+    assert body.count("<td>heldout_friction</td>") == 0
+    # the intervals of each protocol and configuration: coverage and width per parameter
+    assert "Mass coverage (%)" in body and "CoM y mean width (mm)" in body

@@ -97,3 +97,69 @@ def test_small_values_keep_their_digits():
     assert tables.format_value("start_m", 0.0125) == "0.0125"
     assert tables.format_value("n_test", np.int64(360)) == "360"
     assert tables.format_value("parameter", "com_y") == "CoM y"
+
+
+def test_labelled_summary_puts_the_labels_first_and_the_fit_time_of_the_predicting_fit():
+    preds = synthetic_predictions()
+    a = preds[preds["noise_level"] == 0.05].assign(fold=-1)
+    b = preds[preds["noise_level"] == 0.05].assign(fold=np.arange(50) % 2)
+    fits_a = pd.DataFrame({"fold": [0, 1, -1], "fit_s": [1.0, 2.0, 10.0]})
+    fits_b = pd.DataFrame({"fold": [0, 1], "fit_s": [3.0, 5.0]})
+    table = tables.labelled_summary(
+        [a, b], [{"protocol": "paper"}, {"protocol": "heldout"}], by=["noise_level"], fits=[fits_a, fits_b]
+    )
+    assert list(table.columns[:3]) == ["protocol", "noise_level", "parameter"]
+    assert table["protocol"].tolist() == ["paper"] * 4 + ["heldout"] * 4
+    # the test set is predicted by the final fit; out-of-fold predictions by the folds' fits
+    assert set(table.loc[table["protocol"] == "paper", "fit_s"]) == {10.0}
+    assert set(table.loc[table["protocol"] == "heldout", "fit_s"]) == {4.0}
+
+
+def test_target_check_reads_the_best_configurations_measured_values():
+    targets = pd.DataFrame(
+        {
+            "dataset": ["sim", "sim", "sim", "mcube"],
+            "protocol": ["paper", "paper", "paper", "paper"],
+            "noise_level": [0.05, 0.05, 0.12, 0.05],
+            "parameter": ["mass", "com_y", "mass", "mass"],
+            "metric": ["mean_abs_apd_pct", "mae", "increase_pp", "mean_abs_apd_pct"],
+            "target": [4.0, 0.5, 1.0, 4.0],
+            "source": "test",
+        }
+    )
+    protocols = pd.DataFrame(
+        {
+            "dataset": "sim",
+            "protocol": "paper",
+            "configuration": ["best", "best", "model"],
+            "noise_level": 0.05,
+            "parameter": ["mass", "com_y", "mass"],
+            "mean_abs_apd_pct": [3.5, 20.0, 13.0],
+            "mae": [0.1, 0.6, 0.5],
+        }
+    )
+    table = pd.DataFrame(
+        {
+            "dataset": "sim",
+            "configuration": "best",
+            "noise_level": [0.05, 0.12],
+            "parameter": "mass",
+            "mean_abs_apd_pct": [3.5, 5.0],
+        }
+    )
+    checks = tables.target_check(targets, protocols, table, "best").set_index(["parameter", "metric"])
+    assert len(checks) == 3  # M-Cube did not run: its target is left out
+    assert checks.loc[("mass", "mean_abs_apd_pct"), "measured"] == 3.5
+    assert checks.loc[("mass", "mean_abs_apd_pct"), "met"]
+    assert checks.loc[("com_y", "mae"), "measured"] == 0.6 and not checks.loc[("com_y", "mae"), "met"]
+    assert checks.loc[("mass", "increase_pp"), "measured"] == pytest.approx(1.5)
+    assert not checks.loc[("mass", "increase_pp"), "met"]
+
+
+def test_shipped_accuracy_targets_name_known_protocols_parameters_and_metrics():
+    from pushinertia.protocols import PROTOCOLS
+
+    targets = pd.read_csv(PAPER_CSV.parent / "accuracy_targets.csv")
+    assert set(targets["protocol"]) <= set(PROTOCOLS)
+    assert set(targets["parameter"]) <= set(metrics.PARAMETERS)
+    assert set(targets["metric"]) <= {"mean_abs_apd_pct", "mae", "increase_pp"}

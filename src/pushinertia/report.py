@@ -613,7 +613,32 @@ def _comparisons_section(comparison_tables: dict[str, str]) -> str:
             parts.append(
                 _table(header, body, numeric=[False] * len(keys) + [True] * (len(header) - len(keys)))
             )
+            if "protocol" in keys:
+                parts.append(_intervals_table(sub, keys))
     return "\n".join(parts)
+
+
+def _intervals_table(frame: pd.DataFrame, keys: list[str]) -> str:
+    """Coverage (%) and mean width of the intervals per parameter, one row per label."""
+    parameters = [p for p in PARAMETERS if p in set(frame["parameter"])]
+    header = [HEADERS.get(k, k) for k in keys]
+    for p in parameters:
+        unit = PARAMETERS[p][1]
+        header += [f"{LABELS[p]} coverage (%)", f"{LABELS[p]} mean width" + (f" ({unit})" if unit else "")]
+    body = []
+    for values, part in frame.groupby(keys, sort=False):
+        by = part.set_index("parameter")
+        row = [format_value(k, v) for k, v in zip(keys, values, strict=True)]
+        for p in parameters:
+            cover, width = by.at[p, "coverage_pct"], by.at[p, "mean_width"]
+            row += ["–" if pd.isna(cover) else f"{cover:.1f}", "–" if pd.isna(width) else f"{width:.3g}"]
+        body.append(row)
+    caption = (
+        "<p>Prediction intervals: the share of tested pushes inside their interval (nominal 90%) "
+        "and its mean width.</p>"
+    )
+    numeric = [False] * len(keys) + [True] * (len(header) - len(keys))
+    return caption + _table(header, body, numeric=numeric)
 
 
 def _toc(sections: list[tuple[str, str]]) -> str:

@@ -248,6 +248,8 @@ def target_check(
     rows = []
     for t in targets.itertuples(index=False):
         if t.metric == "increase_pp":
+            if not {"dataset", "configuration", "parameter", "noise_level"} <= set(table.columns):
+                continue
             part = table[(table["dataset"] == t.dataset) & (table["configuration"] == configuration)]
             part = part[part["parameter"] == t.parameter]
             low = part[part["noise_level"] == part["noise_level"].min()]
