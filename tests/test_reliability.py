@@ -17,7 +17,8 @@ from _workflow import copy_workflow, snakemake
 pytestmark = pytest.mark.workflow
 
 TINY = ("--configfile", "config/test.yaml")
-# every product a user reads: stores, tables and predictions
+# every product a user reads: stores, tables and predictions (the runs build only these: the
+# comparisons go through the same rules, which the other workflow tests run in full)
 PRODUCTS = (
     "results/sim/pushes.h5",
     "results/mcube/pushes.h5",
@@ -37,7 +38,7 @@ def digests(work: Path) -> dict[str, str]:
 @pytest.fixture(scope="module")
 def unbroken(tmp_path_factory) -> Path:
     work = copy_workflow(tmp_path_factory.mktemp("unbroken"))
-    result = snakemake("--cores", "2", *TINY, cwd=work)
+    result = snakemake("--cores", "2", *PRODUCTS, *TINY, cwd=work)
     assert result.returncode == 0, result.stderr[-4000:]
     return work
 
@@ -50,7 +51,7 @@ def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
     Snakemake has not yet seen finish, which --rerun-incomplete rightly runs again.
     """
     process = subprocess.Popen(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *TINY, *extra],
+        [sys.executable, "-m", "snakemake", "--cores", "2", *PRODUCTS, *TINY, *extra],
         cwd=work,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -75,7 +76,7 @@ def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
 
 def test_two_unbroken_runs_give_byte_identical_stores_and_tables(unbroken, tmp_path):
     again = copy_workflow(tmp_path / "again")
-    result = snakemake("--cores", "2", *TINY, cwd=again)
+    result = snakemake("--cores", "2", *PRODUCTS, *TINY, cwd=again)
     assert result.returncode == 0, result.stderr[-4000:]
     assert digests(again) == digests(unbroken)
 
@@ -91,7 +92,7 @@ def test_run_killed_mid_simulation_resumes_only_the_missing_shards_with_the_same
     # SIGKILL leaves Snakemake's lock behind: the documented resume is --unlock, then the run
     unlocked = snakemake("--unlock", *TINY, str(six), cwd=work)
     assert unlocked.returncode == 0, unlocked.stderr[-4000:]
-    resumed = snakemake("--cores", "2", "--rerun-incomplete", *TINY, str(six), cwd=work)
+    resumed = snakemake("--cores", "2", "--rerun-incomplete", *PRODUCTS, *TINY, str(six), cwd=work)
     assert resumed.returncode == 0, resumed.stderr[-4000:]
     log = resumed.stdout + resumed.stderr
     again = set(re.findall(r"output: results/sim/shards/(\S+)\.h5", log))

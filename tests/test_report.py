@@ -280,3 +280,6 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     assert body.count("<td>heldout_friction</td>") == 0
     # the intervals of each protocol and configuration: coverage and width per parameter
     assert "Mass coverage (%)" in body and "CoM y mean width (mm)" in body
+    # ... and every column (bias, MAE) of the comparison behind a fold-out
+    details = body[body.index("<details>") : body.index("</details>")]
+    assert "Bias APD (%)" in details and "MAE" in details

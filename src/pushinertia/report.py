@@ -615,6 +615,14 @@ def _comparisons_section(comparison_tables: dict[str, str]) -> str:
             )
             if "protocol" in keys:
                 parts.append(_intervals_table(sub, keys))
+            detail = [*keys, "parameter", "n_test", "mean_abs_apd_pct", "std_abs_apd_pct", "bias_apd_pct"]
+            detail += ["mae", "mae_unit", "offcentre_abs_apd_pct", "coverage_pct", "mean_width"]
+            detail += ["fit_s"] if "fit_s" in sub else []
+            parts.append(
+                "<details><summary>Every column: bias, MAE, coverage and width per parameter</summary>"
+                + _frame_table(sub[[c for c in detail if c in sub]])
+                + "</details>"
+            )
     return "\n".join(parts)
 
 
