@@ -238,7 +238,8 @@ def _protocol_table(tmp_path, preds):
         for configuration, factor in (("model", 1.0), ("best", 0.5), ("baseline", 3.0)):
             part = preds[preds["noise_level"] == 0.05].copy()
             for name in ("mass", "inertia", "com_x", "com_y"):
-                part[f"pred_{name}"] = part[f"gt_{name}"] + factor * (part[f"pred_{name}"] - part[f"gt_{name}"])
+                error = part[f"pred_{name}"] - part[f"gt_{name}"]
+                part[f"pred_{name}"] = part[f"gt_{name}"] + factor * error
                 part[f"lo_{name}"] = part[f"pred_{name}"] * 0.8
                 part[f"hi_{name}"] = part[f"pred_{name}"] * 1.2
             summary = metrics.summarize(part, by=["dataset", "noise_level"])
@@ -267,7 +268,8 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     )
     page = out.read_text(encoding="utf-8")
     body = page[page.index("<body>") :]
-    assert body.index('id="summary"') < body.index("<nav>") < body.index('id="targets"') < body.index('id="data"')
+    order = [body.index(mark) for mark in ('id="summary"', "<nav>", 'id="targets"', 'id="data"')]
+    assert order == sorted(order)
     summary = body[body.index('id="summary"') : body.index("<nav>")]
     assert "random_forest, paper72 features, raw targets (the method&#x27;s MORRF)" in summary
     assert "Best configuration (compare.best): lightgbm, physics features, log M, log Izz, log μ" in summary
