@@ -124,6 +124,8 @@ def test_coverage_and_width_come_from_the_interval_columns():
     assert table.at["mass", "coverage_pct"] == pytest.approx(100 / 3)
     assert table.at["mass", "mean_width"] == pytest.approx((1.0 + 0.4 + 0.2) / 3)
     assert np.isnan(table.at["inertia", "coverage_pct"])  # no interval given
+    preds["lo_inertia"] = preds["hi_inertia"] = np.nan  # a variant without calibration
+    assert np.isnan(summarize(preds, by=[]).set_index("parameter").at["inertia", "coverage_pct"])
 
 
 def test_friction_is_scored_when_predicted():

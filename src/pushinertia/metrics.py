@@ -64,7 +64,8 @@ def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
         part["unit"] = unit
         if f"lo_{name}" in predictions and f"hi_{name}" in predictions:
             lo, hi, gt = (predictions[f"{k}_{name}"] for k in ("lo", "hi", "gt"))
-            part["covered"] = ((lo <= gt) & (gt <= hi)).astype(float)
+            # no interval (an uncalibrated variant: NaN bounds) is no coverage, not 0 % coverage
+            part["covered"] = ((lo <= gt) & (gt <= hi)).astype(float).where(lo.notna() & hi.notna())
             part["width"] = (hi - lo) * factor
         else:
             part["covered"] = part["width"] = np.nan
