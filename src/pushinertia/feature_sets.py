@@ -109,12 +109,17 @@ def _least_squares(a: np.ndarray, b: np.ndarray, part: slice) -> float:
     return float(np.sum(a[part] * b[part]) / den) if den > 0 else 0.0
 
 
+def _per_omega(values: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """values / ω sample by sample, 0 where the object does not turn."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.nan_to_num(values / omega, nan=0.0, posinf=0.0, neginf=0.0)
+
+
 def _kinematic(signals: dict[str, np.ndarray]) -> list[float]:
     """The lever and offset features (see the module docstring), in SCALARS order."""
     ux, uy, omega, upx, upy = (np.asarray(signals[s], float) for s in ("ux", "uy", "omega", "upx", "upy"))
     n = len(ux)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lever = np.nan_to_num((uy - upy) / omega, nan=0.0, posinf=0.0, neginf=0.0)
+    lever = _per_omega(uy - upy, omega)
     late = slice(n // 2, n)
     lever_half = float(np.median(lever[late]))
     q75, q25 = np.percentile(lever[late], [75, 25])
@@ -157,6 +162,7 @@ def physics_features(
     speed = float(np.median(upx))
     early_fx = float(np.median(fx[early]))
     steady = float(np.median(fx[half:]))
+    steady_fy, steady_m = float(np.median(fy[half:])), float(np.median(m[half:]))
     impulse = float(np.sum(fx[:n_impulse] - early_fx) * dt)
     reached = np.flatnonzero(ux >= 0.9 * speed) if speed > 0 else np.zeros(0, int)
     rise = float(since[reached[0]]) if len(reached) else float(since[-1])
@@ -165,10 +171,10 @@ def physics_features(
         _ratio(impulse, speed),
         early_fx,
         steady,
-        float(np.median(fy[half:])),
-        float(np.median(m[half:])),
-        _ratio(float(np.median(fy[half:])), steady),
-        _ratio(float(np.median(m[half:])), steady),
+        steady_fy,
+        steady_m,
+        _ratio(steady_fy, steady),
+        _ratio(steady_m, steady),
         rise,
         _ratio(float(np.median(omega[early])), speed),
         *(_ratio(float(np.median(omega[i])), speed) for i in thirds),
@@ -178,11 +184,10 @@ def physics_features(
         *_kinematic(signals),
     ]
     lever_half = scalars[SCALARS.index("lever_half")]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        offset = np.nan_to_num((ux - upx) / omega, nan=0.0, posinf=0.0, neginf=0.0)
+    offset = _per_omega(ux - upx, omega)
     tenth = np.array_split(np.arange(n), 10)[1]
     q = _ratio(float(np.median(offset[tenth])), max(lever_half, 0.0))
-    impulse_mass = _ratio(impulse, speed)
+    impulse_mass = scalars[SCALARS.index("impulse_per_speed")]
     scalars += [
         _ratio(impulse, float(np.median(ux[early]))),
         _ratio(float(fx[0] - early_fx), speed),

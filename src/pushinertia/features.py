@@ -74,8 +74,9 @@ def store_features(
     began = time.perf_counter()
     pushes = store.pushes
     for row in np.flatnonzero(pushes["status"].to_numpy() == "ok"):
+        recording = store.recording(row)
         signals = derive_signals(
-            store.recording(row),
+            recording,
             float(pushes["face_angle_rad"].iat[row]),
             savgol_window,
             savgol_polyorder,
@@ -83,8 +84,7 @@ def store_features(
         signals = add_noise(signals, noise_level, noise_rng(int(pushes["seed"].iat[row]), noise_level))
         row_features = window_features(signals, windows, list(statistics))
         if start_windows is not None:
-            t_s = store.recording(row)["t_s"]
-            extra = physics_features(signals, t_s, start_windows, start_s, impulse_s)
+            extra = physics_features(signals, recording["t_s"], start_windows, start_s, impulse_s)
             row_features = np.concatenate([row_features, extra])
         rows.append(row_features)
         ids.append(int(pushes["push_id"].iat[row]))
