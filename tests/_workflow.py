@@ -9,6 +9,19 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs", "profiles")
+#: every product a user reads: both stores, the method's tables and predictions of each protocol
+#: kind. The reliability and SLURM runs build only these (half the tiny run's jobs); the
+#: comparisons go through the same rules, which test_workflow runs in full.
+PRODUCTS = (
+    "results/sim/pushes.h5",
+    "results/mcube/pushes.h5",
+    "results/tables/table1.csv",
+    "results/tables/table2.csv",
+    "results/tables/cross_sim_to_mcube.csv",
+    "results/evaluations/sim/paper/model/noise0.05.csv",
+    "results/evaluations/mcube/paper/best/noise0.12.csv",
+    "results/evaluations/sim/heldout_objects/best/noise0.05.csv",
+)
 
 
 def copy_workflow(dest: Path) -> Path:

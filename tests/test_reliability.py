@@ -12,23 +12,11 @@ import time
 from pathlib import Path
 
 import pytest
-from _workflow import copy_workflow, snakemake
+from _workflow import PRODUCTS, copy_workflow, snakemake
 
 pytestmark = pytest.mark.workflow
 
 TINY = ("--configfile", "config/test.yaml")
-# every product a user reads: stores, tables and predictions (the runs build only these: the
-# comparisons go through the same rules, which the other workflow tests run in full)
-PRODUCTS = (
-    "results/sim/pushes.h5",
-    "results/mcube/pushes.h5",
-    "results/tables/table1.csv",
-    "results/tables/table2.csv",
-    "results/tables/cross_sim_to_mcube.csv",
-    "results/evaluations/sim/paper/model/noise0.05.csv",
-    "results/evaluations/mcube/paper/best/noise0.12.csv",
-    "results/evaluations/sim/heldout_objects/best/noise0.05.csv",
-)
 
 
 def digests(work: Path) -> dict[str, str]:

@@ -1,5 +1,5 @@
-"""The SLURM profile, for real: the tiny config run on a one-node SLURM cluster on this host gives
-byte-identical tables and predictions to a local run.
+"""The SLURM profile, for real: the tiny config's products built on a one-node SLURM cluster on this
+host are byte-identical (tables and predictions) to a local build.
 
 The cluster (munged, slurmctld, slurmd) is brought up by tests/slurm/start.sh, which needs root
 and the Debian packages `slurm-wlm munge`; if it cannot bring the node up, the test fails with
@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from _workflow import copy_workflow, result_digests
+from _workflow import PRODUCTS, copy_workflow, result_digests
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = ROOT / "tests/slurm"
@@ -100,7 +100,7 @@ def slurm_cluster():
 
 @pytest.fixture(scope="module")
 def local_and_slurm_runs(slurm_cluster, tmp_path_factory) -> tuple[Path, Path, str]:
-    """The tiny config run locally and through profiles/slurm, side by side."""
+    """The tiny config's products built locally and through profiles/slurm, side by side."""
     base = tmp_path_factory.mktemp("slurm")
     local = copy_workflow(base / "local")
     cluster = copy_workflow(base / "cluster")
@@ -111,11 +111,12 @@ def local_and_slurm_runs(slurm_cluster, tmp_path_factory) -> tuple[Path, Path, s
         "--workflow-profile",
         "none",
         *SLURM_TEST_ARGS,
+        *PRODUCTS,
         *CONFIG,
         cwd=cluster,
         log=base / "cluster.log",
     )
-    local_run = _start("--cores", "2", *CONFIG, cwd=local, log=base / "local.log")
+    local_run = _start("--cores", "2", *PRODUCTS, *CONFIG, cwd=local, log=base / "local.log")
     _wait(local_run, base / "local.log", "the local run")
     log = _wait(slurm_run, base / "cluster.log", "the SLURM run")
     return local, cluster, log
@@ -133,7 +134,7 @@ def test_slurm_run_submits_every_job_to_slurm(local_and_slurm_runs):
     assert rules, log[-4000:]
     assert submitted >= len(rules), log[-4000:]  # every job but `all` went through sbatch
     dry = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", *CONFIG],
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", *PRODUCTS, *CONFIG],
         cwd=cluster,
         capture_output=True,
         text=True,
@@ -145,7 +146,7 @@ def test_slurm_run_submits_every_job_to_slurm(local_and_slurm_runs):
 def test_slurm_run_tables_and_predictions_equal_the_local_run(local_and_slurm_runs):
     local, cluster, _ = local_and_slurm_runs
     expected = _outputs(local)
-    assert len(expected) > 30  # tables, comparisons and every evaluation's predictions
+    assert set(p for p in PRODUCTS if p.endswith(".csv")) <= set(expected)
     assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in expected)
     got = _outputs(cluster)
     assert sorted(got) == sorted(expected)
