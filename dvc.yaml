@@ -67,9 +67,9 @@ stages:
       - src/pushinertia/simulate.py
       - src/pushinertia/signals.py
       - src/pushinertia/store.py
-      - resources/mcube_objects.csv
-      - resources/mcube_butter_outline.csv
-      - resources/mcube_surfaces.csv
+      - src/pushinertia/data/mcube_objects.csv
+      - src/pushinertia/data/mcube_butter_outline.csv
+      - src/pushinertia/data/mcube_surfaces.csv
     outs:
       - results/mcube/pushes.h5
       - results/mcube/checks.csv

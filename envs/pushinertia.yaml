@@ -1,4 +1,7 @@
 # Conda environment for `snakemake --sdm conda`; the same Python dependencies as pyproject.toml.
+# pushinertia itself: envs/pushinertia.post-deploy.sh, which Snakemake runs in the new environment
+# (by hand: `conda env create -f envs/pushinertia.yaml`, then, in the checkout,
+# `conda run -n pushinertia sh envs/pushinertia.post-deploy.sh`).
 name: pushinertia
 channels:
   - conda-forge

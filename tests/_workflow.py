@@ -8,7 +8,13 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs", "profiles")
+#: the package as pip installs it (pyproject.toml names README.md as its readme)
+PACKAGE_FILES = ("pyproject.toml", "README.md", "src")
+#: the workflow's files; src/ holds the M-Cube tables the rules read (src/pushinertia/data), and
+#: with pyproject.toml the copy is installable, as envs/pushinertia.post-deploy.sh needs
+WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs", "profiles", *PACKAGE_FILES)
+#: left out of every copy: caches and build products of the checkout
+_IGNORED = shutil.ignore_patterns("__pycache__", "*.egg-info", "build", ".pytest_cache", ".ruff_cache")
 #: every product a user reads: both stores, the method's tables and predictions of each protocol
 #: kind. The reliability and SLURM runs build only these (half the tiny run's jobs); the
 #: comparisons go through the same rules, which test_workflow runs in full.
@@ -24,13 +30,21 @@ PRODUCTS = (
 )
 
 
-def copy_workflow(dest: Path) -> Path:
-    """The workflow's files, copied to dest (no results, no .snakemake)."""
+def copy_workflow(dest: Path, names: tuple[str, ...] = WORKFLOW_FILES) -> Path:
+    """The workflow's files (or `names` of the checkout), copied to dest (no results, no .snakemake)."""
     dest.mkdir(parents=True, exist_ok=True)
-    for name in WORKFLOW_FILES:
+    for name in names:
         source = ROOT / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, dest / name)
+        if source.is_dir():
+            shutil.copytree(source, dest / name, ignore=_IGNORED)
+        else:
+            shutil.copy(source, dest / name)
     return dest
+
+
+def copy_package(dest: Path) -> Path:
+    """What pip needs to build pushinertia, copied to dest, so a build writes nothing into the checkout."""
+    return copy_workflow(dest, PACKAGE_FILES)
 
 
 def snakemake(*args: str, cwd: Path, timeout: float = 900) -> subprocess.CompletedProcess:

@@ -201,7 +201,7 @@ def test_a_table_with_rect3_turned_90_degrees_is_stopped(stand_in, tmp_path):
     path = tmp_path / "mcube_objects.csv"
     path.write_text(table)
     (tmp_path / "mcube_butter_outline.csv").write_text(
-        (geometry.RESOURCES / "mcube_butter_outline.csv").read_text()
+        (geometry.DATA / "mcube_butter_outline.csv").read_text()
     )
     with pytest.raises(ingest.ConventionError, match=r"rect3: median first-contact gap"):
         ingest.build_store(stand_in[0], SETTINGS, objects_csv=path, shapes=["rect3"])

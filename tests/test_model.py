@@ -10,7 +10,7 @@ from sklearn.preprocessing import StandardScaler
 
 from pushinertia import evaluation, model, protocols
 from pushinertia.metrics import PARAMETERS
-from pushinertia.model import Estimator, Variant
+from pushinertia.model import Regressor, Variant
 
 N = 600
 N_TEST = 60
@@ -212,7 +212,7 @@ def test_every_registered_learner_is_in_the_default_config():
 
 def test_a_saved_estimator_runs_on_one_thread():
     rng = np.random.default_rng(0)
-    est = Estimator(_variant("lightgbm"), n_jobs=2).fit(rng.random((50, 3)), rng.random((50, 5)) + 0.1)
+    est = Regressor(_variant("lightgbm"), n_jobs=2).fit(rng.random((50, 3)), rng.random((50, 5)) + 0.1)
     est.single_threaded()
     assert est.n_jobs == 1
     for _, fitted in est.models_:

@@ -216,8 +216,8 @@ def test_mcube_stages_ingest_shards_and_merge_them_with_their_self_check(tmp_pat
             paths["checks"],
             paths["skipped"],
             paths["groups"],
-            str(ROOT / "resources/mcube_objects.csv"),
-            str(ROOT / "resources/mcube_surfaces.csv"),
+            str(ROOT / "src/pushinertia/data/mcube_objects.csv"),
+            str(ROOT / "src/pushinertia/data/mcube_surfaces.csv"),
             settings,
         )
         for kind in shards:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import shutil
 import subprocess
 import sys
@@ -137,6 +138,50 @@ def test_tiny_run_snakemake_report_builds(tiny_run):
     )
     assert result.returncode == 0, result.stderr[-4000:]
     assert (tiny_run / "snakemake-report.zip").stat().st_size > 0
+
+
+def test_the_command_predicts_the_workflows_test_pushes_as_the_workflow_did(tiny_run):
+    """`pushinertia predict` on the store, with the workflow's default model (the best simulated
+    configuration at noise 0.05), equals results/evaluations for the paper's test pushes."""
+    command = [sys.executable, "-m", "pushinertia.cli", "predict", "results/sim/pushes.h5", "--format", "csv"]
+    done = subprocess.run(command, cwd=tiny_run, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    got = pd.read_csv(io.StringIO(done.stdout)).set_index("push")
+    evaluated = pd.read_csv(tiny_run / "results/evaluations/sim/paper/best/noise0.05.csv")
+    folds = pd.read_csv(tiny_run / "results/sim/folds/paper.csv")
+    test_ids = set(folds.loc[folds["role"] == "test", "push_id"])
+    expected = evaluated[evaluated["push_id"].isin(test_ids)].set_index("push_id")
+    assert len(expected) > 0
+    for name, column in (
+        ("mass", "mass_kg"),
+        ("inertia", "izz_kgm2"),
+        ("com_y", "ry_m"),
+        ("friction", "friction"),
+    ):
+        for kind in ("pred", "lo", "hi"):
+            want = expected[f"{kind}_{name}"].to_numpy()
+            have = got.loc[expected.index, column if kind == "pred" else f"{column}_{kind}"].to_numpy()
+            assert have == pytest.approx(want, rel=1e-9), (name, kind)
+
+
+def test_rule_predict_estimates_a_folder_of_new_pushes_and_lists_the_ones_it_could_not_read(
+    tiny_run, tmp_path
+):
+    folder = tmp_path / "new_pushes"
+    shutil.copytree(tiny_run / "results/mcube/synthetic/abs", folder)
+    (folder / "notes.csv").write_text("a,b\n1,2\n")
+    target = "results/predict/stand_in.csv"
+    config = ("--config", f"predict={{stand_in: {folder}}}")
+    result = _snakemake(target, "--cores", "1", "--configfile", "config/test.yaml", *config, cwd=tiny_run)
+    assert result.returncode == 0, result.stderr[-3000:]
+    table = pd.read_csv(tiny_run / target, keep_default_na=False)
+    predicted = table[table["error"] == ""]
+    assert len(predicted) > 0 and (pd.to_numeric(predicted["mass_kg"]) > 0).all()
+    failed = table[table["error"] != ""]
+    assert any(
+        s.endswith("notes.csv") and "lacks column" in e
+        for s, e in zip(failed["source"], failed["error"], strict=True)
+    )
 
 
 # Keep last: it re-ingests the tiny run's M-Cube store from a "real" copy.

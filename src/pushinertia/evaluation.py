@@ -14,7 +14,7 @@ import pandas as pd
 
 from . import feature_sets
 from .metrics import PARAMETERS, summarize
-from .model import Estimator, Variant
+from .model import Regressor, Variant
 from .protocols import half_widths, intervals, residuals
 
 log = logging.getLogger(__name__)
@@ -31,7 +31,7 @@ class Bundle:
         the out-of-fold residuals of the paper's cross-validation; NaN if not calibrated.
     """
 
-    estimator: Estimator
+    estimator: Regressor
     variant: Variant
     columns: list[str]
     coverage: float
@@ -90,7 +90,7 @@ def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed):
     for k in use_folds:
         train = (role == "train") | ((role == "cv") & (fold != k))
         held = (role == "cv") & (fold == k)
-        est = Estimator(variant, n_jobs, seed).fit(X[train], Y[train])
+        est = Regressor(variant, n_jobs, seed).fit(X[train], Y[train])
         oof[held] = est.predict(X[held])
         fits.append(
             {
@@ -145,7 +145,7 @@ def train_bundle(
         stats["fit_s"] = record["fit_s"]
         rows.append(stats)
     trainable = role != "test"
-    final = Estimator(variant, n_jobs, seed).fit(X[trainable], Y[trainable])
+    final = Regressor(variant, n_jobs, seed).fit(X[trainable], Y[trainable])
     fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
     log.info("final fit on %d pushes in %.1f s", trainable.sum(), final.fit_seconds_)
     bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -14,6 +15,9 @@ from .signals import SIGNALS, derive_signals
 from .store import PushStore
 
 log = logging.getLogger(__name__)
+
+#: bumped whenever a feature's definition changes: a model card from another version is refused
+FEATURES_VERSION = 1
 
 STATISTICS = {
     "mean": np.mean,
@@ -50,6 +54,56 @@ def window_features(signals: dict[str, np.ndarray], windows: int, statistics: li
     return out.ravel()
 
 
+@dataclass(frozen=True)
+class FeatureSettings:
+    """How a recording becomes features: config signals.savgol_* and features.* (not the set:
+    one pass computes every set's columns). A model card stores these; predict recomputes them."""
+
+    windows: int = 3
+    statistics: tuple[str, ...] = ("mean", "std", "rms")
+    savgol_window: int = 11
+    savgol_polyorder: int = 2
+    start_windows: int | None = 4
+    start_s: float = 0.4
+    impulse_s: float = 0.05
+
+    def __post_init__(self):
+        unknown = sorted(set(self.statistics) - set(STATISTICS))
+        if unknown:
+            raise ValueError(f"unknown feature statistic(s) {unknown}; known: {sorted(STATISTICS)}")
+
+    @property
+    def names(self) -> list[str]:
+        names = feature_names(self.windows, list(self.statistics))
+        if self.start_windows is not None:
+            names += physics_names(self.start_windows)
+        return names
+
+
+def push_features(
+    recording: dict[str, np.ndarray],
+    face_angle_rad: float,
+    settings: FeatureSettings,
+    noise_level: float = 0.0,
+    seed: int = 0,
+) -> np.ndarray:
+    """The feature vector of one recording (store sample columns), in settings.names order.
+
+    Noise of `noise_level` is drawn from the push's seed (noise.noise_rng), as for training; a
+    real recording already carries its sensors' noise, so it takes noise_level 0.
+    """
+    signals = derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
+    if noise_level:
+        signals = add_noise(signals, noise_level, noise_rng(int(seed), noise_level))
+    out = window_features(signals, settings.windows, list(settings.statistics))
+    if settings.start_windows is not None:
+        extra = physics_features(
+            signals, recording["t_s"], settings.start_windows, settings.start_s, settings.impulse_s
+        )
+        out = np.concatenate([out, extra])
+    return out
+
+
 def store_features(
     store: PushStore,
     noise_level: float,
@@ -67,28 +121,25 @@ def store_features(
     start_windows is None) the physics features of feature_sets. Noise is drawn per push from its
     stored seed, so a push's features do not depend on the other pushes in the store.
     """
-    names = feature_names(windows, list(statistics))
-    if start_windows is not None:
-        names += physics_names(start_windows)
+    settings = FeatureSettings(
+        windows, tuple(statistics), savgol_window, savgol_polyorder, start_windows, start_s, impulse_s
+    )
     rows, ids = [], []
     began = time.perf_counter()
     pushes = store.pushes
     for row in np.flatnonzero(pushes["status"].to_numpy() == "ok"):
-        recording = store.recording(row)
-        signals = derive_signals(
-            recording,
-            float(pushes["face_angle_rad"].iat[row]),
-            savgol_window,
-            savgol_polyorder,
+        rows.append(
+            push_features(
+                store.recording(row),
+                float(pushes["face_angle_rad"].iat[row]),
+                settings,
+                noise_level,
+                int(pushes["seed"].iat[row]),
+            )
         )
-        signals = add_noise(signals, noise_level, noise_rng(int(pushes["seed"].iat[row]), noise_level))
-        row_features = window_features(signals, windows, list(statistics))
-        if start_windows is not None:
-            extra = physics_features(signals, recording["t_s"], start_windows, start_s, impulse_s)
-            row_features = np.concatenate([row_features, extra])
-        rows.append(row_features)
         ids.append(int(pushes["push_id"].iat[row]))
     log.info("features of %d pushes in %.1f s", len(ids), time.perf_counter() - began)
+    names = settings.names
     frame = pd.DataFrame(np.asarray(rows).reshape(len(ids), len(names)), columns=names)
     frame.insert(0, "push_id", np.asarray(ids, dtype=np.int64))
     return frame

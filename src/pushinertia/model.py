@@ -27,14 +27,14 @@ from .metrics import LOG_SCALE, parameter_columns
 def _forest(kind):
     def make(params: dict, n_jobs: int, seed: int):
         # One multi-output forest (the method's MORRF): its squared-error criterion sums over
-        # the outputs, so they are standardised first (see Estimator).
+        # the outputs, so they are standardised first (see Regressor).
         return kind(**params, n_jobs=n_jobs, random_state=seed)
 
     return make
 
 
 def _hist_gradient_boosting(params: dict, n_jobs: int, seed: int):
-    # Boosting fits one output at a time; its threads are OpenMP's, capped in Estimator.fit.
+    # Boosting fits one output at a time; its threads are OpenMP's, capped in Regressor.fit.
     return MultiOutputRegressor(HistGradientBoostingRegressor(**params, random_state=seed))
 
 
@@ -115,7 +115,7 @@ SMALL_FIT = 2000
 JOINT = ("random_forest", "extra_trees")
 
 
-class Estimator(RegressorMixin, BaseEstimator):
+class Regressor(RegressorMixin, BaseEstimator):
     """A variant's learner on its targets: log where asked (M, Izz, μ), then standardised.
 
     Standardising matters for the forests: their criterion sums over outputs, and unscaled the
@@ -163,7 +163,7 @@ class Estimator(RegressorMixin, BaseEstimator):
                 out[:, columns] = fitted.predict(X).reshape(len(X), -1)
         return out
 
-    def single_threaded(self) -> Estimator:
+    def single_threaded(self) -> Regressor:
         """This estimator set to one thread: a saved model should not assume the job's threads."""
         self.n_jobs = self.threads_ = 1
         for _, fitted in self.models_:

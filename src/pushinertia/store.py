@@ -223,6 +223,16 @@ def merge_store_files(paths: list[str | Path], out_path: str | Path) -> int:
     return len(pushes)
 
 
+def is_store(path: str | Path) -> bool:
+    """Whether the HDF5 file `path` is in the push-store layout (a foreign .h5 is not); raises
+    StoreError naming it if it is not readable HDF5 (empty, truncated, another format)."""
+    try:
+        with h5py.File(path, "r") as h5:
+            return "pushes" in h5 and "samples" in h5
+    except (OSError, ValueError) as err:
+        raise StoreError(f"{path}: unreadable or truncated HDF5 file: {err}") from None
+
+
 def read_store(path: str | Path, samples: bool = True) -> PushStore:
     """Read a push store; `samples=False` reads only the metadata table."""
     path = Path(path)

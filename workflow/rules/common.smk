@@ -101,6 +101,20 @@ def variant_spec(name):
     raise ValueError(f"unknown estimator variant {name!r}")
 
 
+def feature_settings():
+    """pushinertia.features.FeatureSettings of the config: what a model card records."""
+    physics = config["features"]["physics"]
+    return {
+        "windows": config["features"]["windows"],
+        "statistics": list(config["features"]["statistics"]),
+        "savgol_window": config["signals"]["savgol_window"],
+        "savgol_polyorder": config["signals"]["savgol_polyorder"],
+        "start_windows": physics["start_windows"],
+        "start_s": physics["start_s"],
+        "impulse_s": physics["impulse_s"],
+    }
+
+
 def learner_variant(learner):
     return "best" if learner == COMPARE["best"]["learner"] else f"learner_{learner}"
 
@@ -117,6 +131,7 @@ wildcard_constraints:
     dataset="|".join(DATASETS) or "none",
     cross="|".join(CROSS) or "none",
     scatteritem=r"[0-9]+-of-[0-9]+",
+    name=r"[A-Za-z0-9_.-]+",
     noise=r"[0-9.]+",
     protocol="|".join(["paper", "heldout_objects", "heldout_friction", "heldout_mass"]),
     variant=r"model|best|baseline|learner_[a-z_]+|features_[a-z0-9_]+",
@@ -486,9 +501,9 @@ def mcube_self_check():
 
 def mcube_ingest_input(wildcards):
     tables = {
-        "objects": "resources/mcube_objects.csv",
-        "outline": "resources/mcube_butter_outline.csv",
-        "surfaces": "resources/mcube_surfaces.csv",
+        "objects": "src/pushinertia/data/mcube_objects.csv",
+        "outline": "src/pushinertia/data/mcube_butter_outline.csv",
+        "surfaces": "src/pushinertia/data/mcube_surfaces.csv",
     }
     if MCUBE["source"] == "synthetic":
         tables["root"] = "results/mcube/synthetic"

@@ -6,9 +6,9 @@
 
 rule mcube_synthesize:
     input:
-        objects="resources/mcube_objects.csv",
-        outline="resources/mcube_butter_outline.csv",
-        surfaces="resources/mcube_surfaces.csv",
+        objects="src/pushinertia/data/mcube_objects.csv",
+        outline="src/pushinertia/data/mcube_butter_outline.csv",
+        surfaces="src/pushinertia/data/mcube_surfaces.csv",
     output:
         directory("results/mcube/synthetic"),
     log:

@@ -9,6 +9,7 @@ rule train:
         folds="results/{dataset}/folds/paper.csv",
     output:
         model="results/models/{dataset}/{variant}/noise{noise}.joblib",
+        card="results/models/{dataset}/{variant}/noise{noise}.json",
         cv=report(
             "results/cv/{dataset}/{variant}/noise{noise}.csv",
             caption="../report/cv.rst",
@@ -31,6 +32,7 @@ rule train:
         runtime=60,
     params:
         variant=variant_params,
+        settings=feature_settings(),
         coverage=MODEL["interval_coverage"],
         seed=config["seed"],
         noise_level=noise_level,
@@ -103,3 +105,24 @@ rule cross_test:
         train_dataset=lambda w: sheet(w.cross, "trains_on"),
     script:
         "../scripts/cross_test.py"
+
+
+rule predict:
+    input:
+        pushes=lambda wc: config["predict"][wc.name],
+        model=config["predict_model"],
+        card=str(Path(config["predict_model"]).with_suffix(".json")),
+    output:
+        "results/predict/{name}.csv",
+    log:
+        "results/logs/predict/{name}.log",
+    benchmark:
+        "results/benchmarks/predict/{name}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/predict.py"

@@ -15,6 +15,24 @@ type: object
 additionalProperties: false
 required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, compare, mcube]
 properties:
+  predict:
+    description: >-
+      New pushes to estimate with rule predict: name -> a file or directory of pushes (push
+      stores, M-Cube raw files, raw-channel CSVs); `snakemake results/predict/<name>.csv`
+      writes the estimates. Optional; empty by default (nothing to predict).
+    type: object
+    additionalProperties:
+      type: string
+    default: {}
+
+  predict_model:
+    description: >-
+      The model bundle rule predict applies (a .joblib with its .json card beside it); the
+      default is the workflow's best configuration trained on the simulated pushes at noise
+      0.05.
+    type: string
+    default: results/models/sim/best/noise0.05.joblib
+
   datasets:
     description: >-
       Data sets to run the pipeline on: "sim" (pybullet simulation) and/or "mcube"

@@ -2,8 +2,8 @@
 
 Source: peterkty/pnpush, ``catkin_ws/src/pnpush_config/src/config/shape_db.py`` (outlines, mass,
 Izz, CoM) and ``collect_push_dataset_with_acceleration.py`` (how (side, s) becomes a contact
-point and a normal). Figures live in ``resources/mcube_objects.csv`` and
-``resources/mcube_butter_outline.csv``; this module states the conventions and reads them.
+point and a normal). Figures live in the package data ``pushinertia/data/mcube_objects.csv`` and
+``pushinertia/data/mcube_butter_outline.csv``; this module states the conventions and reads them.
 
 Frames and units: the tracked object frame (the Vicon frame of the plate), x, y in m, angles in
 rad, z up. Outlines run counter-clockwise; side i is the edge from vertex i to vertex i + 1.
@@ -36,9 +36,10 @@ from pathlib import Path
 
 import numpy as np
 
-RESOURCES = Path(__file__).resolve().parents[3] / "resources"
-#: the objects table in the repository (resources/ next to src/)
-DEFAULT_OBJECTS_CSV = RESOURCES / "mcube_objects.csv"
+#: the package's data folder (src/pushinertia/data), installed with the package (package data)
+DATA = Path(__file__).resolve().parents[1] / "data"
+#: the objects table shipped with the package
+DEFAULT_OBJECTS_CSV = DATA / "mcube_objects.csv"
 
 KINDS = ("rectangle", "triangle", "hexagon", "ellipse", "butterfly")
 # columns each kind needs filled in the table
@@ -151,7 +152,7 @@ def _read_outline(path: Path, table: str) -> tuple:
 
 
 def spec_of(shape: str | ObjectSpec, objects: dict[str, ObjectSpec] | None = None) -> ObjectSpec:
-    """The ObjectSpec of `shape` (a name looked up in `objects`, default the repository table)."""
+    """The ObjectSpec of `shape` (a name looked up in `objects`, default the package's table)."""
     if isinstance(shape, ObjectSpec):
         return shape
     table = load_objects() if objects is None else objects

@@ -62,7 +62,7 @@ from .streams import (
 log = logging.getLogger(__name__)
 
 DATASET = "mcube"
-DEFAULT_SURFACES_CSV = geo.RESOURCES / "mcube_surfaces.csv"
+DEFAULT_SURFACES_CSV = geo.DATA / "mcube_surfaces.csv"
 SOURCE = (
     "Yu, Bauza, Fazeli, Rodriguez, More than a Million Ways to Be Pushed (IROS 2016), "
     "MIT M-Cube planar pushing dataset"

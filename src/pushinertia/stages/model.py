@@ -5,6 +5,7 @@ from __future__ import annotations
 import joblib
 import pandas as pd
 
+from .. import card as cards
 from .. import evaluation, store
 from .. import features as feats
 from ..model import Variant
@@ -34,17 +35,23 @@ def train(
     store_h5: str,
     folds_csv: str,
     out_model: str,
+    out_card: str,
     out_cv_csv: str,
     variant: dict,
+    settings: dict,
     threads: int,
     seed: int,
     coverage: float,
     noise_level: float,
     name: str,
 ) -> None:
-    """Cross-validate one variant on the paper protocol, fit it on the training set, save it."""
+    """Cross-validate one variant on the paper protocol, fit it on the training set, save it
+    with its model card."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
     spec, calibration_folds = _variant(variant)
+    settings = feats.FeatureSettings(**{**settings, "statistics": tuple(settings["statistics"])})
+    if list(frame.columns[1:]) != settings.names:
+        raise ValueError(f"{features_h5}: its columns are not those the feature settings {settings} give")
     bundle, cv = evaluation.train_bundle(
         frame, pushes, folds, spec, threads, seed, coverage, calibration_folds
     )
@@ -56,6 +63,27 @@ def train(
     cv.insert(0, "variant", name)
     cv.insert(0, "dataset", pushes["dataset"].iat[0] if len(pushes) else "")
     cv.to_csv(out_cv_csv, index=False)
+    trained = folds.loc[folds["role"] != "test", "push_id"]
+    meta = pushes.set_index("push_id").loc[trained]
+    values = cards.domain_values(
+        frame.set_index("push_id").loc[trained], meta["n_samples"].to_numpy(), meta["size_m"].to_numpy()
+    )
+    card = cards.model_card(
+        dataset=pushes["dataset"].iat[0] if len(pushes) else "",
+        store_path=store_h5,
+        protocol="paper",
+        noise_level=noise_level,
+        settings=settings,
+        variant=dict(variant, name=name),
+        columns=bundle.columns,
+        coverage=coverage,
+        widths=bundle.widths,
+        cv=cv,
+        domain=cards.training_domain(values),
+        n_train=len(trained),
+        seed=seed,
+    )
+    cards.write_card(out_card, card)
     log.info("%s: %d calibration residuals, half-widths %s", name, bundle.n_calibration, bundle.widths)
 
 
@@ -111,3 +139,18 @@ def cross_test(
     preds = _label(preds, fold=-1, protocol="transfer", variant=name, noise_level=noise_level)
     preds.to_csv(out_csv, index=False)
     log.info("%d pushes predicted by the %s model", len(preds), train_dataset)
+
+
+def predict(pushes: str, model_file: str, out_csv: str) -> None:
+    """The model's estimates of every push under `pushes`; a push that cannot be read is a row
+    with its error, so nothing is silently lost."""
+    from ..estimator import Estimator
+
+    table, failures = Estimator.load(model_file).predict_each(pushes)
+    table.insert(2, "error", "")
+    failed = pd.DataFrame({"source": [f.source for f in failures], "error": [f.reason for f in failures]})
+    for failure in failures:
+        log.warning("failed: %s: %s", failure.source, failure.reason)
+    out = pd.concat([table, failed], ignore_index=True) if len(failed) else table
+    out.to_csv(out_csv, index=False)
+    log.info("%d push(es) predicted, %d failed", len(table), len(failures))

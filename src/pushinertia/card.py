@@ -1,0 +1,179 @@
+"""The model card: what a saved estimator was trained on and how its features are computed.
+
+A card is JSON beside the bundle (<model>.json next to <model>.joblib). `pushinertia predict`
+reads it to recompute features exactly as in training, to refuse a bundle this code cannot
+reproduce, and to warn when a new push lies outside the training domain.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+from dataclasses import asdict
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import __version__
+from .features import FEATURES_VERSION, FeatureSettings
+
+CARD_VERSION = 1
+
+#: libraries whose versions a card records (a fitted model may not load under others)
+LIBRARIES = ("numpy", "scipy", "scikit-learn", "pandas", "h5py", "joblib", "lightgbm")
+
+#: training-domain quantity -> what it is; each is measured the same way on a new push
+DOMAIN = {
+    "speed_mps": "pusher speed along the face normal (median), m/s",
+    "duration_s": "push duration, s",
+    "force_n": "mean normal force over the push, N",
+    "sample_rate_hz": "sample rate, Hz",
+    "size_m": "object size (cube edge, M-Cube characteristic size), m",
+}
+
+#: a push this far outside the training range (relative) is flagged; the range is min..max
+DOMAIN_TOLERANCE = 0.05
+
+
+class CardError(ValueError):
+    """A model card this code cannot honour (names the file and the reason)."""
+
+
+def sha256_of(path: str | Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for chunk in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def domain_values(features: pd.DataFrame, n_samples, size_m=None) -> pd.DataFrame:
+    """The DOMAIN quantities of each row of a feature frame (window statistics + physics)."""
+    duration = features["phys_duration_s"].to_numpy(dtype=float)
+    force = features[[c for c in features.columns if c.startswith("fx_w") and c.endswith("_mean")]]
+    out = pd.DataFrame(
+        {
+            "speed_mps": features["phys_speed_mps"].to_numpy(dtype=float),
+            "duration_s": duration,
+            "force_n": force.mean(axis=1).to_numpy(dtype=float),
+            "sample_rate_hz": (np.asarray(n_samples, dtype=float) - 1)
+            / np.where(duration > 0, duration, np.nan),
+        }
+    )
+    out["size_m"] = np.nan if size_m is None else np.asarray(size_m, dtype=float)
+    return out
+
+
+def training_domain(values: pd.DataFrame) -> dict[str, list[float]]:
+    """[min, max] of each DOMAIN quantity over the training pushes (NaN-free ones)."""
+    return {
+        key: [float(np.nanmin(values[key])), float(np.nanmax(values[key]))]
+        for key in DOMAIN
+        if key in values and np.isfinite(values[key]).any()
+    }
+
+
+def outside_domain(card: dict, values: dict) -> list[str]:
+    """One message per DOMAIN quantity of a push outside the card's training range."""
+    messages = []
+    for key, (lo, hi) in card.get("domain", {}).items():
+        value = values.get(key)
+        if value is None or not np.isfinite(value):
+            continue
+        slack = DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
+        if value < lo - slack or value > hi + slack:
+            messages.append(f"{key} {value:.4g} outside the training range [{lo:.4g}, {hi:.4g}]")
+    return messages
+
+
+def versions() -> dict[str, str]:
+    found = {"python": platform.python_version(), "pushinertia": __version__}
+    for name in LIBRARIES:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            continue
+    return found
+
+
+def model_card(
+    *,
+    dataset: str,
+    store_path: str | Path,
+    protocol: str,
+    noise_level: float,
+    settings: FeatureSettings,
+    variant: dict,
+    columns: list[str],
+    coverage: float,
+    widths,
+    cv: pd.DataFrame,
+    domain: dict,
+    n_train: int,
+    seed: int,
+) -> dict:
+    """The card of a bundle trained on `dataset` under `protocol` at `noise_level`."""
+    scores = {}
+    if len(cv) and "parameter" in cv:
+        scores = cv.groupby("parameter", sort=False)["mean_abs_apd_pct"].mean().round(3).to_dict()
+    return {
+        "card_version": CARD_VERSION,
+        "dataset": dataset,
+        "store": {"path": str(store_path), "sha256": sha256_of(store_path)},
+        "protocol": protocol,
+        "noise_level": float(noise_level),
+        "features": {"version": FEATURES_VERSION, "settings": asdict(settings), "columns": list(columns)},
+        "variant": variant,
+        "n_train": int(n_train),
+        "seed": int(seed),
+        "intervals": {"coverage": float(coverage), "half_widths": [float(w) for w in np.asarray(widths)]},
+        "cv_mean_abs_apd_pct": scores,
+        "domain": domain,
+        "versions": versions(),
+    }
+
+
+def write_card(path: str | Path, card: dict) -> None:
+    Path(path).write_text(json.dumps(card, indent=2, sort_keys=False) + "\n")
+
+
+def card_path(model_path: str | Path) -> Path:
+    return Path(model_path).with_suffix(".json")
+
+
+def read_card(path: str | Path) -> dict:
+    """The card at `path`, checked: raises CardError naming the file if this code cannot
+    recompute the features the model was trained on."""
+    path = Path(path)
+    try:
+        card = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise CardError(f"{path}: no model card beside the model (train it with the workflow)") from None
+    except (OSError, json.JSONDecodeError) as err:
+        raise CardError(f"{path}: not a readable model card: {err}") from None
+    if card.get("card_version") != CARD_VERSION:
+        raise CardError(f"{path}: card version {card.get('card_version')!r}, this code reads {CARD_VERSION}")
+    feats = card.get("features", {})
+    if feats.get("version") != FEATURES_VERSION:
+        raise CardError(
+            f"{path}: features version {feats.get('version')!r}, this code computes version "
+            f"{FEATURES_VERSION}: retrain the model with this code"
+        )
+    settings = feature_settings(card, path)
+    missing = sorted(set(feats.get("columns", [])) - set(settings.names))
+    if missing:
+        raise CardError(f"{path}: this code cannot compute the model's feature(s) {missing[:5]}")
+    return card
+
+
+def feature_settings(card: dict, path: str | Path = "<card>") -> FeatureSettings:
+    raw = dict(card.get("features", {}).get("settings", {}))
+    try:
+        raw["statistics"] = tuple(raw.get("statistics", ()))
+        settings = FeatureSettings(**raw)
+    except (TypeError, ValueError) as err:
+        raise CardError(f"{path}: feature settings this code cannot reproduce: {err}") from None
+    return settings

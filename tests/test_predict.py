@@ -1,0 +1,236 @@
+"""`pushinertia predict` and the Estimator API: a bundle trained by the train stage on a small
+synthetic store, its model card, every input kind and every bad-input case."""
+
+from __future__ import annotations
+
+import io
+import json
+import shutil
+from pathlib import Path
+
+import joblib
+import numpy as np
+import pandas as pd
+import pytest
+from _factories import constant_velocity_recording, make_store
+from _mcube_files import file_bytes, named_streams, push_name, write_push
+
+from pushinertia import Estimator, cli, evaluation, store
+from pushinertia.card import CardError, card_path
+from pushinertia.inputs import CSV_COLUMNS, InputError
+from pushinertia.stages import features as features_stages
+from pushinertia.stages import model as model_stages
+
+MASSES = np.linspace(0.5, 5.0, 8)
+NOISE = 0.05
+SETTINGS = {
+    "windows": 3,
+    "statistics": ["mean", "std", "rms"],
+    "savgol_window": 11,
+    "savgol_polyorder": 2,
+    "start_windows": 4,
+    "start_s": 0.4,
+    "impulse_s": 0.05,
+}
+VARIANT = {
+    "learner": "random_forest",
+    "params": {"n_estimators": 5},
+    "feature_set": "physics",
+    "log_targets": True,
+    "friction_output": True,
+    "calibration_folds": None,
+}
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory) -> dict[str, Path]:
+    """A store of 40 pushes, its features at noise 0.05, the paper split and a trained bundle."""
+    work = tmp_path_factory.mktemp("predict")
+    store_h5 = work / "pushes.h5"
+    store.write_store(store_h5, make_store(range(40), masses=np.repeat(MASSES, 5), lengths=[150] * 40))
+    features_h5, split_csv, folds_csv = work / "features.h5", work / "split.csv", work / "folds.csv"
+    physics = {k: SETTINGS[k] for k in ("start_windows", "start_s", "impulse_s")}
+    features_stages.features(
+        str(store_h5), str(features_h5), NOISE, 3, SETTINGS["statistics"], 11, 2, physics
+    )
+    features_stages.split_pushes(str(store_h5), str(split_csv), 0.2, 1, 0.05, 3, 7)
+    features_stages.protocol_folds(
+        str(store_h5), str(split_csv), str(folds_csv), "paper", 3, 7, "friction", "object"
+    )
+    model = work / "model.joblib"
+    model_stages.train(
+        str(features_h5),
+        str(store_h5),
+        str(folds_csv),
+        str(model),
+        str(card_path(model)),
+        str(work / "cv.csv"),
+        VARIANT,
+        SETTINGS,
+        1,
+        7,
+        0.9,
+        NOISE,
+        "best",
+    )
+    return {"work": work, "store": store_h5, "features": features_h5, "folds": folds_csv, "model": model}
+
+
+def _csv(path: Path, recording: dict) -> Path:
+    pd.DataFrame({c: recording[c] for c in CSV_COLUMNS}).to_csv(path, index=False)
+    return path
+
+
+def test_the_card_records_data_settings_learner_scores_and_versions(trained):
+    card = json.loads(card_path(trained["model"]).read_text())
+    assert card["dataset"] == "sim" and card["protocol"] == "paper" and card["noise_level"] == NOISE
+    assert len(card["store"]["sha256"]) == 64
+    assert card["features"]["settings"]["statistics"] == SETTINGS["statistics"]
+    assert card["variant"]["learner"] == "random_forest" and card["variant"]["params"] == {"n_estimators": 5}
+    assert set(card["cv_mean_abs_apd_pct"]) == {"mass", "inertia", "com_x", "com_y", "friction"}
+    assert {"numpy", "scikit-learn", "pushinertia", "python"} <= set(card["versions"])
+    assert card["domain"]["speed_mps"][0] < card["domain"]["speed_mps"][1]
+    assert card["domain"]["sample_rate_hz"] == pytest.approx([100.0, 100.0], rel=1e-3)
+
+
+def test_predictions_of_the_stores_test_pushes_equal_the_workflows(trained):
+    bundle = joblib.load(trained["model"])
+    folds = pd.read_csv(trained["folds"])
+    ids = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+    expected = evaluation.predict_test(
+        bundle,
+        store.read_frame(trained["features"]),
+        store.read_store(trained["store"], samples=False).pushes,
+        ids,
+    )
+    got = Estimator.load(trained["model"]).predict(trained["store"]).set_index("push")
+    got = got.loc[[str(i) for i in ids]]
+    for name, column in (("mass", "mass_kg"), ("com_y", "ry_m"), ("friction", "friction")):
+        np.testing.assert_allclose(got[column], expected[f"pred_{name}"], rtol=1e-12)
+        np.testing.assert_allclose(got[f"{column}_lo"], expected[f"lo_{name}"], rtol=1e-12)
+        np.testing.assert_allclose(got[f"gt_{column}"], expected[f"gt_{name}"])
+
+
+def test_a_csv_of_raw_channels_predicts_as_its_recording(trained, tmp_path):
+    recording = constant_velocity_recording(150, 0.02, phase=0.3)
+    est = Estimator.load(trained["model"])
+    direct = est.predict(recording, face_angle_rad=0.0)
+    from_csv = est.predict(_csv(tmp_path / "push.csv", recording), face_angle_rad=0.0)
+    columns = ["mass_kg", "izz_kgm2", "rx_m", "ry_m", "friction", "mass_kg_lo", "mass_kg_hi"]
+    np.testing.assert_allclose(from_csv[columns].to_numpy(), direct[columns].to_numpy(), rtol=1e-6)
+    assert (from_csv["mass_kg_lo"] < from_csv["mass_kg"]).all() and (
+        from_csv["mass_kg"] < from_csv["mass_kg_hi"]
+    ).all()
+
+
+def test_a_push_outside_the_training_domain_is_predicted_with_a_warning(trained):
+    fast = constant_velocity_recording(150, 0.2)
+    row = Estimator.load(trained["model"]).predict(fast, face_angle_rad=0.0).iloc[0]
+    assert "speed_mps" in row["warnings"] and "outside the training range" in row["warnings"]
+    slow = constant_velocity_recording(150, 0.02)
+    assert Estimator.load(trained["model"]).predict(slow, face_angle_rad=0.0).iloc[0]["warnings"] == ""
+
+
+def test_an_mcube_file_round_trips_with_the_objects_truth(trained, tmp_path):
+    name = push_name(surface="abs", shape="rect1", speed=20, side=0, s=0.5)
+    path = write_push(tmp_path, name, named_streams(name, duration_s=1.5))
+    table, failures = Estimator.load(trained["model"]).predict_each(path)
+    assert not failures, failures
+    assert len(table) == 1 and table["push"].iat[0] == name
+    assert table["gt_mass_kg"].iat[0] > 0 and np.isfinite(table["mass_kg"].iat[0])
+
+
+def _bad_inputs(folder: Path, good: dict) -> dict[str, str]:
+    """file name -> a phrase its error must hold."""
+    (folder / "notes.csv").write_text("a,b\n1,2\n")
+    (folder / "empty.csv").write_text("")
+    (folder / "random.h5").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 20)
+    mm = {**good, **{c: good[c] * 1000 for c in ("tip_x_m", "tip_y_m", "object_x_m", "object_y_m")}}
+    _csv(folder / "millimetres.csv", mm)
+    _csv(folder / "degrees.csv", {**good, "object_yaw_rad": np.degrees(good["object_yaw_rad"]) + 30})
+    _csv(folder / "short.csv", {c: v[:8] for c, v in good.items()})
+    nan = {**good, "fx_n": np.where(np.arange(len(good["t_s"])) == 5, np.nan, good["fx_n"])}
+    _csv(folder / "nan.csv", nan)
+    name = push_name(surface="abs", shape="rect1", speed=20, side=0, s=0.5)
+    whole = file_bytes(name, named_streams(name, duration_s=1.5))
+    (folder / name).write_bytes(whole[: len(whole) // 3])
+    return {
+        "notes.csv": "lacks column",
+        "empty.csv": "not a readable CSV",
+        "random.h5": "truncated",
+        "millimetres.csv": "millimetres",
+        "degrees.csv": "degrees",
+        "short.csv": "too short",
+        "nan.csv": "NaN",
+        name: "truncated",
+    }
+
+
+def test_every_bad_input_fails_naming_the_file_and_why_and_the_rest_are_predicted(trained, tmp_path, capsys):
+    good = constant_velocity_recording(150, 0.02)
+    _csv(tmp_path / "good.csv", good)
+    expected = _bad_inputs(tmp_path, good)
+    code = cli.main(
+        ["predict", str(tmp_path), "--model", str(trained["model"]), "--face-angle", "0", "--format", "csv"]
+    )
+    out, err = capsys.readouterr()
+    assert code == 1
+    table = pd.read_csv(io.StringIO(out))
+    assert table["push"].tolist() == ["good"]
+    assert len([line for line in err.splitlines() if line.startswith("failed:")]) == len(expected)
+    for name, phrase in expected.items():
+        lines = [line for line in err.splitlines() if line.startswith("failed:") and name in line]
+        assert lines, f"no failure line for {name}:\n{err}"
+        assert phrase in lines[0], lines[0]
+
+
+def test_a_raw_recording_without_its_face_angle_or_with_degrees_is_refused(trained, tmp_path):
+    est = Estimator.load(trained["model"])
+    path = _csv(tmp_path / "push.csv", constant_velocity_recording(150, 0.02))
+    with pytest.raises(InputError, match="face angle"):
+        est.predict(path)
+    with pytest.raises(InputError, match="degrees"):
+        est.predict(path, face_angle_rad=90.0)
+
+
+def test_the_command_prints_a_table_csv_or_json_and_exits_0(trained, capsys):
+    for fmt in ("table", "csv", "json"):
+        assert (
+            cli.main(["predict", str(trained["store"]), "--model", str(trained["model"]), "--format", fmt])
+            == 0
+        )
+        out = capsys.readouterr().out
+        if fmt == "json":
+            rows = json.loads(out)
+            assert len(rows) == 40 and {"mass_kg", "mass_kg_lo", "mass_kg_hi", "friction"} <= set(rows[0])
+        else:
+            assert "mass_kg" in out and "ry_m_hi" in out
+
+
+@pytest.mark.parametrize(
+    ("edit", "phrase"),
+    [
+        (lambda card: card["features"].update(version=999), "features version"),
+        (lambda card: card["features"]["settings"].update(statistics=["mean", "kurtosis"]), "kurtosis"),
+        (lambda card: card["features"]["settings"].update(smoothing="gauss"), "cannot reproduce"),
+        (lambda card: card["features"]["columns"].append("fx_w9_mean"), "fx_w9_mean"),
+        (lambda card: card.update(card_version=0), "card version"),
+    ],
+)
+def test_a_card_this_code_cannot_reproduce_is_refused(trained, tmp_path, capsys, edit, phrase):
+    model = tmp_path / "model.joblib"
+    shutil.copy(trained["model"], model)
+    card = json.loads(card_path(trained["model"]).read_text())
+    edit(card)
+    card_path(model).write_text(json.dumps(card))
+    with pytest.raises(CardError, match=phrase):
+        Estimator.load(model)
+    assert cli.main(["predict", str(trained["store"]), "--model", str(model)]) == 2
+    assert phrase in capsys.readouterr().err
+
+
+def test_a_model_without_its_card_is_refused(trained, tmp_path):
+    model = tmp_path / "model.joblib"
+    shutil.copy(trained["model"], model)
+    with pytest.raises(CardError, match="no model card"):
+        Estimator.load(model)
