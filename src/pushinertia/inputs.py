@@ -21,17 +21,6 @@ from .store import SAMPLE_COLUMNS, PushStore, StoreError, is_store, read_store
 #: the columns of a raw-channel CSV (one row per sample, SI units, world frame): the store's
 #: sample columns but the tip's yaw, which no feature reads
 CSV_COLUMNS = tuple(c for c in SAMPLE_COLUMNS if c != "tip_yaw_rad")
-CSV_COLUMNS = (
-    "t_s",
-    "tip_x_m",
-    "tip_y_m",
-    "object_x_m",
-    "object_y_m",
-    "object_yaw_rad",
-    "fx_n",
-    "fy_n",
-    "mz_nm",
-)
 #: file name endings a directory is searched for
 SUFFIXES = (".h5", ".json", "_h5.zip", ".csv")
 
