@@ -75,10 +75,6 @@ class Estimator:
             raise InputError(f"{push.source}: push {push.name} gives non-finite features")
         return values
 
-    def _warnings(self, push: Push, row: pd.Series) -> list[str]:
-        values = cards.domain_values(row.to_frame().T, [len(push.recording["t_s"])], [push.size_m])
-        return cards.outside_domain(self.card_, values.iloc[0].to_dict())
-
     def predict_each(
         self, pushes, face_angle_rad: float | None = None, noise_level: float | None = None
     ) -> tuple[pd.DataFrame, list[Failure]]:
@@ -88,10 +84,10 @@ class Estimator:
             for pushes from a push store (as the workflow does), 0 for raw recordings (real
             sensors carry their own noise).
 
-        Returns a frame with source, push, speed_mps (measured), <target> and <target>_lo / _hi (the card's
-        conformal interval) per parameter in SI units (mass_kg, izz_kgm2, rx_m, ry_m,
-        friction), gt_<target> where the truth is known, and warnings (outside the training
-        domain, ';'-separated).
+        Returns a frame with source, push, speed_mps (measured), <target> and <target>_lo /
+        _hi (the card's conformal interval) per parameter in SI units (mass_kg, izz_kgm2,
+        rx_m, ry_m, friction), gt_<target> where the truth is known, and warnings (outside
+        the training domain, ';'-separated).
         """
         began = time.perf_counter()
         found, failures = read_pushes(pushes, face_angle_rad, self.sample_rate_hz)
@@ -118,7 +114,8 @@ class Estimator:
             truth = [p.truth.get(column, np.nan) for p in kept]
             if np.isfinite(truth).any():
                 out[f"gt_{column}"] = truth
-        out["warnings"] = ["; ".join(self._warnings(p, frame.iloc[i])) for i, p in enumerate(kept)]
+        domain = cards.domain_values(frame, [len(p.recording["t_s"]) for p in kept], [p.size_m for p in kept])
+        out["warnings"] = ["; ".join(cards.outside_domain(self.card_, v)) for v in domain.to_dict("records")]
         for push, text in zip(kept, out["warnings"], strict=True):
             if text:
                 log.warning("%s push %s: %s", push.source, push.name, text)
