@@ -71,6 +71,8 @@ def _render(table: pd.DataFrame, fmt: str) -> str:
         ]
         return json.dumps(clean, indent=2) + "\n"
     shown = table.drop(columns=[c for c in table if c.startswith("gt_")])
+    # an archive member's source is '<archive>::<member>' and its push the member: show each once
+    shown["source"] = [s.removesuffix(f"::{p}") for s, p in zip(shown["source"], shown["push"], strict=True)]
     return shown.to_string(index=False, float_format=lambda v: f"{v:.4g}") + "\n"
 
 
