@@ -6,6 +6,9 @@ from __future__ import annotations
 import io
 import json
 import shutil
+import site
+import subprocess
+import sys
 from pathlib import Path
 
 import joblib
@@ -14,6 +17,7 @@ import pandas as pd
 import pytest
 from _factories import constant_velocity_recording, make_store
 from _mcube_files import file_bytes, named_streams, push_name, write_push
+from _workflow import copy_package
 
 from pushinertia import Estimator, cli, evaluation, store
 from pushinertia.card import CardError, card_path
@@ -234,3 +238,49 @@ def test_a_model_without_its_card_is_refused(trained, tmp_path):
     shutil.copy(trained["model"], model)
     with pytest.raises(CardError, match="no model card"):
         Estimator.load(model)
+
+
+def test_a_plain_install_in_a_fresh_venv_gives_a_working_command(trained, tmp_path):
+    """`pip install .` (not editable) into a new venv: its `pushinertia predict` gives the same
+    estimates as the checkout's. The venv sees this environment's libraries through a .pth line
+    (no network here), never the checkout's package."""
+    fresh = tmp_path / "venv"
+    subprocess.run([sys._base_executable, "-m", "venv", "--without-pip", str(fresh)], check=True, timeout=120)
+    fresh_site = next((fresh / "lib").glob("python*/site-packages"))
+    (fresh_site / "deps.pth").write_text("\n".join(site.getsitepackages()) + "\n")
+    python = fresh / "bin" / "python"
+    source = copy_package(tmp_path / "source")
+    install = [
+        str(python),
+        "-m",
+        "pip",
+        "install",
+        "-q",
+        "--no-deps",
+        "--no-build-isolation",
+        "--no-index",
+        str(source),
+    ]
+    done = subprocess.run(install, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    where = subprocess.run(
+        [str(python), "-c", "import pushinertia; print(pushinertia.__file__)"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert where.stdout.startswith(str(fresh_site)), where.stdout + where.stderr
+    command = [
+        str(fresh / "bin" / "pushinertia"),
+        "predict",
+        str(trained["store"]),
+        "--model",
+        str(trained["model"]),
+    ]
+    run = subprocess.run(
+        [*command, "--format", "json"], capture_output=True, text=True, cwd=tmp_path, timeout=300
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+    got = pd.DataFrame(json.loads(run.stdout))
+    want = Estimator.load(trained["model"]).predict(trained["store"])
+    np.testing.assert_allclose(got["mass_kg"], want["mass_kg"], rtol=1e-12)
