@@ -83,3 +83,7 @@ mcube:
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
   max_contact_gap_m: 0.005
+
+# rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
+predict: {}
+predict_model: results/models/sim/best/noise0.05.joblib

@@ -13,13 +13,14 @@ description: >-
   checked by the code that uses them.
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, compare, mcube]
+required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
 properties:
   predict:
     description: >-
       New pushes to estimate with rule predict: name -> a file or directory of pushes (push
       stores, M-Cube raw files, raw-channel CSVs); `snakemake results/predict/<name>.csv`
-      writes the estimates. Optional; empty by default (nothing to predict).
+      writes the estimates. Empty in the shipped configs (nothing to predict); set it with
+      --config. Unit: none (names and paths).
     type: object
     additionalProperties:
       type: string
@@ -29,7 +30,7 @@ properties:
     description: >-
       The model bundle rule predict applies (a .joblib with its .json card beside it); the
       default is the workflow's best configuration trained on the simulated pushes at noise
-      0.05.
+      0.05. Unit: none (a path).
     type: string
     default: results/models/sim/best/noise0.05.joblib
 
