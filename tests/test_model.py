@@ -145,6 +145,8 @@ def test_friction_gets_its_own_forest_so_the_methods_four_outputs_are_unchanged(
         feats, pushes, folds, _variant(friction_output=False), 1, 0, 0.9, calibration_folds=0
     )
     assert [c for c, _ in with_mu.estimator.models_] == [[0, 1, 2, 3], [4]]
+    forests = [fitted.regressor_ for _, fitted in with_mu.estimator.models_]
+    assert [len(f.estimators_) for f in forests] == [RF["n_estimators"], RF["n_estimators"] // 2]
     a = evaluation.predict_test(with_mu, feats, pushes, test)
     b = evaluation.predict_test(without, feats, pushes, test)
     assert "pred_friction" in a and "pred_friction" not in b

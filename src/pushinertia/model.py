@@ -114,6 +114,11 @@ SMALL_FIT = 2000
 #: own there, so adding it leaves the method's four-output MORRF as it was
 JOINT = ("random_forest", "extra_trees")
 
+#: μ's own forest there has this share of the trees: μ is the side output, and a full forest
+#: would double the method's cost (paper scale, noise 0.05: 10 trees μ 8.1 % APD in 3.8 s,
+#: 5 trees 8.5 % in 2.4 s, against 4.7 s for the four-output forest)
+FRICTION_TREE_SHARE = 0.5
+
 
 class Regressor(RegressorMixin, BaseEstimator):
     """A variant's learner on its targets: log where asked (M, Izz, μ), then standardised.
@@ -139,7 +144,10 @@ class Regressor(RegressorMixin, BaseEstimator):
         names = [v.parameters[j] for j in columns]
         logged = tuple(j for j, p in enumerate(names) if v.log_targets and p in LOG_SCALE)
         transformer = make_pipeline(LogColumns(logged), StandardScaler())
-        regressor = make_estimator(v.learner, v.params, self.threads_, self.seed)
+        params = dict(v.params or {})
+        if v.learner in JOINT and names == ["friction"] and "n_estimators" in params:
+            params["n_estimators"] = max(1, round(params["n_estimators"] * FRICTION_TREE_SHARE))
+        regressor = make_estimator(v.learner, params, self.threads_, self.seed)
         return TransformedTargetRegressor(regressor=regressor, transformer=transformer, check_inverse=False)
 
     def fit(self, X, Y):
