@@ -193,6 +193,8 @@ def test_a_raw_recording_without_its_face_angle_or_with_degrees_is_refused(train
     path = _csv(tmp_path / "push.csv", constant_velocity_recording(150, 0.02))
     with pytest.raises(InputError, match="face angle"):
         est.predict(path)
+    table, failures = est.predict_each(constant_velocity_recording(150, 0.02))
+    assert len(table) == 0 and "face angle" in failures[0].reason
     with pytest.raises(InputError, match="degrees"):
         est.predict(path, face_angle_rad=90.0)
 

@@ -251,7 +251,12 @@ def read_pushes(
     if isinstance(source, PushStore):
         return store_pushes(source, "<store>"), []
     if isinstance(source, dict):
-        return [Push("<recording>", "recording", source, check_face_angle(face_angle_rad, "<recording>"))], []
+        try:
+            return [
+                Push("<recording>", "recording", source, check_face_angle(face_angle_rad, "<recording>"))
+            ], []
+        except InputError as err:
+            return [], [Failure("<recording>", str(err))]
     path = Path(source)
     if path.is_dir():
         found = _files_under(path)
