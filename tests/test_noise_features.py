@@ -154,7 +154,7 @@ def test_store_features_have_one_row_per_ok_push(mixed_store):
     assert list(frame.columns) == ["push_id", *window_names, *physics_names(4)]
     assert np.isfinite(frame.drop(columns="push_id").to_numpy()).all()
     # without physics (start_windows None) exactly the method's 72
-    plain = features.store_features(mixed_store, 0.05, start_windows=None)
+    plain = features.store_features(mixed_store, 0.05, features.FeatureSettings(start_windows=None))
     assert list(plain.columns) == ["push_id", *window_names]
 
 

@@ -53,10 +53,7 @@ def trained(tmp_path_factory) -> dict[str, Path]:
     store_h5 = work / "pushes.h5"
     store.write_store(store_h5, make_store(range(40), masses=np.repeat(MASSES, 5), lengths=[150] * 40))
     features_h5, split_csv, folds_csv = work / "features.h5", work / "split.csv", work / "folds.csv"
-    physics = {k: SETTINGS[k] for k in ("start_windows", "start_s", "impulse_s")}
-    features_stages.features(
-        str(store_h5), str(features_h5), NOISE, 3, SETTINGS["statistics"], 11, 2, physics
-    )
+    features_stages.features(str(store_h5), str(features_h5), NOISE, SETTINGS)
     features_stages.split_pushes(str(store_h5), str(split_csv), 0.2, 1, 0.05, 3, 7)
     features_stages.protocol_folds(
         str(store_h5), str(split_csv), str(folds_csv), "paper", 3, 7, "friction", "object"

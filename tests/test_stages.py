@@ -91,12 +91,15 @@ def test_split_stage_writes_the_split_of_ok_pushes(tiny_store, tmp_path):
 
 
 def _feature_args(config: dict) -> dict:
+    physics = config["features"]["physics"]
     return {
-        "windows": config["features"]["windows"],
-        "statistics": config["features"]["statistics"],
-        "savgol_window": config["signals"]["savgol_window"],
-        "savgol_polyorder": config["signals"]["savgol_polyorder"],
-        "physics": config["features"]["physics"],
+        "settings": {
+            "windows": config["features"]["windows"],
+            "statistics": config["features"]["statistics"],
+            "savgol_window": config["signals"]["savgol_window"],
+            "savgol_polyorder": config["signals"]["savgol_polyorder"],
+            **physics,
+        }
     }
 
 

@@ -170,10 +170,8 @@ def read_card(path: str | Path) -> dict:
 
 
 def feature_settings(card: dict, path: str | Path = "<card>") -> FeatureSettings:
-    raw = dict(card.get("features", {}).get("settings", {}))
     try:
-        raw["statistics"] = tuple(raw.get("statistics", ()))
-        settings = FeatureSettings(**raw)
+        settings = FeatureSettings.from_dict(card.get("features", {}).get("settings", {}))
     except (TypeError, ValueError) as err:
         raise CardError(f"{path}: feature settings this code cannot reproduce: {err}") from None
     return settings

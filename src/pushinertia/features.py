@@ -72,6 +72,13 @@ class FeatureSettings:
         if unknown:
             raise ValueError(f"unknown feature statistic(s) {unknown}; known: {sorted(STATISTICS)}")
 
+    @classmethod
+    def from_dict(cls, raw: dict) -> FeatureSettings:
+        """From config / model-card form (statistics a list); TypeError on an unknown key."""
+        raw = dict(raw)
+        raw["statistics"] = tuple(raw.get("statistics", cls.statistics))
+        return cls(**raw)
+
     @property
     def names(self) -> list[str]:
         names = feature_names(self.windows, list(self.statistics))
@@ -105,25 +112,15 @@ def push_features(
 
 
 def store_features(
-    store: PushStore,
-    noise_level: float,
-    windows: int = 3,
-    statistics: tuple[str, ...] = ("mean", "std", "rms"),
-    savgol_window: int = 11,
-    savgol_polyorder: int = 2,
-    start_windows: int | None = 4,
-    start_s: float = 0.4,
-    impulse_s: float = 0.05,
+    store: PushStore, noise_level: float, settings: FeatureSettings = FeatureSettings()
 ) -> pd.DataFrame:
     """Features of every usable push (status "ok") of a store, with noise applied to the signals.
 
-    Returns a frame with push_id and one column per feature: the window statistics, then (unless
-    start_windows is None) the physics features of feature_sets. Noise is drawn per push from its
-    stored seed, so a push's features do not depend on the other pushes in the store.
+    Returns a frame with push_id and one column per feature of settings.names: the window
+    statistics, then (unless settings.start_windows is None) the physics features of
+    feature_sets. Noise is drawn per push from its stored seed, so a push's features do not
+    depend on the other pushes in the store.
     """
-    settings = FeatureSettings(
-        windows, tuple(statistics), savgol_window, savgol_polyorder, start_windows, start_s, impulse_s
-    )
     rows, ids = [], []
     began = time.perf_counter()
     pushes = store.pushes

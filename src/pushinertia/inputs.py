@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .mcube import files, geometry, ingest
+from .mcube.protocol import NAME_PATTERN, MCubeFormatError, parse_name
 from .metrics import PARAMETERS
 from .store import SAMPLE_COLUMNS, PushStore, StoreError, is_store, read_store
 
@@ -58,10 +60,12 @@ class Failure:
     reason: str
 
     def __post_init__(self):
-        for prefix in (f"{self.source}: ", f"{self.source}"):
-            if prefix and self.reason.startswith(prefix):
-                self.reason = self.reason[len(prefix) :].lstrip(": ")
-                break
+        self.reason = _unprefixed(self.reason, self.source)
+
+
+def _unprefixed(text: str, label: str) -> str:
+    """`text` without a leading '<label>: ' (the readers name the file in their messages)."""
+    return text[len(label) :].lstrip(": ") if label and text.startswith(label) else text
 
 
 def check_recording(recording: dict, label: str, min_samples: int) -> dict[str, np.ndarray]:
@@ -160,9 +164,6 @@ def csv_push(path: Path, face_angle_rad) -> Push:
 
 def mcube_pushes(path: Path, rate_hz: float) -> tuple[list[Push], list[Failure]]:
     """The pushes of an M-Cube file (.json, .h5) or _h5.zip archive, read as the ingest does."""
-    from .mcube import files, geometry, ingest
-    from .mcube.protocol import MCubeFormatError, parse_name
-
     objects, frictions = geometry.load_objects(), ingest.load_surfaces()
     settings = ingest.IngestSettings(rate_hz=rate_hz)
     if path.name.endswith("_h5.zip"):
@@ -181,9 +182,7 @@ def mcube_pushes(path: Path, rate_hz: float) -> tuple[list[Push], list[Failure]]
             failures.append(Failure(entry.label, str(err)))
             continue
         except ingest._Skip as err:  # the ingest's own reasons: unreadable, tracker jump, ...
-            failures.append(
-                Failure(entry.label, f"{err.category}: {Failure(entry.label, err.reason).reason}")
-            )
+            failures.append(Failure(entry.label, f"{err.category}: {_unprefixed(err.reason, entry.label)}"))
             continue
         except InputError as err:
             failures.append(Failure(entry.label, str(err)))
@@ -206,8 +205,6 @@ def mcube_pushes(path: Path, rate_hz: float) -> tuple[list[Push], list[Failure]]
 
 
 def _mcube_name(path: Path) -> bool:
-    from .mcube.protocol import MCubeFormatError, parse_name
-
     if path.name.endswith("_h5.zip"):
         return True
     try:
@@ -215,12 +212,6 @@ def _mcube_name(path: Path) -> bool:
     except MCubeFormatError:
         return False
     return True
-
-
-def _pattern() -> str:
-    from .mcube.protocol import NAME_PATTERN
-
-    return NAME_PATTERN
 
 
 def _files_under(folder: Path) -> list[Path]:
@@ -275,7 +266,7 @@ def read_pushes(
                 kind = (
                     "a push store or an M-Cube push file" if path.suffix == ".h5" else "an M-Cube push file"
                 )
-                return [], [Failure(str(path), f"{path}: not {kind} (M-Cube files are named {_pattern()})")]
+                return [], [Failure(str(path), f"{path}: not {kind} (M-Cube files are named {NAME_PATTERN})")]
             return mcube_pushes(path, rate_hz)
     except (InputError, StoreError) as err:
         return [], [Failure(str(path), str(err))]

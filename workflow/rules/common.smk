@@ -102,7 +102,8 @@ def variant_spec(name):
 
 
 def feature_settings():
-    """pushinertia.features.FeatureSettings of the config: what a model card records."""
+    """pushinertia.features.FeatureSettings of the config, as a dict: how rule features
+    computes them and what a model card records."""
     physics = config["features"]["physics"]
     return {
         "windows": config["features"]["windows"],

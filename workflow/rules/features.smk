@@ -42,11 +42,7 @@ rule features:
         runtime=30,
     params:
         noise_level=noise_level,
-        windows=config["features"]["windows"],
-        statistics=config["features"]["statistics"],
-        savgol_window=config["signals"]["savgol_window"],
-        savgol_polyorder=config["signals"]["savgol_polyorder"],
-        physics=config["features"]["physics"],
+        settings=feature_settings(),
     script:
         "../scripts/features.py"
 

@@ -13,27 +13,11 @@ def push_status(store_h5: str, out_csv: str) -> None:
     counts.to_csv(out_csv, index=False)
 
 
-def features(
-    store_h5: str,
-    out_h5: str,
-    noise_level: float,
-    windows: int,
-    statistics: list[str],
-    savgol_window: int,
-    savgol_polyorder: int,
-    physics: dict,
-) -> None:
-    """The window statistics and physics features of every usable push (all feature sets)."""
+def features(store_h5: str, out_h5: str, noise_level: float, settings: dict) -> None:
+    """The window statistics and physics features of every usable push (all feature sets);
+    settings: pushinertia.features.FeatureSettings as a dict."""
     frame = feats.store_features(
-        store.read_store(store_h5),
-        noise_level,
-        windows,
-        tuple(statistics),
-        savgol_window,
-        savgol_polyorder,
-        physics["start_windows"],
-        physics["start_s"],
-        physics["impulse_s"],
+        store.read_store(store_h5), noise_level, feats.FeatureSettings.from_dict(settings)
     )
     feats.check_finite(frame)
     store.write_frame(out_h5, frame)

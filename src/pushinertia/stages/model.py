@@ -49,7 +49,7 @@ def train(
     with its model card."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
     spec, calibration_folds = _variant(variant)
-    settings = feats.FeatureSettings(**{**settings, "statistics": tuple(settings["statistics"])})
+    settings = feats.FeatureSettings.from_dict(settings)
     if list(frame.columns[1:]) != settings.names:
         raise ValueError(f"{features_h5}: its columns are not those the feature settings {settings} give")
     bundle, cv = evaluation.train_bundle(
