@@ -36,6 +36,8 @@ stages:
       - src/pushinertia/grid.py
       - src/pushinertia/profiles.py
       - src/pushinertia/simulate.py
+      - src/pushinertia/simulate_mujoco.py
+      - src/pushinertia/quasi_static.py
       - src/pushinertia/signals.py
       - src/pushinertia/store.py
     outs:

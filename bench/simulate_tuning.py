@@ -15,8 +15,9 @@ from dataclasses import replace
 
 import numpy as np
 import pandas as pd
+from _plan import paper_plan
 
-from pushinertia import grid, profiles, simulate
+from pushinertia import simulate
 from pushinertia.signals import derive_signals
 
 # (timestep s, solver iterations, sample rate Hz); the rate must be 1/(k·timestep)
@@ -43,15 +44,7 @@ def centre_push_error(params: simulate.SimParams) -> float:
 
 
 def main(n_pushes: int) -> None:
-    cubes = grid.cube_grid(
-        {"min": 0.5, "max": 5, "n": 20},
-        {"min": 0.2, "max": 0.6, "n": 6},
-        {"min": 0.1, "max": 0.2, "n": 3},
-    )
-    prof = profiles.push_profiles(
-        [-0.5, -0.25, 0, 0.25, 0.5], [-0.5, -0.25, 0, 0.25, 0.5], [0.01, 0.02, 0.04, 0.06], 0.15
-    )
-    plan = profiles.push_plan(cubes, prof).sample(n_pushes, random_state=0)
+    plan = paper_plan(n_pushes)
     rows = []
     for timestep, iterations, rate in SETTINGS:
         params = replace(

@@ -15,6 +15,7 @@ push_profiles:
   length_m: 0.15
 
 simulate:
+  engine: pybullet
   shards: 24
   timestep_s: 0.01
   solver_iterations: 20
@@ -27,6 +28,8 @@ simulate:
   table_half_extent_m: 1.0
   max_tilt_rad: 0.2
   max_contact_loss_fraction: 0.05
+  mujoco_timestep_s: 0.005
+  mujoco_support_grid: 3
 
 signals:
   savgol_window: 11

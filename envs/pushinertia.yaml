@@ -12,6 +12,7 @@ dependencies:
   - pip
   - snakemake>=9.0,<10
   - pybullet>=3.2.6,<3.3
+  - mujoco>=4.0,<5
   - numpy>=1.26,<3
   - scipy>=1.11,<2
   - scikit-learn>=1.4,<2

@@ -36,7 +36,7 @@ def make_push(
 @functools.cache
 def _simulated(params: simulate.SimParams, push_items: tuple):
     push = pd.Series(dict(push_items))
-    with simulate.World(params) as world:
+    with simulate.open_world(params) as world:
         recording, info = simulate.simulate_push(world, push)
     for values in recording.values():
         values.setflags(write=False)  # cached and shared between tests: read-only

@@ -231,6 +231,34 @@ def test_the_mcube_section_shows_the_self_check_figures_and_the_ingest_rate(tmp_
     assert "largest single file 12.00 mm" in page and "6 sample(s) in 2 file(s)" in page
 
 
+def test_the_physics_section_names_the_run_engine_and_every_missed_check(tmp_path, inputs):
+    checks = pd.DataFrame(
+        {
+            "engine": ["pybullet", "pybullet", "mujoco"],
+            "check": [
+                "mirror mismatch, straight at ±a/4",
+                "centre-push yaw (rad)",
+                "mirror mismatch, straight at ±a/4",
+            ],
+            "value": [0.174, 0.0007, 0.0],
+            "target": ["≤ 0.01", "< 0.005", "≤ 0.01"],
+            "meets": [False, True, True],
+        }
+    )
+    checks_csv = tmp_path / "engine_checks.csv"
+    checks.to_csv(checks_csv, index=False)
+    out = tmp_path / "report.html"
+    config = {"simulate": {"engine": "mujoco"}}
+    report.build_report(out, **{**inputs["kwargs"], "engine_checks": str(checks_csv), "config": config})
+    page = out.read_text(encoding="utf-8")
+    assert '<h2 id="physics">Physics engines</h2>' in page and 'href="#physics"' in page
+    assert "This run simulated its pushes with mujoco" in page
+    assert "Missed: pybullet mirror mismatch, straight at ±a/4 = 0.174 (target ≤ 0.01)." in page
+    out2 = tmp_path / "without.html"
+    report.build_report(out2, **inputs["kwargs"])
+    assert 'href="#physics"' not in out2.read_text(encoding="utf-8")
+
+
 def _protocol_table(tmp_path, preds):
     """A protocol comparison of the fixture's predictions: the model, best and baseline."""
     rows = []

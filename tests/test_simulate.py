@@ -1,11 +1,14 @@
-"""Physics facts of the simulated push, checked on short (5 cm) pushes.
+"""Physics facts of the simulated push, checked on short (5 cm) pushes in both engines.
 
-Measured with the default SimParams (dt 0.01 s, 20 solver iterations), the steady part of a
-centre push gives |f| / μMg = 0.997–1.000 and object speed / pusher speed = 1.000 for the cubes
-below; off-centre pushes turn the cube at 0.63–0.74 of the uniform-pressure quasi-static model.
+Measured with the default SimParams, the steady part of a centre push gives |f| / μMg =
+0.997–1.000 (pybullet) and 1.000–1.001 (MuJoCo), object speed / pusher speed = 1.000 for the
+cubes below; off-centre pushes turn the cube at 0.63–0.74 (pybullet, 4 corner contacts) and
+0.98–1.08 (MuJoCo, distributed support) of the uniform-pressure quasi-static model.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -13,6 +16,27 @@ import pytest
 from pushinertia import grid, profiles, quasi_static, simulate, store
 
 G = simulate.SimParams().gravity_mps2
+
+#: per-engine bounds: pybullet's are what Bullet reaches; MuJoCo's are the engine's targets
+BOUNDS = {
+    "pybullet": {"force": 0.05, "centre_yaw": 0.01, "ratio": (0.5, 2.0), "mirror": 0.35},
+    "mujoco": {"force": 0.02, "centre_yaw": 0.005, "ratio": (0.9, 1.1), "mirror": 0.01},
+}
+
+
+@pytest.fixture(params=simulate.ENGINES)
+def engine(request):
+    return request.param
+
+
+@pytest.fixture
+def sim(simulated, engine):
+    """conftest's simulated(params, **push) in this test's engine."""
+
+    def run(params: simulate.SimParams | None = None, **push):
+        return simulated(replace(params or simulate.SimParams(), engine=engine), **push)
+
+    return run
 
 
 def steady(values, skip_fraction: float = 0.2) -> np.ndarray:
@@ -80,46 +104,69 @@ CENTRE_PUSHES = [
 
 
 @pytest.mark.parametrize(("mass", "mu", "edge", "speed"), CENTRE_PUSHES)
-def test_steady_centre_push_force_equals_mu_m_g(simulated, mass, mu, edge, speed):
-    rec, info, sig = simulated(mass_kg=mass, friction=mu, edge_m=edge, speed_mps=speed)
+def test_steady_centre_push_force_equals_mu_m_g(sim, engine, mass, mu, edge, speed):
+    rec, info, sig = sim(mass_kg=mass, friction=mu, edge_m=edge, speed_mps=speed)
     assert info["status"] == "ok"
     force = steady(np.hypot(sig["fx"], sig["fy"])).mean()
-    assert force / (mu * mass * G) == pytest.approx(1.0, abs=0.05)
+    assert force / (mu * mass * G) == pytest.approx(1.0, abs=BOUNDS[engine]["force"])
+
+
+def test_steady_centre_push_force_is_steady_not_chattering(sim):
+    # MuJoCo's default contact impedance made the tip's force drop to zero in 13% of samples
+    rec, info, sig = sim(mass_kg=1.0, friction=0.4, edge_m=0.1, speed_mps=0.05)
+    force = steady(np.hypot(sig["fx"], sig["fy"]))
+    assert force.std() / force.mean() < 0.02
+    assert (force > 0.5 * force.mean()).all()
 
 
 @pytest.mark.parametrize(("mass", "mu", "edge", "speed"), CENTRE_PUSHES)
-def test_steady_centre_push_object_moves_at_pusher_speed(simulated, mass, mu, edge, speed):
-    rec, info, sig = simulated(mass_kg=mass, friction=mu, edge_m=edge, speed_mps=speed)
+def test_steady_centre_push_object_moves_at_pusher_speed(sim, mass, mu, edge, speed):
+    rec, info, sig = sim(mass_kg=mass, friction=mu, edge_m=edge, speed_mps=speed)
     ux = steady(sig["ux"]).mean()
     assert ux / steady(sig["upx"]).mean() == pytest.approx(1.0, abs=0.05)
     assert ux / speed == pytest.approx(1.0, abs=0.05)
 
 
-def test_tip_tracking_error_does_not_grow_with_the_pushing_force(simulated):
+def test_tip_tracking_error_does_not_grow_with_the_pushing_force(sim):
     params = simulate.SimParams()
     lags = []
     for mass in (0.5, 5.0):  # μMg = 2.9 N and 29 N
-        rec, info, _ = simulated(mass_kg=mass, friction=0.6, edge_m=0.2, speed_mps=0.04)
+        rec, info, _ = sim(mass_kg=mass, friction=0.6, edge_m=0.2, speed_mps=0.04)
         commanded = -0.1 - params.pusher_radius_m - params.approach_gap_m
         commanded += 0.04 * (info["t0_s"] + rec["t_s"][-1])
         lags.append(commanded - rec["tip_x_m"][-1])
     assert lags[1] - lags[0] < 1e-3
 
 
-def test_centre_push_does_not_rotate_the_cube(simulated):
+def test_centre_push_does_not_rotate_the_cube(sim, engine):
     # A symmetric push has ω = 0; 0.02 rad/s is what a contact 1 mm off-centre would give
     # (the model's ω at py = 0.015 m is ≈ 0.2 rad/s on this cube).
     for mass, mu, edge, speed in [(1.0, 0.4, 0.1, 0.04), (3.0, 0.2, 0.15, 0.06)]:
-        rec, info, sig = simulated(mass_kg=mass, friction=mu, edge_m=edge, speed_mps=speed)
+        rec, info, sig = sim(mass_kg=mass, friction=mu, edge_m=edge, speed_mps=speed)
         assert np.abs(steady(sig["omega"])).mean() < 0.02
-        assert abs(rec["object_yaw_rad"][-1]) < 0.01
+        assert abs(rec["object_yaw_rad"][-1]) < BOUNDS[engine]["centre_yaw"]
+
+
+@pytest.mark.parametrize(("start", "end"), [(0.025, 0.025), (0.025, 0.0)], ids=["straight", "to-centre"])
+def test_mirror_image_pushes_turn_alike(sim, engine, start, end):
+    # pushes mirrored about the push axis must turn by equal and opposite angles; Bullet's
+    # friction turns clockwise pushes more (measured 14% and 26% on these 5 cm pushes)
+    turns = [
+        sim(mass_kg=2.0, friction=0.4, edge_m=0.1, start_m=side * start, end_m=side * end)[0][
+            "object_yaw_rad"
+        ][-1]
+        for side in (1.0, -1.0)
+    ]
+    assert np.sign(turns[0]) == -np.sign(turns[1]) != 0
+    mismatch = abs(turns[0] + turns[1]) / np.mean(np.abs(turns))
+    assert mismatch < BOUNDS[engine]["mirror"], f"mirror mismatch {mismatch:.1%}"
 
 
 @pytest.mark.parametrize(("mass", "mu", "edge"), [(1.0, 0.4, 0.1), (3.0, 0.2, 0.15)])
 @pytest.mark.parametrize("side", [1.0, -1.0], ids=["start+", "start-"])
-def test_off_centre_push_turns_the_cube_as_the_sticking_model_says(simulated, mass, mu, edge, side):
+def test_off_centre_push_turns_the_cube_as_the_sticking_model_says(sim, engine, mass, mu, edge, side):
     start = side * 0.3 * edge / 2
-    rec, info, sig = simulated(mass_kg=mass, friction=mu, edge_m=edge, start_m=start)
+    rec, info, sig = sim(mass_kg=mass, friction=mu, edge_m=edge, start_m=start)
     assert info["status"] == "ok"
     px, py = -info["rx_m"], -info["ry_m"]  # first contact relative to the CoM
     c = quasi_static.limit_surface_c(edge)
@@ -127,9 +174,11 @@ def test_off_centre_push_turns_the_cube_as_the_sticking_model_says(simulated, ma
     measured = steady(sig["omega"]).mean()
     assert np.sign(measured) == np.sign(model.mean()) == -side
     ratio = measured / model.mean()
-    # Measured 0.63–0.74: Bullet carries the cube on 4 corner contacts, whose m_max / f_max lies
-    # between the uniform-pressure c = 0.383 a and the corner value a / √2.
-    assert 0.5 < ratio < 2.0, f"ω_sim / ω_model = {ratio:.3f}"
+    # Measured 0.63–0.74 in pybullet: Bullet carries the cube on 4 corner contacts, whose
+    # m_max / f_max lies between the uniform-pressure c = 0.383 a and the corner value a / √2.
+    # MuJoCo's distributed support: 0.98–1.08.
+    low, high = BOUNDS[engine]["ratio"]
+    assert low < ratio < high, f"ω_sim / ω_model = {ratio:.3f}"
 
 
 def test_simulated_body_izz_is_that_of_a_uniform_cube():
@@ -140,8 +189,35 @@ def test_simulated_body_izz_is_that_of_a_uniform_cube():
             assert izz == pytest.approx(float(grid.cube_izz(mass, edge)), rel=1e-9)
 
 
-def test_centre_push_contact_sticks_tip_moves_with_the_face(simulated):
-    rec, info, sig = simulated(mass_kg=1.0, friction=0.4, edge_m=0.1, speed_mps=0.05)
+def test_mujoco_body_izz_is_that_of_a_uniform_cube(push_row):
+    # the support spheres are massless: the cube's inertia is the box's alone
+    with simulate.open_world(simulate.SimParams(engine="mujoco")) as world:
+        for mass, edge in [(1.0, 0.1), (3.7, 0.15), (0.5, 0.2)]:
+            simulate.simulate_push(world, push_row(mass_kg=mass, edge_m=edge, length_m=0.005))
+            izz = world.inertia_diagonal("cube")[2]
+            assert izz == pytest.approx(float(grid.cube_izz(mass, edge)), rel=1e-6)
+
+
+def test_mujoco_support_spreads_to_the_uniform_squares_friction_moment():
+    from pushinertia.simulate_mujoco import support_points
+
+    for n in (2, 3, 5):
+        points = np.array(support_points(0.1, n))
+        assert len(points) == n * n
+        assert np.hypot(*points.T).mean() == pytest.approx(
+            float(quasi_static.limit_surface_c(0.1)), rel=1e-12
+        )
+        assert np.abs(points).max() < 0.05  # under the base
+        assert np.abs(points.mean(axis=0)).max() < 1e-15  # centred on the CoM
+
+
+def test_unknown_engine_is_refused_naming_the_key():
+    with pytest.raises(ValueError, match="simulate.engine"):
+        simulate.SimParams(engine="bullet3")
+
+
+def test_centre_push_contact_sticks_tip_moves_with_the_face(sim):
+    rec, info, sig = sim(mass_kg=1.0, friction=0.4, edge_m=0.1, speed_mps=0.05)
     # contact-point velocity of the body = ux − ω·py, uy + ω·px with p the first contact
     px, py = -info["rx_m"], -info["ry_m"]
     slip_x = steady(sig["ux"] - sig["omega"] * py - sig["upx"])
@@ -153,8 +229,8 @@ def test_centre_push_contact_sticks_tip_moves_with_the_face(simulated):
     assert np.ptp(along) < 2e-4
 
 
-def test_off_centre_push_contact_point_moves_with_the_pusher(simulated):
-    rec, info, sig = simulated(mass_kg=1.0, friction=0.4, edge_m=0.1, start_m=0.015)
+def test_off_centre_push_contact_point_moves_with_the_pusher(sim):
+    rec, info, sig = sim(mass_kg=1.0, friction=0.4, edge_m=0.1, start_m=0.015)
     px, py = -info["rx_m"], -info["ry_m"]
     slip_x = steady(sig["ux"] - sig["omega"] * py - sig["upx"])
     slip_y = steady(sig["uy"] + sig["omega"] * px - sig["upy"])
@@ -175,26 +251,26 @@ def _tip_in_object_frame(rec):
 
 
 @pytest.mark.parametrize("fraction", [0.0, 0.3, -0.3])
-def test_targets_are_com_minus_first_contact_in_face_frame(simulated, fraction):
+def test_targets_are_com_minus_first_contact_in_face_frame(sim, fraction):
     edge = 0.1
     start = fraction * edge / 2
-    rec, info, _ = simulated(edge_m=edge, start_m=start)
+    rec, info, _ = sim(edge_m=edge, start_m=start)
     # rx: the contact is on the face, up to the tip's penetration (~0.1 mm) inside it
     assert info["rx_m"] == pytest.approx(edge / 2, abs=1e-3)
     assert info["ry_m"] == pytest.approx(-start, abs=1e-3)
 
 
-def test_recording_starts_at_first_contact(simulated):
+def test_recording_starts_at_first_contact(sim):
     params = simulate.SimParams()
-    rec, info, _ = simulated(speed_mps=0.05)
+    rec, info, _ = sim(speed_mps=0.05)
     assert rec["t_s"][0] == 0.0
     assert np.hypot(rec["fx_n"][0], rec["fy_n"][0]) > params.contact_force_n
     assert info["t0_s"] >= params.approach_gap_m / 0.05  # the tip must first close the gap
     assert set(rec) == set(store.SAMPLE_COLUMNS)
 
 
-def test_wrench_is_the_force_on_the_cube_pushing_in_plus_x(simulated):
-    rec, info, sig = simulated(mass_kg=1.0, friction=0.4, edge_m=0.1, speed_mps=0.05)
+def test_wrench_is_the_force_on_the_cube_pushing_in_plus_x(sim):
+    rec, info, sig = sim(mass_kg=1.0, friction=0.4, edge_m=0.1, speed_mps=0.05)
     assert (rec["fx_n"] > 0).all()
     assert (sig["fx"] > 0).all()
     assert np.abs(steady(rec["fy_n"])).mean() < 0.01 * steady(rec["fx_n"]).mean()
@@ -206,27 +282,27 @@ def test_wrench_is_the_force_on_the_cube_pushing_in_plus_x(simulated):
 # status flags
 
 
-def test_cube_pushed_over_the_table_edge_is_left_table(simulated):
+def test_cube_pushed_over_the_table_edge_is_left_table(sim):
     # table_half_extent_m is the table's half size; the cube (a = 0.1) starts with its +x
     # face 1 cm from the edge and is pushed 5 cm: it overhangs, which counts as leaving.
     params = simulate.SimParams(table_half_extent_m=0.06)
-    rec, info, _ = simulated(params, edge_m=0.1)
+    rec, info, _ = sim(params, edge_m=0.1)
     assert info["status"] == "left_table"
     assert rec["object_x_m"].max() > 0.06 - 0.05
 
 
-def test_push_sliding_off_the_face_corner_is_lost_contact(simulated):
+def test_push_sliding_off_the_face_corner_is_lost_contact(sim):
     # from 0.8 of the half-edge, 40 mm sideways over a 50 mm path: the tip leaves the face
-    rec, info, _ = simulated(edge_m=0.1, start_m=0.04, end_m=0.08, length_m=0.05)
+    rec, info, _ = sim(edge_m=0.1, start_m=0.04, end_m=0.08, length_m=0.05)
     assert info["status"] == "lost_contact"
     assert (np.hypot(rec["fx_n"], rec["fy_n"]) <= simulate.SimParams().contact_force_n).any()
 
 
-def test_push_high_on_the_face_with_a_slippery_tip_is_tilted(simulated):
+def test_push_high_on_the_face_with_a_slippery_tip_is_tilted(sim):
     # pushed at 0.97 a with μ = 0.6 the cube tips (h μ > a / 2), and a 0.05 tip friction
     # cannot hold it down
     params = simulate.SimParams(pusher_height_fraction=0.97, pusher_friction=0.05)
-    _, info, _ = simulated(params, friction=0.6)
+    _, info, _ = sim(params, friction=0.6)
     assert info["status"] == "tilted"
 
 
@@ -238,17 +314,17 @@ def test_push_high_on_the_face_with_a_slippery_tip_is_tilted(simulated):
     ],
     ids=["gap-beyond-path", "path-beside-cube"],
 )
-def test_push_that_never_touches_is_no_contact_with_empty_recording(simulated, params, push):
-    rec, info, _ = simulated(params, edge_m=0.1, **push)
+def test_push_that_never_touches_is_no_contact_with_empty_recording(sim, params, push):
+    rec, info, _ = sim(params, edge_m=0.1, **push)
     assert info["status"] == "no_contact"
     assert set(rec) == set(store.SAMPLE_COLUMNS)
     assert all(len(v) == 0 for v in rec.values())
     assert np.isnan(info["rx_m"]) and np.isnan(info["ry_m"]) and np.isnan(info["t0_s"])
 
 
-def test_normal_pushes_are_ok(simulated):
+def test_normal_pushes_are_ok(sim):
     for start in (0.0, 0.015, -0.015):
-        assert simulated(start_m=start)[1]["status"] == "ok"
+        assert sim(start_m=start)[1]["status"] == "ok"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -259,13 +335,13 @@ def _same_recording(a: dict, b: dict) -> bool:
     return a.keys() == b.keys() and all(a[k].tobytes() == b[k].tobytes() for k in a)
 
 
-def test_push_alone_and_after_another_push_give_identical_recordings(push_row):
+def test_push_alone_and_after_another_push_give_identical_recordings(push_row, engine):
     push_a = push_row(mass_kg=3.0, friction=0.2, edge_m=0.15, start_m=0.02, speed_mps=0.06)
     push_b = push_row(mass_kg=1.0, friction=0.4, edge_m=0.1, start_m=-0.015, speed_mps=0.04)
-    params = simulate.SimParams()
-    with simulate.World(params) as world:
+    params = simulate.SimParams(engine=engine)
+    with simulate.open_world(params) as world:
         alone, info_alone = simulate.simulate_push(world, push_b)
-    with simulate.World(params) as world:
+    with simulate.open_world(params) as world:
         simulate.simulate_push(world, push_a)
         after, info_after = simulate.simulate_push(world, push_b)
     assert len(alone["t_s"]) > 0
@@ -273,7 +349,7 @@ def test_push_alone_and_after_another_push_give_identical_recordings(push_row):
     assert info_alone == info_after
 
 
-def test_shards_simulate_the_same_pushes_as_the_whole_plan():
+def test_shards_simulate_the_same_pushes_as_the_whole_plan(engine):
     cubes = grid.cube_grid(
         {"min": 1.0, "max": 1.0, "n": 1},
         {"min": 0.4, "max": 0.4, "n": 1},
@@ -281,7 +357,7 @@ def test_shards_simulate_the_same_pushes_as_the_whole_plan():
     )
     profile = profiles.push_profiles([-0.3, 0.0, 0.3], [0.0], [0.05], length_m=0.05)
     plan = profiles.push_plan(cubes, profile)
-    params, seed = simulate.SimParams(), 7
+    params, seed = simulate.SimParams(engine=engine), 7
     whole, whole_recs = simulate.simulate_pushes(plan, params, seed)
     parts = [
         simulate.simulate_pushes(profiles.shard_pushes(plan, shard, 2), params, seed) for shard in range(2)
@@ -317,3 +393,10 @@ def test_steps_per_sample_is_the_whole_number_of_steps_per_sample(rate, step, k)
 def test_steps_per_sample_rejects_rate_step_pairs_that_are_not_one_over_k(rate, step):
     with pytest.raises(ValueError, match="1/k"):
         _ = simulate.SimParams(sample_rate_hz=rate, timestep_s=step).steps_per_sample
+
+
+def test_steps_per_sample_uses_the_engines_own_time_step():
+    params = simulate.SimParams(engine="mujoco", timestep_s=0.01, mujoco_timestep_s=0.002)
+    assert params.steps_per_sample == 5
+    with pytest.raises(ValueError, match="simulate.mujoco_timestep_s"):
+        _ = replace(params, mujoco_timestep_s=0.003).steps_per_sample

@@ -59,6 +59,20 @@ def test_cube_grid_and_profiles_stages_write_the_default_tables(tmp_path):
     assert (table["length_m"] == config["push_profiles"]["length_m"]).all()
 
 
+@pytest.mark.parametrize("engine", ["pybullet", "mujoco"])
+def test_simulate_shard_writes_the_engine_into_the_store(tmp_path, engine):
+    config = load_config("test.yaml")
+    cubes_csv, profiles_csv = tmp_path / "cubes.csv", tmp_path / "profiles.csv"
+    simulate_stages.cube_grid(str(cubes_csv), **config["cube_grid"])
+    simulate_stages.push_profiles(str(profiles_csv), **config["push_profiles"])
+    out = tmp_path / "shard.h5"
+    cfg = dict(config["simulate"], engine=engine)
+    simulate_stages.simulate_shard(str(cubes_csv), str(profiles_csv), str(out), 0, 8, cfg, 0.05, 1)
+    written = store.read_store(out)
+    assert written.attrs["engine"] == engine
+    assert len(written.pushes) == 4 and (written.pushes["status"] == "ok").all()  # 32 pushes / 8
+
+
 def test_push_status_counts_pushes_per_status(tiny_store, tmp_path):
     out = tmp_path / "status.csv"
     features_stages.push_status(str(tiny_store), str(out))

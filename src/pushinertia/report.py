@@ -374,6 +374,31 @@ def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:
     return "\n".join(parts)
 
 
+def _physics_section(engine_checks_csv: str | None, engine: str) -> str:
+    """Both engines' checks against the quasi-static model, and which one simulated this run."""
+    if not engine_checks_csv:
+        return ""
+    checks = pd.read_csv(engine_checks_csv)
+    parts = ['<h2 id="physics">Physics engines</h2>']
+    missed = checks[~checks["meets"].astype(bool)]
+    text = (
+        f"This run simulated its pushes with {engine}. Both engines were measured on the pushes "
+        "below (simulate.engine picks one). "
+        + (
+            "Missed: "
+            + "; ".join(
+                f"{r.engine} {r.check} = {r.value:.3g} (target {r.target})" for r in missed.itertuples()
+            )
+            + "."
+            if len(missed)
+            else "Every check met its target."
+        )
+    )
+    parts.append(f"<p>{esc(text)}</p>")
+    parts.append(_frame_table(checks))
+    return "\n".join(parts)
+
+
 def _figure_section(figures: dict[str, str]) -> str:
     if not figures:
         return ""
@@ -674,6 +699,7 @@ def build_report(
     config: dict | None = None,
     notes: list[str] | None = None,
     mcube_self_check: str | None = None,
+    engine_checks: str | None = None,
 ) -> None:
     """Write one self-contained HTML report: a one-screen summary, contents, then the detail.
 
@@ -696,6 +722,7 @@ def build_report(
     config : the Snakemake config, shown as YAML.
     notes : free-text remarks on the data.
     mcube_self_check : results/mcube/self_check.csv (one row per surface × shape), if M-Cube ran.
+    engine_checks : results/sim/engine_checks.csv (engine_checks.engine_checks), if sim ran.
     """
     paper = pd.read_csv(paper_csv)
     table_frames = {name: pd.read_csv(path) for name, path in tables.items()}
@@ -720,6 +747,7 @@ def build_report(
         ("comparisons", "Comparisons: protocols, learners, feature ablation"),
         ("cv", "Cross-validation"),
         ("data", "Data: pushes used and excluded"),
+        ("physics", "Physics engines"),
         ("mcube", "M-Cube ingest self-check"),
         ("extra", "Further tables"),
         ("figures", "Figures"),
@@ -729,7 +757,9 @@ def build_report(
     config = config or {}
     body = [f"<h1>{esc(title)}</h1>"]
     body.append(_summary_section(protocol_csvs, paper, summary_figure, config, checks))
-    body.append(_toc(anchors if mcube_self_check else [a for a in anchors if a[0] != "mcube"]))
+    absent = {"mcube"} if not mcube_self_check else set()
+    absent |= {"physics"} if not engine_checks else set()
+    body.append(_toc([a for a in anchors if a[0] not in absent]))
     body.append(_targets_section(checks))
     body += [
         _comparison_section(name, frame, paper, anchor)
@@ -742,6 +772,8 @@ def build_report(
         data.append("<ul>" + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>")
     data.append(_overview(statuses, table_frames))
     body.append("\n".join(data))
+    engine = config.get("simulate", {}).get("engine", "pybullet")
+    body.append(_physics_section(engine_checks, engine))
     body.append(_mcube_section(mcube_self_check, list(benchmarks or [])))
     body.append('<div id="extra"></div>' + _extra_section(dict(extra_tables or {})))
     body.append('<div id="figures"></div>' + _figure_section(dict(figures or {})))

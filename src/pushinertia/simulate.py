@@ -22,6 +22,8 @@ from .store import SAMPLE_COLUMNS
 
 log = logging.getLogger(__name__)
 
+#: the physics engines a config may name (simulate.engine); pybullet is the method's
+ENGINES = ("pybullet", "mujoco")
 FACE_ANGLE_RAD = 0.0  # the pushed face's inward normal is the cube's +x axis
 # A light tip lags its constraint target under load (15 mm at 29 N with 0.05 kg): the solver
 # converges poorly across a large mass ratio. 1 kg keeps the lag well under a millimetre.
@@ -51,19 +53,32 @@ class SimParams:
     max_contact_loss_fraction: float = 0.05
     contact_force_n: float = 0.05
     gravity_mps2: float = 9.81
+    engine: str = "pybullet"
+    mujoco_timestep_s: float = 0.005
+    mujoco_support_grid: int = 3
 
     @classmethod
     def from_config(cls, simulate: dict, contact_force_n: float) -> SimParams:
         keys = {k: v for k, v in simulate.items() if k in cls.__dataclass_fields__}
         return cls(**keys, contact_force_n=contact_force_n)
 
+    def __post_init__(self):
+        if self.engine not in ENGINES:
+            raise ValueError(f"config key simulate.engine: {self.engine!r} is not one of {list(ENGINES)}")
+
+    @property
+    def step_key(self) -> str:
+        """The config key of the engine's time step."""
+        return "mujoco_timestep_s" if self.engine == "mujoco" else "timestep_s"
+
     @property
     def steps_per_sample(self) -> int:
-        steps = 1.0 / (self.sample_rate_hz * self.timestep_s)
+        step = getattr(self, self.step_key)
+        steps = 1.0 / (self.sample_rate_hz * step)
         if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
             raise ValueError(
-                "simulate.sample_rate_hz × simulate.timestep_s must be 1/k for a whole k "
-                f"(got rate {self.sample_rate_hz} Hz, step {self.timestep_s} s)"
+                f"simulate.sample_rate_hz × simulate.{self.step_key} must be 1/k for a whole k "
+                f"(got rate {self.sample_rate_hz} Hz, step {step} s)"
             )
         return int(round(steps))
 
@@ -120,6 +135,8 @@ def add_pusher(
 class World:
     """One pybullet DIRECT client, reset before every push so no push depends on the one before."""
 
+    engine = "pybullet"
+
     def __init__(self, params: SimParams):
         self.params = params
         self.client = pb.connect(pb.DIRECT)
@@ -151,6 +168,18 @@ class World:
         """The body's principal inertia, kg·m², as the engine uses it."""
         return pb.getDynamicsInfo(body, -1, physicsClientId=self.client)[2]
 
+    def push(self, push: pd.Series) -> tuple[dict[str, np.ndarray], dict]:
+        return _bullet_push(self, push)
+
+
+def open_world(params: SimParams):
+    """The world of params.engine: simulate.World (pybullet) or simulate_mujoco.MujocoWorld."""
+    if params.engine == "mujoco":
+        from .simulate_mujoco import MujocoWorld
+
+        return MujocoWorld(params)
+    return World(params)
+
 
 def contact_wrench(client: int, cube: int, tip: int, tip_x: float, tip_y: float):
     """Force of the tip on a body (world, N), its z-moment about the tip axis (N·m), contact point.
@@ -172,13 +201,18 @@ def contact_wrench(client: int, cube: int, tip: int, tip_x: float, tip_y: float)
     return fx, fy, moment, point
 
 
-def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray], dict]:
-    """Simulate one push of the plan; returns the recording (store sample columns) and its info.
+def simulate_push(world, push: pd.Series) -> tuple[dict[str, np.ndarray], dict]:
+    """Simulate one push of the plan in the world's engine; returns the recording (store sample
+    columns) and its info.
 
     info holds the status, the targets rx_m, ry_m (r = CoM − first contact, face frame) and t0_s.
     The recording starts at the first sample whose F/T force exceeds contact_force_n, as a robot
     that starts logging on contact would.
     """
+    return world.push(push)
+
+
+def _bullet_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray], dict]:
     p, c = world.params, world.client
     a = float(push["edge_m"])
     height = p.pusher_height_fraction * a
@@ -213,6 +247,15 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
         if abs(obj_pos[0]) > table or abs(obj_pos[1]) > table:
             break  # off the table: nothing more to learn from this push
 
+    return finish_push(rows, contact_points, tilts, p, a)
+
+
+def finish_push(rows, contact_points: list, tilts: list, p: SimParams, a: float):
+    """(recording, info) of a push from its sample rows, contact points and tilts, any engine.
+
+    rows: [t, tip x, y, yaw, cube x, y, yaw, fx, fy, τz] per sample; contact_points: the contact
+    (x, y) per sample (None or anything where there is none); tilts: max(|roll|, |pitch|).
+    """
     data = np.asarray(rows, dtype=float).reshape(len(rows), 10)
     in_contact = np.hypot(data[:, 7], data[:, 8]) > p.contact_force_n if len(data) else np.zeros(0, bool)
     info = {
@@ -266,7 +309,7 @@ def simulate_pushes(plan: pd.DataFrame, params: SimParams, seed: int, dataset: s
     recordings, infos = [], []
     began = time.perf_counter()
     every = max(1, len(plan) // 10)
-    with World(params) as world:
+    with open_world(params) as world:
         for i, (_, push) in enumerate(plan.iterrows(), start=1):
             recording, info = simulate_push(world, push)
             recordings.append(recording)

@@ -496,6 +496,10 @@ def mcube_root():
     )
 
 
+def engine_checks_file():
+    return ["results/sim/engine_checks.csv"] if "sim" in DATASETS else []
+
+
 def mcube_self_check():
     return ["results/mcube/self_check.csv"] if "mcube" in DATASETS else []
 

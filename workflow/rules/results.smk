@@ -175,6 +175,7 @@ rule report:
         targets="resources/accuracy_targets.csv",
         extra=extra_table_files,
         mcube_self_check=mcube_self_check(),
+        engine_checks=engine_checks_file(),
         benchmarks=benchmark_files(),
     output:
         report(

@@ -85,3 +85,28 @@ rule merge_shards:
         runtime=30,
     script:
         "../scripts/merge_shards.py"
+
+
+rule engine_checks:
+    output:
+        report(
+            "results/sim/engine_checks.csv",
+            caption="../report/engine_checks.rst",
+            category="Dataset",
+            labels={"dataset": "sim", "table": "physics engines"},
+        ),
+    log:
+        "results/logs/engine_checks/sim.log",
+    benchmark:
+        "results/benchmarks/engine_checks/sim.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        simulate=config["simulate"],
+        contact_force_n=config["signals"]["contact_force_n"],
+    script:
+        "../scripts/engine_checks.py"

@@ -196,6 +196,7 @@ properties:
     type: object
     additionalProperties: false
     required:
+      - engine
       - shards
       - timestep_s
       - solver_iterations
@@ -208,7 +209,16 @@ properties:
       - table_half_extent_m
       - max_tilt_rad
       - max_contact_loss_fraction
+      - mujoco_timestep_s
+      - mujoco_support_grid
     properties:
+      engine:
+        description: >-
+          Physics engine of the push: pybullet (the method's) or mujoco (elliptic friction
+          cones, distributed support; see src/pushinertia/simulate_mujoco.py). Unit: none (name).
+        type: string
+        enum: [pybullet, mujoco]
+        default: pybullet
       shards:
         description: >-
           Number of simulation jobs the push plan is split into (contiguous blocks of
@@ -288,6 +298,23 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.05
+      mujoco_timestep_s:
+        description: >-
+          Physics time step of the MuJoCo engine (used when engine is mujoco); the sample
+          period must be a whole number of steps. Unit: s.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.02
+        default: 0.005
+      mujoco_support_grid:
+        description: >-
+          MuJoCo only: the cube rests on an n x n grid of small spheres spread to the uniform
+          square's friction moment; 0 rests it on the box's own corner contacts, as Bullet
+          does. Unit: none (points per side).
+        type: integer
+        minimum: 0
+        maximum: 10
+        default: 3
 
   signals:
     description: "Signal processing of the recorded pushes."

@@ -20,4 +20,5 @@ if __name__ == "__main__":
         config=dict(snakemake.params.config),
         notes=list(snakemake.params.notes),
         mcube_self_check=(list(snakemake.input.mcube_self_check) or [None])[0],
+        engine_checks=(list(snakemake.input.engine_checks) or [None])[0],
     )

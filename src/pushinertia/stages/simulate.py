@@ -33,7 +33,8 @@ def simulate_shard(
     log.info("shard %d of %d: %d of %d pushes", shard + 1, n_shards, len(part), len(plan))
     params = simulate.SimParams.from_config(simulate_cfg, contact_force_n)
     pushes, recordings = simulate.simulate_pushes(part, params, seed, dataset="sim")
-    store.write_store(out_h5, store.from_recordings(pushes, recordings, {"dataset": "sim"}))
+    attrs = {"dataset": "sim", "engine": params.engine}
+    store.write_store(out_h5, store.from_recordings(pushes, recordings, attrs))
     log.info("status counts: %s", pushes["status"].value_counts().to_dict())
 
 
@@ -41,3 +42,12 @@ def merge_shards(shard_h5s: list[str], out_h5: str) -> None:
     """Merge shard stores on disk (one shard in memory at a time)."""
     n = store.merge_store_files(shard_h5s, out_h5)
     log.info("merged %d shards, %d pushes", len(shard_h5s), n)
+
+
+def engine_checks(out_csv: str, simulate_cfg: dict, contact_force_n: float) -> None:
+    """Both engines against the quasi-static model (engine_checks), for the report."""
+    from ..engine_checks import engine_checks as measure
+
+    table = measure(simulate.SimParams.from_config(simulate_cfg, contact_force_n))
+    table.to_csv(out_csv, index=False)
+    log.info("engine checks: %d of %d met", int(table["meets"].sum()), len(table))

@@ -1,0 +1,21 @@
+"""The default config's push plan, sampled: the pushes the benchmarks time."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from pushinertia import grid, profiles
+
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+
+
+def paper_plan(n_pushes: int, seed: int = 0) -> pd.DataFrame:
+    """n_pushes of config/config.yaml's plan (cube grid × push profiles), drawn at random."""
+    config = yaml.safe_load(CONFIG.read_text())
+    g, p = config["cube_grid"], config["push_profiles"]
+    cubes = grid.cube_grid(g["mass_kg"], g["friction"], g["edge_m"])
+    prof = profiles.push_profiles(p["start_fraction"], p["end_fraction"], p["speed_mps"], p["length_m"])
+    return profiles.push_plan(cubes, prof).sample(n_pushes, random_state=seed)
