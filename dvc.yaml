@@ -44,7 +44,7 @@ stages:
       - results/sim/pushes.h5
       - results/benchmarks/cube_grid/sim.tsv
       - results/benchmarks/push_profiles/sim.tsv
-      - results/benchmarks/simulate
+      - results/benchmarks/simulate/sim
       - results/benchmarks/merge_shards/sim.tsv
 
   mcube_store:

@@ -3,8 +3,8 @@
     python bench/benchmarks.py [results]
 
 Wall times of parallel jobs add up, so the simulation rate is given per job (pushes per second
-of one shard's wall time) and for the whole simulation phase on `--cores` cores; the M-Cube
-ingest rate as files per second of ingest-job wall time; each estimator's train job (the
+of one shard's wall time, per simulated dataset) and for the whole simulation phase on `--cores`
+cores; the M-Cube ingest rate as files per second of ingest-job wall time; each estimator's train job (the
 paper protocol's cross-validation plus the final fit) on its own line.
 """
 
@@ -20,20 +20,23 @@ from pushinertia.store import read_store
 
 
 def main(results: Path, cores: int) -> None:
-    files = sorted(str(p) for p in (results / "benchmarks").glob("*/*.tsv"))
+    files = sorted(str(p) for p in (results / "benchmarks").glob("**/*.tsv"))
     table = benchmark_summary(files)
     print("| rule | jobs | wall time, summed (s) | CPU time (s) | peak RSS (MB) |")
     print("|---|---:|---:|---:|---:|")
     for row in table.itertuples():
         print(f"| {row.rule} | {row.jobs} | {row.wall_s:.1f} | {row.cpu_time_s:.1f} | {row.max_rss_mb:.0f} |")
-    store = results / "sim" / "pushes.h5"
-    sim = table[table["rule"] == "simulate"]
-    if store.exists() and len(sim):
-        pushes = len(read_store(store, samples=False))
-        wall = float(sim["wall_s"].iloc[0])
-        rate = pushes / wall
-        print(f"\n{pushes} pushes simulated in {wall:.0f} s of shard wall time: {rate:.1f} pushes/s per job,")
-        print(f"about {cores * rate:.1f} pushes/s on {cores} cores.")
+    for simset in sorted(p.name for p in (results / "benchmarks" / "simulate").glob("*") if p.is_dir()):
+        store = results / simset / "pushes.h5"
+        shards = benchmark_summary(
+            sorted(str(p) for p in (results / "benchmarks" / "simulate" / simset).glob("*.tsv"))
+        )
+        if store.exists() and len(shards):
+            pushes = len(read_store(store, samples=False))
+            wall = float(shards["wall_s"].iloc[0])
+            rate = pushes / wall
+            print(f"\n{simset}: {pushes} pushes simulated in {wall:.0f} s of shard wall time:")
+            print(f"{rate:.1f} pushes/s per job, about {cores * rate:.1f} pushes/s on {cores} cores.")
     trains = sorted((results / "benchmarks" / "train").glob("*.tsv"))
     if trains:
         print("\n| estimator (train: cross-validation + final fit) | wall time (s) | peak RSS (MB) |")

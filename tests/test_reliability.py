@@ -45,7 +45,7 @@ def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
-    benchmarks = work / "results/benchmarks/simulate"
+    benchmarks = work / "results/benchmarks/simulate/sim"
     deadline = time.monotonic() + 300
     try:
         while time.monotonic() < deadline and process.poll() is None:

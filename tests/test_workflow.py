@@ -109,6 +109,33 @@ def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
         assert heading in html
 
 
+def test_engine_transfer_trains_on_one_engine_and_tests_on_the_other(tiny_run):
+    from pushinertia import store
+
+    tables = [
+        f"results/tables/cross_{a}_to_{b}.csv" for a, b in (("sim", "sim_mujoco"), ("sim_mujoco", "sim"))
+    ]
+    datasets = "datasets=[sim,mcube,sim_mujoco]"
+    result = _snakemake(
+        "--cores", "2", *tables, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    engines = {
+        d: store.read_store(tiny_run / f"results/{d}/pushes.h5", samples=False) for d in ("sim", "sim_mujoco")
+    }
+    assert engines["sim"].attrs["engine"] == "pybullet" and engines["sim_mujoco"].attrs["engine"] == "mujoco"
+    # the same plan in both engines: same push ids and targets, other recordings
+    a, b = (engines[d].pushes.set_index("push_id") for d in ("sim", "sim_mujoco"))
+    assert a.index.equals(b.index)
+    assert (a["mass_kg"] == b["mass_kg"]).all() and (a["rx_m"] - b["rx_m"]).abs().max() < 1e-3
+    for path in tables:
+        table = pd.read_csv(tiny_run / path)
+        assert len(table) == 2 * 2 * 5 and table["mean_abs_apd_pct"].notna().all()
+    predictions = pd.read_csv(tiny_run / "results/evaluations/sim_to_sim_mujoco/model/noise0.05.csv")
+    assert set(predictions["dataset"]) == {"sim→sim_mujoco"}
+    assert len(predictions) == int((b["status"] == "ok").sum())
+
+
 def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_accounted_for(tiny_run):
     from pushinertia.mcube import files
 

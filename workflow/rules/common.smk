@@ -38,6 +38,9 @@ PREDICTED = [
     )
 ]
 CROSS = [d for d in PREDICTED if d not in DATASETS]
+# the simulated datasets (the cube grid pushed in an engine: the sheet's engine column, where
+# "config" means simulate.engine)
+SIMULATED = [d for d in DATASETS if SHEET.at[d, "engine"]]
 NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
 
 MODEL = config["model"]
@@ -130,6 +133,7 @@ def ablation_variant(feature_set):
 
 wildcard_constraints:
     dataset="|".join(DATASETS) or "none",
+    simset="|".join(SIMULATED) or "none",
     cross="|".join(CROSS) or "none",
     scatteritem=r"[0-9]+-of-[0-9]+",
     name=r"[A-Za-z0-9_.-]+",
@@ -154,6 +158,15 @@ def shard_index(wildcards):
 
 def sheet(dataset, column):
     return SHEET.at[dataset, column]
+
+
+def simulate_settings(wildcards):
+    """The simulate config of a simulated dataset, with its engine."""
+    engine = sheet(wildcards.simset, "engine")
+    settings = dict(config["simulate"])
+    if engine != "config":
+        settings["engine"] = engine
+    return settings
 
 
 def dataset_of(column, value):
@@ -374,11 +387,15 @@ def evaluation_keys():
 def benchmark_files():
     """Every benchmark the report summarises (all rules but the report itself)."""
     files = []
-    if "sim" in DATASETS:
+    if SIMULATED:
         files += ["results/benchmarks/cube_grid/sim.tsv"]
         files += ["results/benchmarks/push_profiles/sim.tsv"]
-        files += gather.shard("results/benchmarks/simulate/{scatteritem}.tsv")
-        files += ["results/benchmarks/merge_shards/sim.tsv"]
+        files += ["results/benchmarks/engine_checks/sim.tsv"]
+    for simset in SIMULATED:
+        files += gather.shard(
+            f"results/benchmarks/simulate/{simset}/{{scatteritem}}.tsv"
+        )
+        files += [f"results/benchmarks/merge_shards/{simset}.tsv"]
     files += expand(
         "results/benchmarks/features/{dataset}_noise{noise}.tsv",
         dataset=DATASETS,
@@ -497,7 +514,7 @@ def mcube_root():
 
 
 def engine_checks_file():
-    return ["results/sim/engine_checks.csv"] if "sim" in DATASETS else []
+    return ["results/sim/engine_checks.csv"] if SIMULATED else []
 
 
 def mcube_self_check():

@@ -1,5 +1,6 @@
-# The simulated dataset: cube grid x push profiles, simulated in independent shards, then merged
-# into the push store results/sim/pushes.h5.
+# The simulated datasets (`simset`: sim, and sim_mujoco for the engine transfer): the cube grid x
+# push profiles, simulated in independent shards by the dataset's engine, then merged into the
+# push store results/<simset>/pushes.h5.
 
 
 rule cube_grid:
@@ -47,11 +48,11 @@ rule simulate:
         cubes="results/sim/cubes.csv",
         profiles="results/sim/profiles.csv",
     output:
-        temp("results/sim/shards/{scatteritem}.h5"),
+        temp("results/{simset}/shards/{scatteritem}.h5"),
     log:
-        "results/logs/simulate/{scatteritem}.log",
+        "results/logs/simulate/{simset}/{scatteritem}.log",
     benchmark:
-        "results/benchmarks/simulate/{scatteritem}.tsv"
+        "results/benchmarks/simulate/{simset}/{scatteritem}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -61,7 +62,7 @@ rule simulate:
     params:
         shard=shard_index,
         n_shards=config["simulate"]["shards"],
-        simulate=config["simulate"],
+        simulate=simulate_settings,
         contact_force_n=config["signals"]["contact_force_n"],
         seed=config["seed"],
     script:
@@ -70,13 +71,13 @@ rule simulate:
 
 rule merge_shards:
     input:
-        gather.shard("results/sim/shards/{scatteritem}.h5"),
+        gather.shard("results/{{simset}}/shards/{scatteritem}.h5"),
     output:
-        "results/sim/pushes.h5",
+        "results/{simset}/pushes.h5",
     log:
-        "results/logs/merge_shards/sim.log",
+        "results/logs/merge_shards/{simset}.log",
     benchmark:
-        "results/benchmarks/merge_shards/sim.tsv"
+        "results/benchmarks/merge_shards/{simset}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1

@@ -36,14 +36,16 @@ properties:
 
   datasets:
     description: >-
-      Data sets to run the pipeline on: "sim" (pybullet simulation) and/or "mcube"
-      (M-Cube real pushes). Unit: none (names).
+      Data sets to run the pipeline on: "sim" (the cube grid simulated with
+      simulate.engine), "mcube" (M-Cube real pushes) and "sim_mujoco" (the same grid
+      simulated with MuJoCo, for the engine transfer); rows of config/datasets.tsv.
+      Unit: none (names).
     type: array
     minItems: 1
     uniqueItems: true
     items:
       type: string
-      enum: [sim, mcube]
+      enum: [sim, mcube, sim_mujoco]
     default: [sim, mcube]
 
   seed:

@@ -14,4 +14,5 @@ if __name__ == "__main__":
         simulate_cfg=dict(snakemake.params.simulate),
         contact_force_n=snakemake.params.contact_force_n,
         seed=snakemake.params.seed,
+        dataset=snakemake.wildcards.simset,
     )

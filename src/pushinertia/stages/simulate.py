@@ -27,13 +27,14 @@ def simulate_shard(
     simulate_cfg: dict,
     contact_force_n: float,
     seed: int,
+    dataset: str = "sim",
 ) -> None:
     plan = profiles.push_plan(read_csv(cubes_csv, "cube grid"), read_csv(profiles_csv, "push profiles"))
     part = profiles.shard_pushes(plan, shard, n_shards)
     log.info("shard %d of %d: %d of %d pushes", shard + 1, n_shards, len(part), len(plan))
     params = simulate.SimParams.from_config(simulate_cfg, contact_force_n)
-    pushes, recordings = simulate.simulate_pushes(part, params, seed, dataset="sim")
-    attrs = {"dataset": "sim", "engine": params.engine}
+    pushes, recordings = simulate.simulate_pushes(part, params, seed, dataset=dataset)
+    attrs = {"dataset": dataset, "engine": params.engine}
     store.write_store(out_h5, store.from_recordings(pushes, recordings, attrs))
     log.info("status counts: %s", pushes["status"].value_counts().to_dict())
 
