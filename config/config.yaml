@@ -8,6 +8,10 @@ cube_grid:
   friction: {min: 0.2, max: 0.6, n: 6}
   edge_m: {min: 0.1, max: 0.2, n: 3}
 
+# dataset sim_insert: each cube of the grid with a dense cubic insert that moves its CoM off the
+# centroid (drawn per cube, up to max_com_fraction of the edge in x and y)
+cube_insert: {mass_fraction: 0.8, edge_fraction: 0.25, max_com_fraction: 0.25}
+
 push_profiles:
   start_fraction: [-0.5, -0.25, 0.0, 0.25, 0.5]
   end_fraction: [-0.5, -0.25, 0.0, 0.25, 0.5]

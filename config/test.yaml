@@ -10,6 +10,10 @@ cube_grid:
   friction: {min: 0.3, max: 0.5, n: 2}
   edge_m: {min: 0.15, max: 0.15, n: 1}
 
+# dataset sim_insert: each cube of the grid with a dense cubic insert that moves its CoM off the
+# centroid (drawn per cube, up to max_com_fraction of the edge in x and y)
+cube_insert: {mass_fraction: 0.8, edge_fraction: 0.25, max_com_fraction: 0.25}
+
 push_profiles:
   start_fraction: [-0.25, 0.25]
   end_fraction: [0.0]

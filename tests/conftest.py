@@ -18,8 +18,12 @@ def make_push(
     end_m: float | None = None,
     length_m: float = 0.05,
     speed_mps: float = 0.05,
+    **insert: float,
 ) -> pd.Series:
-    """One plan row for simulate.simulate_push; a straight push along +x unless end_m differs."""
+    """One plan row for simulate.simulate_push; a straight push along +x unless end_m differs.
+
+    insert: the columns of a cube with an insert (com_x_m, com_y_m, insert_fraction, ...).
+    """
     return pd.Series(
         {
             "edge_m": edge_m,
@@ -30,6 +34,7 @@ def make_push(
             "length_m": length_m,
             "speed_mps": speed_mps,
         }
+        | insert
     )
 
 

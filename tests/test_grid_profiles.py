@@ -156,3 +156,66 @@ def test_lateral_travel_equal_to_length_raises():
     table = profiles.push_profiles([-1.0], [1.0], [0.02], 0.1)  # lateral travel exactly 0.1 m
     with pytest.raises(ValueError, match="length_m must exceed"):
         profiles.push_plan(one, table)
+
+
+# ---------------------------------------------------------------------------------------------
+# cubes with a dense insert
+
+INSERT = {"mass_fraction": 0.8, "edge_fraction": 0.25, "max_com_fraction": 0.25}
+SMALL = ({"min": 0.5, "max": 5.0, "n": 4}, {"min": 0.2, "max": 0.6, "n": 2}, {"min": 0.1, "max": 0.2, "n": 3})
+
+
+def _voxel_izz(mass, a, f, b, at, com, n=60):
+    """Izz about com of the box (mass (1 − f)M) plus the insert (fM), summed over n² columns each."""
+    total = 0.0
+    for part_mass, edge, centre in ((1 - f) * mass, a, (0.0, 0.0)), (f * mass, b, at):
+        cells = (np.arange(n) + 0.5) / n * edge - edge / 2
+        x, y = np.meshgrid(cells + centre[0], cells + centre[1])
+        # a column's own z-extent adds nothing to Izz; its width adds (edge/n)²/6 per column
+        total += (
+            part_mass / n**2 * (((x - com[0]) ** 2 + (y - com[1]) ** 2).sum() + n**2 * (edge / n) ** 2 / 6)
+        )
+    return total
+
+
+def test_insert_cubes_have_their_com_within_the_drawn_range_and_the_insert_inside():
+    cubes = grid.cube_grid(*SMALL, insert=INSERT, seed=3)
+    a = cubes["edge_m"]
+    assert (cubes[["com_x_m", "com_y_m"]].abs().max(axis=1) <= 0.25 * a + 1e-12).all()
+    # the CoM is the mass-weighted mean of the parts, and the insert lies inside the cube
+    np.testing.assert_allclose(cubes["com_x_m"], 0.8 * cubes["insert_x_m"])
+    np.testing.assert_allclose(cubes["com_y_m"], 0.8 * cubes["insert_y_m"])
+    reach = cubes[["insert_x_m", "insert_y_m"]].abs().max(axis=1) + cubes["insert_edge_m"] / 2
+    assert (reach <= a / 2 + 1e-12).all()
+    # the draws spread over the range, and depend on the seed and the cube only
+    assert cubes["com_x_m"].abs().max() > 0.2 * 0.25 * a.max()
+    again = grid.cube_grid(*SMALL, insert=INSERT, seed=3)
+    pd.testing.assert_frame_equal(cubes, again)
+    assert not grid.cube_grid(*SMALL, insert=INSERT, seed=4)["com_x_m"].equals(cubes["com_x_m"])
+
+
+def test_insert_cube_izz_is_that_of_its_mass_distribution():
+    cubes = grid.cube_grid(*SMALL, insert=INSERT, seed=3)
+    for row in cubes.iloc[::5].itertuples():
+        at, com = (row.insert_x_m, row.insert_y_m), (row.com_x_m, row.com_y_m)
+        expected = _voxel_izz(row.mass_kg, row.edge_m, row.insert_fraction, row.insert_edge_m, at, com)
+        assert row.izz_kgm2 == pytest.approx(expected, rel=1e-3)
+
+
+def test_uniform_cubes_have_their_com_at_the_centroid_and_no_insert():
+    cubes = grid.cube_grid(*SMALL)
+    assert (cubes[["com_x_m", "com_y_m", "insert_fraction", "insert_edge_m"]] == 0).all().all()
+    np.testing.assert_allclose(cubes["izz_kgm2"], grid.cube_izz(cubes["mass_kg"], cubes["edge_m"]))
+
+
+@pytest.mark.parametrize(
+    ("insert", "key"),
+    [
+        (INSERT | {"mass_fraction": 0.0}, "cube_grid.insert.mass_fraction"),
+        (INSERT | {"max_com_fraction": 0.45}, "max_com_fraction"),
+        (INSERT | {"edge_fraction": 0.6}, "edge_fraction"),
+    ],
+)
+def test_an_insert_that_cannot_fit_is_refused_naming_the_keys(insert, key):
+    with pytest.raises(ValueError, match=key):
+        grid.cube_grid(*SMALL, insert=insert)

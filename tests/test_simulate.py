@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from pushinertia import grid, profiles, quasi_static, simulate, store
@@ -184,7 +185,7 @@ def test_off_centre_push_turns_the_cube_as_the_sticking_model_says(sim, engine, 
 def test_simulated_body_izz_is_that_of_a_uniform_cube():
     with simulate.World(simulate.SimParams()) as world:
         for mass, edge in [(1.0, 0.1), (3.7, 0.15), (0.5, 0.2)]:
-            cube, _, _ = world.build(mass, 0.4, edge, np.array([-1.0, 0.0, 0.02]))
+            cube, _, _ = world.build(simulate.Cube(mass, 0.4, edge), np.array([-1.0, 0.0, 0.02]))
             izz = world.inertia_diagonal(cube)[2]
             assert izz == pytest.approx(float(grid.cube_izz(mass, edge)), rel=1e-9)
 
@@ -196,6 +197,72 @@ def test_mujoco_body_izz_is_that_of_a_uniform_cube(push_row):
             simulate.simulate_push(world, push_row(mass_kg=mass, edge_m=edge, length_m=0.005))
             izz = world.inertia_diagonal("cube")[2]
             assert izz == pytest.approx(float(grid.cube_izz(mass, edge)), rel=1e-6)
+
+
+# ---------------------------------------------------------------------------------------------
+# cubes with a dense insert: the CoM off the centroid
+
+INSERT = {"mass_kg": 2.0, "friction": 0.4, "edge_m": 0.1, "com_x_m": 0.012, "com_y_m": 0.02}
+INSERT |= {"insert_fraction": 0.8, "insert_edge_m": 0.025, "insert_x_m": 0.015, "insert_y_m": 0.025}
+
+
+def _engine_izz_and_com(engine: str, cube: simulate.Cube) -> tuple[float, np.ndarray]:
+    """Izz about the CoM and the CoM offset from the body frame, as the engine has them."""
+    if engine == "mujoco":
+        import mujoco
+
+        from pushinertia.simulate_mujoco import push_xml
+
+        model = mujoco.MjModel.from_xml_string(
+            push_xml(simulate.SimParams(engine="mujoco"), cube, [-1, 0, 0.02])
+        )
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "cube")
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.body_iquat[body])
+        rot = rot.reshape(3, 3)
+        tensor = rot @ np.diag(model.body_inertia[body]) @ rot.T
+        return float(tensor[2, 2]), np.asarray(model.body_ipos[body][:2])
+    # pybullet: spin the cube, weightless, with a known torque for one step: Izz = τ·dt / ω
+    import pybullet as pb
+
+    params = simulate.SimParams()
+    with simulate.World(params) as world:
+        body, _, _ = world.build(cube, np.array([-1.0, 0.0, 0.02]))
+        pb.setGravity(0, 0, 0, physicsClientId=world.client)
+        com = np.asarray(pb.getBasePositionAndOrientation(body, physicsClientId=world.client)[0][:2])
+        torque = 1e-3
+        pb.applyExternalTorque(body, -1, [0, 0, torque], pb.WORLD_FRAME, physicsClientId=world.client)
+        pb.stepSimulation(physicsClientId=world.client)
+        omega = pb.getBaseVelocity(body, physicsClientId=world.client)[1][2]
+        return torque * params.timestep_s / omega, com
+
+
+def test_insert_cube_izz_and_com_are_the_engines_own(engine):
+    cube = simulate.Cube.of(pd.Series(INSERT))
+    izz, com = _engine_izz_and_com(engine, cube)
+    assert izz == pytest.approx(cube.inertia()[2], rel=1e-3)
+    np.testing.assert_allclose(com, cube.com_xy, atol=1e-9)
+    assert izz < 0.5 * grid.cube_izz(cube.mass_kg, cube.edge_m)  # most of the mass sits in the insert
+
+
+def test_insert_cube_is_tracked_at_its_centre_and_its_targets_are_from_the_true_com(sim):
+    rec, info, _ = sim(**INSERT)
+    assert info["status"] == "ok"
+    # the tracked frame is the geometric centre, where the cube starts, not the CoM
+    assert abs(rec["object_x_m"][0]) < 1e-3 and abs(rec["object_y_m"][0]) < 1e-3
+    # the face-centre contact is (−a/2, 0) in the cube frame: r = CoM − contact
+    assert info["rx_m"] == pytest.approx(0.05 + INSERT["com_x_m"], abs=1e-3)
+    assert info["ry_m"] == pytest.approx(INSERT["com_y_m"], abs=1e-3)
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_face_centre_push_turns_a_cube_whose_com_is_off_the_push_line(sim, side):
+    # the push line passes −com_y beside the CoM: the torque about it is com_y · f, anticlockwise
+    # for com_y > 0, and the cube turns that way; a uniform cube would not turn at all
+    rec, info, _ = sim(**(INSERT | {"com_y_m": side * 0.02, "insert_y_m": side * 0.025}))
+    assert info["status"] == "ok"
+    assert np.sign(rec["object_yaw_rad"][-1]) == side
+    assert abs(rec["object_yaw_rad"][-1]) > 0.02
 
 
 def test_mujoco_support_spreads_to_the_uniform_squares_friction_moment():

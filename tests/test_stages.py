@@ -55,8 +55,14 @@ def test_cube_grid_and_profiles_stages_write_the_default_tables(tmp_path):
     simulate_stages.push_profiles(str(profiles_csv), **config["push_profiles"])
     cubes, table = pd.read_csv(cubes_csv), pd.read_csv(profiles_csv)
     assert len(cubes) * len(table) == results_stages.planned_pushes(config)
-    assert list(cubes.columns) == ["cube_id", "mass_kg", "friction", "edge_m", "izz_kgm2"]
+    assert list(cubes.columns[:5]) == ["cube_id", "mass_kg", "friction", "edge_m", "izz_kgm2"]
+    assert (cubes[["com_x_m", "com_y_m", "insert_fraction"]] == 0).all().all()  # uniform cubes
     assert (table["length_m"] == config["push_profiles"]["length_m"]).all()
+    with_insert = tmp_path / "insert.csv"
+    simulate_stages.cube_grid(str(with_insert), **config["cube_grid"], insert=config["cube_insert"], seed=1)
+    inserted = pd.read_csv(with_insert)
+    assert len(inserted) == len(cubes) and (inserted["insert_fraction"] == 0.8).all()
+    assert (inserted["izz_kgm2"] < cubes["izz_kgm2"]).all()
 
 
 @pytest.mark.parametrize("engine", ["pybullet", "mujoco"])

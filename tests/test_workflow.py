@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 from _workflow import ROOT, copy_workflow
@@ -134,6 +135,30 @@ def test_engine_transfer_trains_on_one_engine_and_tests_on_the_other(tiny_run):
     predictions = pd.read_csv(tiny_run / "results/evaluations/sim_to_sim_mujoco/model/noise0.05.csv")
     assert set(predictions["dataset"]) == {"sim→sim_mujoco"}
     assert len(predictions) == int((b["status"] == "ok").sum())
+
+
+def test_insert_cubes_are_a_dataset_of_their_own_with_targets_from_the_true_com(tiny_run):
+    from pushinertia import store
+
+    tables = ["results/tables/table1_insert.csv", "results/tables/cross_sim_to_sim_insert.csv"]
+    datasets = "datasets=[sim,mcube,sim_insert]"
+    result = _snakemake(
+        "--cores", "2", *tables, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    cubes = pd.read_csv(tiny_run / "results/sim_insert/cubes.csv").set_index("cube_id")
+    uniform = pd.read_csv(tiny_run / "results/sim/cubes.csv").set_index("cube_id")
+    assert (cubes["insert_fraction"] == 0.8).all() and cubes["com_y_m"].abs().max() > 0.005
+    pushes = store.read_store(tiny_run / "results/sim_insert/pushes.h5", samples=False).pushes
+    ok = pushes[pushes["status"] == "ok"]
+    assert len(ok) >= 24
+    # the store's Izz is about the true CoM, and rx is the face-to-CoM distance, a/2 + com_x
+    np.testing.assert_allclose(ok["izz_kgm2"], cubes.loc[ok["push_id"] // 2, "izz_kgm2"].to_numpy())
+    com_x = cubes.loc[ok["push_id"] // 2, "com_x_m"].to_numpy()
+    np.testing.assert_allclose(ok["rx_m"], ok["size_m"] / 2 + com_x, atol=1.5e-3)
+    assert (ok["izz_kgm2"] < uniform["izz_kgm2"].max()).all()
+    for path in tables:
+        assert len(pd.read_csv(tiny_run / path)) == 2 * 2 * 5
 
 
 def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_accounted_for(tiny_run):

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 import pybullet as pb
 
+from .grid import insert_inertia
 from .signals import contact_fraction, rotate
 from .store import SAMPLE_COLUMNS
 
@@ -132,6 +133,51 @@ def add_pusher(
     return pusher, constraint
 
 
+@dataclass(frozen=True)
+class Cube:
+    """The pushed body of a plan row: a uniform cube, or one with a dense insert (grid.cube_grid).
+
+    com_xy is the CoM in the cube frame from the centroid, which is the tracked frame (as a real
+    tracker's, which sees the geometry); the insert holds insert_fraction of the mass.
+    """
+
+    mass_kg: float
+    friction: float
+    edge_m: float
+    com_xy: tuple[float, float] = (0.0, 0.0)
+    insert_fraction: float = 0.0
+    insert_edge_m: float = 0.0
+    insert_xy: tuple[float, float] = (0.0, 0.0)
+
+    @classmethod
+    def of(cls, push: pd.Series) -> Cube:
+        get = push.get  # plans of uniform cubes may lack the insert columns
+        return cls(
+            float(push["mass_kg"]),
+            float(push["friction"]),
+            float(push["edge_m"]),
+            (float(get("com_x_m", 0.0)), float(get("com_y_m", 0.0))),
+            float(get("insert_fraction", 0.0)),
+            float(get("insert_edge_m", 0.0)),
+            (float(get("insert_x_m", 0.0)), float(get("insert_y_m", 0.0))),
+        )
+
+    @property
+    def uniform(self) -> bool:
+        return self.insert_fraction == 0.0
+
+    def inertia(self) -> tuple[float, float, float]:
+        """(Ixx, Iyy, Izz) about the CoM, cube axes (grid.insert_inertia)."""
+        ixx, iyy, izz = insert_inertia(
+            self.mass_kg, self.edge_m, self.insert_fraction, self.insert_edge_m, self.insert_xy, self.com_xy
+        )
+        return float(ixx), float(iyy), float(izz)
+
+    def com_world(self, centre_xy, yaw: float) -> np.ndarray:
+        """The CoM in the world frame, from the tracked centre and yaw."""
+        return np.asarray(centre_xy, dtype=float) + np.array(rotate(*self.com_xy, yaw))
+
+
 class World:
     """One pybullet DIRECT client, reset before every push so no push depends on the one before."""
 
@@ -150,19 +196,29 @@ class World:
     def __exit__(self, *exc) -> None:
         self.close()
 
-    def build(self, mass_kg: float, friction: float, edge_m: float, tip_xyz: np.ndarray):
+    def build(self, cube: Cube, tip_xyz: np.ndarray):
         """Reset the world and add table, cube and tip; returns (cube, tip, constraint) ids."""
         p, c = self.params, self.client
         table = reset_world(c, p.timestep_s, p.solver_iterations, p.gravity_mps2, p.table_half_extent_m)
-        cube_shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[edge_m / 2] * 3, physicsClientId=c)
-        # Bullet derives the inertia of a box from its shape and mass: uniform density.
-        cube = pb.createMultiBody(mass_kg, cube_shape, basePosition=[0, 0, edge_m / 2], physicsClientId=c)
-        pb.changeDynamics(cube, -1, lateralFriction=friction, physicsClientId=c)
+        half = cube.edge_m / 2
+        shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[half] * 3, physicsClientId=c)
+        # Bullet derives the inertia of a box from its shape and mass: uniform density. A cube
+        # with an insert gets its CoM (the inertial frame) and its inertia about it set instead.
+        body = pb.createMultiBody(
+            cube.mass_kg,
+            shape,
+            basePosition=[0.0, 0.0, half],
+            baseInertialFramePosition=[*cube.com_xy, 0.0],
+            physicsClientId=c,
+        )
+        if not cube.uniform:
+            pb.changeDynamics(body, -1, localInertiaDiagonal=list(cube.inertia()), physicsClientId=c)
+        pb.changeDynamics(body, -1, lateralFriction=cube.friction, physicsClientId=c)
         tip_shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=p.pusher_radius_m, physicsClientId=c)
         tip, constraint = add_pusher(
-            c, tip_shape, TIP_MASS_KG, tip_xyz.tolist(), p.pusher_friction, friction, table
+            c, tip_shape, TIP_MASS_KG, tip_xyz.tolist(), p.pusher_friction, cube.friction, table
         )
-        return cube, tip, constraint
+        return body, tip, constraint
 
     def inertia_diagonal(self, body: int) -> tuple[float, float, float]:
         """The body's principal inertia, kg·m², as the engine uses it."""
@@ -219,7 +275,9 @@ def _bullet_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray], 
     start = np.array([-a / 2 - p.pusher_radius_m - p.approach_gap_m, push["start_m"], height])
     lateral = float(push["end_m"] - push["start_m"])
     direction = np.array([np.sqrt(push["length_m"] ** 2 - lateral**2), lateral, 0.0]) / push["length_m"]
-    cube, tip, constraint = world.build(push["mass_kg"], push["friction"], a, start)
+    body = Cube.of(push)
+    cube, tip, constraint = world.build(body, start)
+    cx, cy = body.com_xy
 
     k = p.steps_per_sample
     n_steps = int(np.ceil(push["length_m"] / push["speed_mps"] / p.timestep_s))
@@ -235,27 +293,34 @@ def _bullet_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray], 
         if step % k:
             continue
         tip_pos, tip_orn = pb.getBasePositionAndOrientation(tip, physicsClientId=c)
-        obj_pos, obj_orn = pb.getBasePositionAndOrientation(cube, physicsClientId=c)
+        com_pos, obj_orn = pb.getBasePositionAndOrientation(cube, physicsClientId=c)
         roll, pitch, yaw = pb.getEulerFromQuaternion(obj_orn)
+        # Bullet reports the CoM; the recording holds the tracked centre, as a tracker sees it
+        ox, oy = com_pos[0], com_pos[1]
+        if cx or cy:
+            dx, dy = rotate(cx, cy, yaw)
+            ox, oy = ox - dx, oy - dy
         fx, fy, moment, point = contact_wrench(c, cube, tip, tip_pos[0], tip_pos[1])
         rows.append(
             (step * p.timestep_s, tip_pos[0], tip_pos[1], pb.getEulerFromQuaternion(tip_orn)[2])
-            + (obj_pos[0], obj_pos[1], yaw, fx, fy, moment)
+            + (ox, oy, yaw, fx, fy, moment)
         )
         contact_points.append(point)
         tilts.append(max(abs(roll), abs(pitch)))
-        if abs(obj_pos[0]) > table or abs(obj_pos[1]) > table:
+        if abs(ox) > table or abs(oy) > table:
             break  # off the table: nothing more to learn from this push
 
-    return finish_push(rows, contact_points, tilts, p, a)
+    return finish_push(rows, contact_points, tilts, p, body)
 
 
-def finish_push(rows, contact_points: list, tilts: list, p: SimParams, a: float):
+def finish_push(rows, contact_points: list, tilts: list, p: SimParams, cube: Cube):
     """(recording, info) of a push from its sample rows, contact points and tilts, any engine.
 
-    rows: [t, tip x, y, yaw, cube x, y, yaw, fx, fy, τz] per sample; contact_points: the contact
-    (x, y) per sample (None or anything where there is none); tilts: max(|roll|, |pitch|).
+    rows: [t, tip x, y, yaw, tracked centre x, y, yaw, fx, fy, τz] per sample; contact_points:
+    the contact (x, y) per sample (None or anything where there is none); tilts:
+    max(|roll|, |pitch|).
     """
+    a = cube.edge_m
     data = np.asarray(rows, dtype=float).reshape(len(rows), 10)
     in_contact = np.hypot(data[:, 7], data[:, 8]) > p.contact_force_n if len(data) else np.zeros(0, bool)
     info = {
@@ -270,8 +335,9 @@ def finish_push(rows, contact_points: list, tilts: list, p: SimParams, a: float)
         return _recording(data[:0]), info
     first = int(np.argmax(in_contact))
     info["t0_s"] = float(data[first, 0])
-    # r = CoM − first contact point, in the face frame at that instant (the CoM is the centroid).
-    com = data[first, 4:6]
+    # r = CoM − first contact point, in the face frame at that instant (the true CoM, which the
+    # tracked centre misses by the insert's offset).
+    com = cube.com_world(data[first, 4:6], data[first, 6])
     r_world = com - np.asarray(contact_points[first])
     rx, ry = rotate(r_world[0], r_world[1], -(data[first, 6] + FACE_ANGLE_RAD))
     info["rx_m"], info["ry_m"] = float(rx), float(ry)

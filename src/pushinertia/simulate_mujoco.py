@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from .quasi_static import limit_surface_c
-from .simulate import TIP_MASS_KG, SimParams, finish_push
+from .simulate import TIP_MASS_KG, Cube, SimParams, finish_push
 
 #: x/y servo stiffness of the tip (N/m): it lags its path by ≤ 0.3 mm at 30 N
 TIP_KP = 1.0e5
@@ -42,8 +42,8 @@ IMPRATIO = 10
 # one sensor block per push; the slices below follow this order
 _SENSORS = """
     <contact geom1="tip" geom2="cube" data="found force pos" reduce="netforce" num="1"/>
-    <framepos objtype="body" objname="cube"/>
-    <framequat objtype="body" objname="cube"/>
+    <framepos objtype="xbody" objname="cube"/>
+    <framequat objtype="xbody" objname="cube"/>
     <framepos objtype="body" objname="tip"/>
 """
 _FORCE, _POINT, _CUBE_XYZ, _CUBE_QUAT, _TIP_XYZ = (
@@ -84,12 +84,32 @@ def _support(p: SimParams, friction: float, edge_m: float, contact: str) -> tupl
     return geoms, pairs
 
 
-def push_xml(p: SimParams, mass_kg: float, friction: float, edge_m: float, tip_xyz) -> str:
-    """The MJCF of one push: table plane, cube (free joint), tip (x/y servos, free z).
+def _cube_geoms(cube: Cube) -> str:
+    """The cube's box, and its insert: MuJoCo sums their inertias about the body's CoM itself."""
+    half = cube.edge_m / 2
+    shell = cube.mass_kg * (1.0 - cube.insert_fraction)
+    box = (
+        f'<geom name="cube" type="box" size="{half:g} {half:g} {half:g}" mass="{shell:g}"'
+        ' contype="0" conaffinity="0"/>'
+    )
+    if cube.uniform:
+        return box
+    b, (x, y) = cube.insert_edge_m / 2, cube.insert_xy
+    core = cube.mass_kg * cube.insert_fraction
+    return box + (
+        f'<geom name="insert" type="box" size="{b:g} {b:g} {b:g}" pos="{x:g} {y:g} 0" mass="{core:g}"'
+        ' contype="0" conaffinity="0"/>'
+    )
+
+
+def push_xml(p: SimParams, cube: Cube, tip_xyz) -> str:
+    """The MJCF of one push: table plane, cube (free joint; its body frame is the tracked centre),
+    tip (x/y servos, free z).
 
     Every contact is an explicit pair with its own friction, as in simulate.World: cube–table μ,
     tip–cube pusher_friction; the tip never touches the table.
     """
+    friction, edge_m = cube.friction, cube.edge_m
     half, dt = edge_m / 2, p.mujoco_timestep_s
     damping = 2.0 * np.sqrt(TIP_KP * TIP_MASS_KG)  # critical: the tip follows without ringing
     z_damping = 2.0 * np.sqrt(TIP_Z_STIFFNESS * TIP_MASS_KG)
@@ -106,8 +126,7 @@ def push_xml(p: SimParams, mass_kg: float, friction: float, edge_m: float, tip_x
     <geom name="table" type="plane" size="{table:g} {table:g} 0.1" contype="0" conaffinity="0"/>
     <body name="cube" pos="0 0 {half:g}">
       <freejoint/>
-      <geom name="cube" type="box" size="{half:g} {half:g} {half:g}" mass="{mass_kg:g}"
-            contype="0" conaffinity="0"/>{support}
+      {_cube_geoms(cube)}{support}
     </body>
     <body name="tip" pos="0 0 {tip_xyz[2]:g}" gravcomp="1">
       <joint name="tip_x" type="slide" axis="1 0 0" ref="0"/>
@@ -177,9 +196,8 @@ class MujocoWorld:
         lateral = float(push["end_m"] - push["start_m"])
         direction = np.array([np.sqrt(push["length_m"] ** 2 - lateral**2), lateral]) / push["length_m"]
         height = p.pusher_height_fraction * a
-        model = mj.MjModel.from_xml_string(
-            push_xml(p, float(push["mass_kg"]), float(push["friction"]), a, [*start, height])
-        )
+        cube = Cube.of(push)
+        model = mj.MjModel.from_xml_string(push_xml(p, cube, [*start, height]))
         self.model = model
         data = mj.MjData(model)
         data.qpos[7:9] = start  # the tip's x/y joints follow the cube's free joint (7 coordinates)
@@ -200,7 +218,7 @@ class MujocoWorld:
         sensed = sensed[0, settle + k - 1 :: k]  # the sample at every k-th step of the push
 
         yaw, tilt = _yaw_and_tilt(sensed[:, _CUBE_QUAT])
-        tip, cube, force, point = (
+        tip, centre, force, point = (
             sensed[:, _TIP_XYZ],
             sensed[:, _CUBE_XYZ],
             sensed[:, _FORCE],
@@ -209,11 +227,11 @@ class MujocoWorld:
         # z-moment of the force about the tip's axis, from the force-weighted contact point
         moment = (point[:, 0] - tip[:, 0]) * force[:, 1] - (point[:, 1] - tip[:, 1]) * force[:, 0]
         rows = np.column_stack(
-            [t[k - 1 :: k], tip[:, 0], tip[:, 1], np.zeros(len(tip)), cube[:, 0], cube[:, 1], yaw]
+            [t[k - 1 :: k], tip[:, 0], tip[:, 1], np.zeros(len(tip)), centre[:, 0], centre[:, 1], yaw]
             + [force[:, 0], force[:, 1], moment]
         )
-        off = np.flatnonzero(np.abs(cube[:, :2]).max(axis=1) > p.table_half_extent_m)
+        off = np.flatnonzero(np.abs(centre[:, :2]).max(axis=1) > p.table_half_extent_m)
         if len(off):  # as pybullet's loop: the first sample off the table is the last
             rows, point, tilt = rows[: off[0] + 1], point[: off[0] + 1], tilt[: off[0] + 1]
         points = [tuple(xy) for xy in point[:, :2]]
-        return finish_push(rows, points, list(tilt), p, a)
+        return finish_push(rows, points, list(tilt), p, cube)

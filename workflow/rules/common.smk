@@ -160,6 +160,13 @@ def sheet(dataset, column):
     return SHEET.at[dataset, column]
 
 
+def cube_insert(wildcards):
+    """The insert spec of a simulated dataset whose sheet row has cubes with an insert, else None."""
+    if sheet(wildcards.simset, "cubes") == "insert":
+        return dict(config["cube_insert"])
+    return None
+
+
 def simulate_settings(wildcards):
     """The simulate config of a simulated dataset, with its engine."""
     engine = sheet(wildcards.simset, "engine")
@@ -388,10 +395,10 @@ def benchmark_files():
     """Every benchmark the report summarises (all rules but the report itself)."""
     files = []
     if SIMULATED:
-        files += ["results/benchmarks/cube_grid/sim.tsv"]
         files += ["results/benchmarks/push_profiles/sim.tsv"]
         files += ["results/benchmarks/engine_checks/sim.tsv"]
     for simset in SIMULATED:
+        files += [f"results/benchmarks/cube_grid/{simset}.tsv"]
         files += gather.shard(
             f"results/benchmarks/simulate/{simset}/{{scatteritem}}.tsv"
         )

@@ -5,11 +5,11 @@
 
 rule cube_grid:
     output:
-        "results/sim/cubes.csv",
+        "results/{simset}/cubes.csv",
     log:
-        "results/logs/cube_grid/sim.log",
+        "results/logs/cube_grid/{simset}.log",
     benchmark:
-        "results/benchmarks/cube_grid/sim.tsv"
+        "results/benchmarks/cube_grid/{simset}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -20,6 +20,8 @@ rule cube_grid:
         mass_kg=config["cube_grid"]["mass_kg"],
         friction=config["cube_grid"]["friction"],
         edge_m=config["cube_grid"]["edge_m"],
+        cube_insert=cube_insert,
+        seed=config["seed"],
     script:
         "../scripts/cube_grid.py"
 
@@ -45,7 +47,7 @@ rule push_profiles:
 
 rule simulate:
     input:
-        cubes="results/sim/cubes.csv",
+        cubes="results/{simset}/cubes.csv",
         profiles="results/sim/profiles.csv",
     output:
         temp("results/{simset}/shards/{scatteritem}.h5"),

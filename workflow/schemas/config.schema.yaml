@@ -13,7 +13,7 @@ description: >-
   checked by the code that uses them.
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
+required: [datasets, seed, cube_grid, cube_insert, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
 properties:
   predict:
     description: >-
@@ -37,15 +37,16 @@ properties:
   datasets:
     description: >-
       Data sets to run the pipeline on: "sim" (the cube grid simulated with
-      simulate.engine), "mcube" (M-Cube real pushes) and "sim_mujoco" (the same grid
-      simulated with MuJoCo, for the engine transfer); rows of config/datasets.tsv.
+      simulate.engine), "mcube" (M-Cube real pushes), "sim_mujoco" (the same grid
+      simulated with MuJoCo, for the engine transfer) and "sim_insert" (the grid's cubes
+      with a dense insert, see cube_insert); rows of config/datasets.tsv.
       Unit: none (names).
     type: array
     minItems: 1
     uniqueItems: true
     items:
       type: string
-      enum: [sim, mcube, sim_mujoco]
+      enum: [sim, mcube, sim_mujoco, sim_insert]
     default: [sim, mcube]
 
   seed:
@@ -56,6 +57,37 @@ properties:
     minimum: 0
     maximum: 4294967295
     default: 20190701
+
+  cube_insert:
+    description: >-
+      Cubes of dataset sim_insert: each cube of cube_grid holds a dense cubic insert, so its
+      CoM lies off the centroid; the CoM is drawn per cube (seed and cube id) uniformly within
+      max_com_fraction of the edge in x and y, and the insert sits where it puts it.
+    type: object
+    additionalProperties: false
+    required: [mass_fraction, edge_fraction, max_com_fraction]
+    properties:
+      mass_fraction:
+        description: "Share of the cube's mass in the insert. Unit: none (fraction)."
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.8
+      edge_fraction:
+        description: "Edge of the cubic insert over the cube's edge. Unit: none (fraction)."
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.25
+      max_com_fraction:
+        description: >-
+          Largest CoM offset from the centroid, per axis, over the cube's edge; with the
+          insert inside the cube, max_com_fraction / mass_fraction + edge_fraction / 2 <= 0.5.
+          Unit: none (fraction of a).
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.25
 
   cube_grid:
     description: >-

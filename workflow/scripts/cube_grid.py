@@ -10,4 +10,6 @@ if __name__ == "__main__":
         mass_kg=snakemake.params.mass_kg,
         friction=snakemake.params.friction,
         edge_m=snakemake.params.edge_m,
+        insert=snakemake.params.cube_insert,
+        seed=snakemake.params.seed,
     )

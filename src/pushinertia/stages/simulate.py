@@ -6,8 +6,10 @@ from .. import grid, profiles, simulate, store
 from . import log, read_csv
 
 
-def cube_grid(out_csv: str, mass_kg: dict, friction: dict, edge_m: dict) -> None:
-    cubes = grid.cube_grid(mass_kg, friction, edge_m)
+def cube_grid(
+    out_csv: str, mass_kg: dict, friction: dict, edge_m: dict, insert: dict | None = None, seed: int = 0
+) -> None:
+    cubes = grid.cube_grid(mass_kg, friction, edge_m, insert=dict(insert) if insert else None, seed=seed)
     cubes.to_csv(out_csv, index=False)
     log.info("%d cubes", len(cubes))
 
