@@ -79,5 +79,5 @@ stages:
       - results/mcube/skipped_counts.csv
       - results/mcube/self_check.csv
       - results/benchmarks/mcube_synthesize/mcube.tsv
-      - results/benchmarks/mcube_ingest
+      - results/benchmarks/mcube_ingest/mcube
       - results/benchmarks/mcube_merge/mcube.tsv

@@ -79,6 +79,10 @@ compare:
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
   ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]
 
+# dataset sim_plates: the M-Cube plates simulated with the dataset's protocol (the stand-in's
+# simulator, its own seed), read by the M-Cube reader: a training set of the objects M-Cube tests
+sim_plates: {n_pushes: 3000}
+
 mcube:
   source: synthetic
   root: null

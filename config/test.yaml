@@ -81,6 +81,10 @@ compare:
   learners: [random_forest, lightgbm]
   ablation: [paper72, physics]
 
+# dataset sim_plates: the M-Cube plates simulated with the dataset's protocol (the stand-in's
+# simulator, its own seed), read by the M-Cube reader: a training set of the objects M-Cube tests
+sim_plates: {n_pushes: 66}
+
 mcube:
   source: synthetic
   root: null

@@ -225,7 +225,7 @@ BAD = [
         "unknown-dataset",
         lambda c: with_value(c, ("datasets",), ["sim", "real"]),
         "datasets",
-        "'real' is not one of ['sim', 'mcube', 'sim_mujoco', 'sim_insert']",
+        "'real' is not one of ['sim', 'mcube', 'sim_mujoco', 'sim_insert', 'sim_plates']",
         "On instance['datasets'][1]",
     ),
     (

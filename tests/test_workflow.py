@@ -161,6 +161,29 @@ def test_insert_cubes_are_a_dataset_of_their_own_with_targets_from_the_true_com(
         assert len(pd.read_csv(tiny_run / path)) == 2 * 2 * 5
 
 
+def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube(tiny_run):
+    from pushinertia import store
+
+    tables = ["results/tables/table2_sim.csv", "results/tables/cross_sim_plates_to_mcube.csv"]
+    datasets = "datasets=[sim,mcube,sim_plates]"
+    result = _snakemake(
+        "--cores", "2", *tables, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    plates = store.read_store(tiny_run / "results/sim_plates/pushes.h5", samples=False)
+    real = store.read_store(tiny_run / "results/mcube/pushes.h5", samples=False)
+    assert set(plates.pushes["dataset"]) == {"sim_plates"} and plates.attrs["dataset"] == "sim_plates"
+    # the same objects and surfaces as the M-Cube set, other pushes (its own seed)
+    assert set(plates.pushes["object"]) == set(real.pushes["object"])
+    assert set(plates.pushes["surface"]) == set(real.pushes["surface"])
+    key = ["object", "surface", "speed_mps", "push_angle_rad", "start_m"]
+    drawn = [set(map(tuple, frame.pushes[key].round(6).itertuples(index=False))) for frame in (plates, real)]
+    assert drawn[0] != drawn[1]
+    assert (tiny_run / "results/sim_plates/self_check.csv").stat().st_size > 0
+    for path in tables:
+        assert len(pd.read_csv(tiny_run / path)) == 2 * 2 * 5
+
+
 def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_accounted_for(tiny_run):
     from pushinertia.mcube import files
 

@@ -41,6 +41,8 @@ CROSS = [d for d in PREDICTED if d not in DATASETS]
 # the simulated datasets (the cube grid pushed in an engine: the sheet's engine column, where
 # "config" means simulate.engine)
 SIMULATED = [d for d in DATASETS if SHEET.at[d, "engine"]]
+# the datasets in the M-Cube format, read by the M-Cube reader (mcube; sim_plates)
+MCUBE_FORMAT = [d for d in DATASETS if SHEET.at[d, "reader"] == "mcube"]
 NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
 
 MODEL = config["model"]
@@ -134,6 +136,7 @@ def ablation_variant(feature_set):
 wildcard_constraints:
     dataset="|".join(DATASETS) or "none",
     simset="|".join(SIMULATED) or "none",
+    mset="|".join(MCUBE_FORMAT) or "none",
     cross="|".join(CROSS) or "none",
     scatteritem=r"[0-9]+-of-[0-9]+",
     name=r"[A-Za-z0-9_.-]+",
@@ -193,7 +196,18 @@ def mcube_ingest_settings():
 
 
 def mcube_shard_files(kind, ext):
-    return gather.mcube(f"results/mcube/shards/{{scatteritem}}_{kind}.{ext}")
+    return gather.mcube(f"results/{{{{mset}}}}/shards/{{scatteritem}}_{kind}.{ext}")
+
+
+def plates_setting(mset, key):
+    """n_pushes or seed of a stand-in: mcube's (mcube.n_pushes, the run seed), or sim_plates'
+    (sim_plates.n_pushes, the run seed + 1: other pushes of the same plates and surfaces).
+    """
+    if mset == "mcube":
+        return {"n_pushes": MCUBE["n_pushes"], "seed": config["seed"]}[key]
+    return {"n_pushes": config["sim_plates"]["n_pushes"], "seed": config["seed"] + 1}[
+        key
+    ]
 
 
 def predictions(dataset, variant, noise, protocol="paper"):
@@ -435,11 +449,13 @@ def benchmark_files():
         dataset=DATASETS,
         comparison=["protocols", "learners", "ablation"],
     )
-    if "mcube" in DATASETS:
-        if MCUBE["source"] == "synthetic":
-            files += ["results/benchmarks/mcube_synthesize/mcube.tsv"]
-        files += gather.mcube("results/benchmarks/mcube_ingest/{scatteritem}.tsv")
-        files += ["results/benchmarks/mcube_merge/mcube.tsv"]
+    for mset in MCUBE_FORMAT:
+        if mcube_synthetic(mset):
+            files += [f"results/benchmarks/mcube_synthesize/{mset}.tsv"]
+        files += gather.mcube(
+            f"results/benchmarks/mcube_ingest/{mset}/{{scatteritem}}.tsv"
+        )
+        files += [f"results/benchmarks/mcube_merge/{mset}.tsv"]
     files += expand(
         "results/benchmarks/cross_test/{cross}_{variant}_noise{noise}.tsv",
         cross=CROSS,
@@ -513,11 +529,15 @@ def extra_tables():
     return tables
 
 
-def mcube_root():
-    """Where mcube_ingest reads: the stand-in's folder, or the real copy at mcube.root."""
-    return (
-        "results/mcube/synthetic" if MCUBE["source"] == "synthetic" else MCUBE["root"]
-    )
+def mcube_synthetic(mset):
+    """Whether an M-Cube-format dataset is simulated here (sim_plates always; mcube as its
+    stand-in, mcube.source: synthetic)."""
+    return mset != "mcube" or MCUBE["source"] == "synthetic"
+
+
+def mcube_root(mset):
+    """Where mcube_ingest reads: a stand-in's folder, or the real copy at mcube.root."""
+    return f"results/{mset}/synthetic" if mcube_synthetic(mset) else MCUBE["root"]
 
 
 def engine_checks_file():
@@ -534,8 +554,8 @@ def mcube_ingest_input(wildcards):
         "outline": "src/pushinertia/data/mcube_butter_outline.csv",
         "surfaces": "src/pushinertia/data/mcube_surfaces.csv",
     }
-    if MCUBE["source"] == "synthetic":
-        tables["root"] = "results/mcube/synthetic"
+    if mcube_synthetic(wildcards.mset):
+        tables["root"] = f"results/{wildcards.mset}/synthetic"
     return tables
 
 
@@ -554,10 +574,23 @@ def report_notes():
             notes.append(
                 f"The M-Cube section used the real dataset at {MCUBE['root']}."
             )
+    if "sim_plates" in DATASETS:
+        notes.append(
+            f"sim_plates: {config['sim_plates']['n_pushes']} pushes of the 11 M-Cube plates on "
+            "the 4 surfaces, simulated in pybullet with the dataset's protocol (the stand-in's "
+            "simulator, another seed) and read by the M-Cube reader."
+            + (
+                " The M-Cube section is the stand-in from the same simulator: the cross-test "
+                "sim_plates → mcube measures sim → sim, not transfer to reality."
+                if "mcube" in DATASETS and MCUBE["source"] == "synthetic"
+                else ""
+            )
+        )
     if CROSS:
         notes.append(
-            "Cross-test: the estimators trained on the simulated cubes predict every usable "
-            "M-Cube push; the paper reports 40–60% error for this and leaves it out of its scope."
+            "Cross-tests: the estimators trained on one dataset predict every usable push of "
+            "another (sim → mcube: the paper reports 40–60% error for it and leaves it out of "
+            "its scope)."
         )
     return notes
 

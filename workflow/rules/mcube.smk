@@ -1,7 +1,8 @@
-# The M-Cube real pushing dataset: a real copy at mcube.root, or (mcube.source: synthetic) a
-# stand-in in its exact on-disk format; either way one reader turns it into the push store
-# results/mcube/pushes.h5 (by default one job per surface × shape), and the rules after it are the
-# simulated dataset's.
+# The datasets in the M-Cube format (`mset`): mcube, the real pushing dataset (a real copy at
+# mcube.root, or with mcube.source: synthetic a stand-in in its exact on-disk format), and
+# sim_plates, the 11 plates simulated with the dataset's protocol as a training set. One reader
+# turns each into its push store results/<mset>/pushes.h5 (by default one job per surface ×
+# shape), and the rules after it are the simulated dataset's.
 
 
 rule mcube_synthesize:
@@ -10,11 +11,11 @@ rule mcube_synthesize:
         outline="src/pushinertia/data/mcube_butter_outline.csv",
         surfaces="src/pushinertia/data/mcube_surfaces.csv",
     output:
-        directory("results/mcube/synthetic"),
+        directory("results/{mset}/synthetic"),
     log:
-        "results/logs/mcube_synthesize/mcube.log",
+        "results/logs/mcube_synthesize/{mset}.log",
     benchmark:
-        "results/benchmarks/mcube_synthesize/mcube.tsv"
+        "results/benchmarks/mcube_synthesize/{mset}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -22,8 +23,8 @@ rule mcube_synthesize:
         mem_mb=1000,
         runtime=60,
     params:
-        n_pushes=config["mcube"]["n_pushes"],
-        seed=config["seed"],
+        n_pushes=lambda wc: plates_setting(wc.mset, "n_pushes"),
+        seed=lambda wc: plates_setting(wc.mset, "seed"),
     script:
         "../scripts/mcube_synthesize.py"
 
@@ -32,14 +33,14 @@ rule mcube_ingest:
     input:
         unpack(mcube_ingest_input),
     output:
-        store=temp("results/mcube/shards/{scatteritem}_store.h5"),
-        checks=temp("results/mcube/shards/{scatteritem}_checks.csv"),
-        skipped=temp("results/mcube/shards/{scatteritem}_skipped.csv"),
-        groups=temp("results/mcube/shards/{scatteritem}_groups.csv"),
+        store=temp("results/{mset}/shards/{scatteritem}_store.h5"),
+        checks=temp("results/{mset}/shards/{scatteritem}_checks.csv"),
+        skipped=temp("results/{mset}/shards/{scatteritem}_skipped.csv"),
+        groups=temp("results/{mset}/shards/{scatteritem}_groups.csv"),
     log:
-        "results/logs/mcube_ingest/{scatteritem}.log",
+        "results/logs/mcube_ingest/{mset}/{scatteritem}.log",
     benchmark:
-        "results/benchmarks/mcube_ingest/{scatteritem}.tsv"
+        "results/benchmarks/mcube_ingest/{mset}/{scatteritem}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -47,7 +48,8 @@ rule mcube_ingest:
         mem_mb=2000,
         runtime=60,
     params:
-        root=mcube_root(),
+        root=lambda wc: mcube_root(wc.mset),
+        dataset=lambda wc: wc.mset,
         shard=shard_index,
         n_shards=MCUBE["shards"],
         settings=mcube_ingest_settings(),
@@ -62,25 +64,25 @@ rule mcube_merge:
         skipped=mcube_shard_files("skipped", "csv"),
         groups=mcube_shard_files("groups", "csv"),
     output:
-        store="results/mcube/pushes.h5",
-        checks="results/mcube/checks.csv",
+        store="results/{mset}/pushes.h5",
+        checks="results/{mset}/checks.csv",
         skipped=report(
-            "results/mcube/skipped.csv",
+            "results/{mset}/skipped.csv",
             caption="../report/status.rst",
             category="Dataset",
-            labels={"dataset": "mcube", "table": "skipped files"},
+            labels={"dataset": "{mset}", "table": "skipped files"},
         ),
-        skipped_counts="results/mcube/skipped_counts.csv",
+        skipped_counts="results/{mset}/skipped_counts.csv",
         self_check=report(
-            "results/mcube/self_check.csv",
+            "results/{mset}/self_check.csv",
             caption="../report/self_check.rst",
             category="Dataset",
-            labels={"dataset": "mcube", "table": "ingest self-check"},
+            labels={"dataset": "{mset}", "table": "ingest self-check"},
         ),
     log:
-        "results/logs/mcube_merge/mcube.log",
+        "results/logs/mcube_merge/{mset}.log",
     benchmark:
-        "results/benchmarks/mcube_merge/mcube.tsv"
+        "results/benchmarks/mcube_merge/{mset}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -88,6 +90,7 @@ rule mcube_merge:
         mem_mb=2000,
         runtime=30,
     params:
-        root=mcube_root(),
+        root=lambda wc: mcube_root(wc.mset),
+        dataset=lambda wc: wc.mset,
     script:
         "../scripts/mcube_merge.py"

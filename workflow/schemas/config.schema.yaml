@@ -13,7 +13,7 @@ description: >-
   checked by the code that uses them.
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, cube_insert, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
+required: [datasets, seed, cube_grid, cube_insert, sim_plates, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
 properties:
   predict:
     description: >-
@@ -38,15 +38,16 @@ properties:
     description: >-
       Data sets to run the pipeline on: "sim" (the cube grid simulated with
       simulate.engine), "mcube" (M-Cube real pushes), "sim_mujoco" (the same grid
-      simulated with MuJoCo, for the engine transfer) and "sim_insert" (the grid's cubes
-      with a dense insert, see cube_insert); rows of config/datasets.tsv.
+      simulated with MuJoCo, for the engine transfer), "sim_insert" (the grid's cubes
+      with a dense insert, see cube_insert) and "sim_plates" (the M-Cube plates simulated
+      with the dataset's protocol, see sim_plates); rows of config/datasets.tsv.
       Unit: none (names).
     type: array
     minItems: 1
     uniqueItems: true
     items:
       type: string
-      enum: [sim, mcube, sim_mujoco, sim_insert]
+      enum: [sim, mcube, sim_mujoco, sim_insert, sim_plates]
     default: [sim, mcube]
 
   seed:
@@ -616,6 +617,21 @@ properties:
           type: string
           enum: [paper72, physics, physics_start, forces, kinematics, no_window1]
         default: [forces, kinematics, no_window1, paper72, physics, physics_start]
+
+  sim_plates:
+    description: >-
+      Dataset sim_plates: the 11 M-Cube plates on the 4 surfaces, simulated with the
+      dataset's protocol by the stand-in's simulator (seed + 1, so other pushes than the
+      stand-in's) and written in the M-Cube format, then read by the M-Cube reader.
+    type: object
+    additionalProperties: false
+    required: [n_pushes]
+    properties:
+      n_pushes:
+        description: "Pushes simulated; at least 11 (one per object). Unit: none (count)."
+        type: integer
+        minimum: 11
+        default: 3000
 
   mcube:
     description: "The M-Cube real pushing dataset: where it comes from and how it is read."

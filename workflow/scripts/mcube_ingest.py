@@ -7,6 +7,7 @@ if __name__ == "__main__":
         mcube.mcube_ingest_shard,
         snakemake.log[0],
         root=snakemake.params.root,
+        dataset=snakemake.params.dataset,
         shard=snakemake.params.shard,
         n_shards=snakemake.params.n_shards,
         out_h5=snakemake.output.store,

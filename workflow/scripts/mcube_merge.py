@@ -7,6 +7,7 @@ if __name__ == "__main__":
         mcube.mcube_merge,
         snakemake.log[0],
         root=snakemake.params.root,
+        dataset=snakemake.params.dataset,
         shards={k: list(snakemake.input[k]) for k in ("stores", "checks", "skipped", "groups")},
         out_h5=snakemake.output.store,
         out_checks_csv=snakemake.output.checks,

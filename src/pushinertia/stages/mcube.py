@@ -27,12 +27,18 @@ def mcube_ingest_shard(
     objects_csv: str,
     surfaces_csv: str,
     settings: dict,
+    dataset: str = mcube_ingest.DATASET,
 ) -> None:
     """Read one shard of an M-Cube root (real or stand-in; one surface × shape at the default 44
-    shards) into a shard store, with its per-file checks, skipped files and self-check figures."""
+    shards) into a shard store, with its per-file checks, skipped files and self-check figures.
+
+    dataset : the store's dataset name (mcube; sim_plates for the simulated plates).
+    """
     shard_store, result = mcube_ingest.build_shard(
         root, shard, n_shards, mcube_ingest.IngestSettings(**settings), objects_csv, surfaces_csv
     )
+    shard_store.pushes["dataset"] = dataset
+    shard_store.attrs["dataset"] = dataset
     store.write_store(out_h5, shard_store)
     result.checks.to_csv(out_checks_csv, index=False)
     result.skipped.to_csv(out_skipped_csv, index=False)
@@ -62,6 +68,7 @@ def mcube_merge(
     out_skipped_csv: str,
     out_skipped_counts_csv: str,
     out_groups_csv: str,
+    dataset: str = mcube_ingest.DATASET,
 ) -> None:
     """Merge the ingest shards into the M-Cube push store, and their checks, skipped files and
     self-check figures into one table each. Fails naming the root if no push is usable.
@@ -79,7 +86,7 @@ def mcube_merge(
     checks.to_csv(out_checks_csv, index=False)
     skipped.to_csv(out_skipped_csv, index=False)
     counts = result.skipped_counts()
-    counts.insert(0, "dataset", "mcube")
+    counts.insert(0, "dataset", dataset)
     counts.to_csv(out_skipped_counts_csv, index=False)
     groups[groups["n_files"] + groups["n_skipped"] > 0].to_csv(out_groups_csv, index=False)
     log.info(
