@@ -110,17 +110,22 @@ def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
         assert heading in html
 
 
+def _build_with(tiny_run: Path, dataset: str, targets: list[str]) -> None:
+    """Build targets in the tiny run with one more dataset beside sim and mcube."""
+    datasets = f"datasets=[sim,mcube,{dataset}]"
+    result = _snakemake(
+        "--cores", "2", *targets, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+
+
 def test_engine_transfer_trains_on_one_engine_and_tests_on_the_other(tiny_run):
     from pushinertia import store
 
     tables = [
         f"results/tables/cross_{a}_to_{b}.csv" for a, b in (("sim", "sim_mujoco"), ("sim_mujoco", "sim"))
     ]
-    datasets = "datasets=[sim,mcube,sim_mujoco]"
-    result = _snakemake(
-        "--cores", "2", *tables, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
-    )
-    assert result.returncode == 0, result.stderr[-4000:]
+    _build_with(tiny_run, "sim_mujoco", tables)
     engines = {
         d: store.read_store(tiny_run / f"results/{d}/pushes.h5", samples=False) for d in ("sim", "sim_mujoco")
     }
@@ -141,11 +146,7 @@ def test_insert_cubes_are_a_dataset_of_their_own_with_targets_from_the_true_com(
     from pushinertia import store
 
     tables = ["results/tables/table1_insert.csv", "results/tables/cross_sim_to_sim_insert.csv"]
-    datasets = "datasets=[sim,mcube,sim_insert]"
-    result = _snakemake(
-        "--cores", "2", *tables, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
-    )
-    assert result.returncode == 0, result.stderr[-4000:]
+    _build_with(tiny_run, "sim_insert", tables)
     cubes = pd.read_csv(tiny_run / "results/sim_insert/cubes.csv").set_index("cube_id")
     uniform = pd.read_csv(tiny_run / "results/sim/cubes.csv").set_index("cube_id")
     assert (cubes["insert_fraction"] == 0.8).all() and cubes["com_y_m"].abs().max() > 0.005
@@ -165,11 +166,7 @@ def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube
     from pushinertia import store
 
     tables = ["results/tables/table2_sim.csv", "results/tables/cross_sim_plates_to_mcube.csv"]
-    datasets = "datasets=[sim,mcube,sim_plates]"
-    result = _snakemake(
-        "--cores", "2", *tables, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
-    )
-    assert result.returncode == 0, result.stderr[-4000:]
+    _build_with(tiny_run, "sim_plates", tables)
     plates = store.read_store(tiny_run / "results/sim_plates/pushes.h5", samples=False)
     real = store.read_store(tiny_run / "results/mcube/pushes.h5", samples=False)
     assert set(plates.pushes["dataset"]) == {"sim_plates"} and plates.attrs["dataset"] == "sim_plates"
