@@ -170,6 +170,7 @@ def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube
     plates = store.read_store(tiny_run / "results/sim_plates/pushes.h5", samples=False)
     real = store.read_store(tiny_run / "results/mcube/pushes.h5", samples=False)
     assert set(plates.pushes["dataset"]) == {"sim_plates"} and plates.attrs["dataset"] == "sim_plates"
+    assert plates.attrs["source"].startswith("simulated in the format of")
     # the same objects and surfaces as the M-Cube set, other pushes (its own seed)
     assert set(plates.pushes["object"]) == set(real.pushes["object"])
     assert set(plates.pushes["surface"]) == set(real.pushes["surface"])

@@ -39,6 +39,8 @@ def mcube_ingest_shard(
     )
     shard_store.pushes["dataset"] = dataset
     shard_store.attrs["dataset"] = dataset
+    if dataset != mcube_ingest.DATASET:  # the plates simulated here, in the dataset's format
+        shard_store.attrs["source"] = f"simulated in the format of: {shard_store.attrs.get('source', '')}"
     store.write_store(out_h5, shard_store)
     result.checks.to_csv(out_checks_csv, index=False)
     result.skipped.to_csv(out_skipped_csv, index=False)
