@@ -181,8 +181,6 @@ class Cube:
 class World:
     """One pybullet DIRECT client, reset before every push so no push depends on the one before."""
 
-    engine = "pybullet"
-
     def __init__(self, params: SimParams):
         self.params = params
         self.client = pb.connect(pb.DIRECT)

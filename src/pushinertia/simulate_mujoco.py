@@ -163,8 +163,6 @@ def _yaw_and_tilt(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 class MujocoWorld:
     """The MuJoCo engine: one model per push, so no push depends on the one before."""
 
-    engine = "mujoco"
-
     def __init__(self, params: SimParams):
         import mujoco  # imported on use: the default engine is pybullet
         from mujoco import rollout
