@@ -110,22 +110,33 @@ def test_tiny_run_report_names_the_four_parameters_and_counts(tiny_run):
         assert heading in html
 
 
-def _build_with(tiny_run: Path, dataset: str, targets: list[str]) -> None:
-    """Build targets in the tiny run with one more dataset beside sim and mcube."""
-    datasets = f"datasets=[sim,mcube,{dataset}]"
+#: the opt-in datasets' outputs, built in one run beside the tiny run's sim and mcube
+EXTRA_TABLES = {
+    "sim_mujoco": [
+        f"results/tables/cross_{a}_to_{b}.csv" for a, b in (("sim", "sim_mujoco"), ("sim_mujoco", "sim"))
+    ],
+    "sim_insert": ["results/tables/table1_insert.csv", "results/tables/cross_sim_to_sim_insert.csv"],
+    "sim_plates": ["results/tables/table2_sim.csv", "results/tables/cross_sim_plates_to_mcube.csv"],
+}
+
+
+@pytest.fixture(scope="module")
+def extra_run(tiny_run) -> Path:
+    """The tiny run with the three opt-in datasets beside sim and mcube, built in one call (one
+    DAG, both cores shared) rather than one call per dataset."""
+    datasets = f"datasets=[sim,mcube,{','.join(EXTRA_TABLES)}]"
+    targets = [path for paths in EXTRA_TABLES.values() for path in paths]
     result = _snakemake(
         "--cores", "2", *targets, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
     )
     assert result.returncode == 0, result.stderr[-4000:]
+    return tiny_run
 
 
-def test_engine_transfer_trains_on_one_engine_and_tests_on_the_other(tiny_run):
+def test_engine_transfer_trains_on_one_engine_and_tests_on_the_other(extra_run):
     from pushinertia import store
 
-    tables = [
-        f"results/tables/cross_{a}_to_{b}.csv" for a, b in (("sim", "sim_mujoco"), ("sim_mujoco", "sim"))
-    ]
-    _build_with(tiny_run, "sim_mujoco", tables)
+    tiny_run, tables = extra_run, EXTRA_TABLES["sim_mujoco"]
     engines = {
         d: store.read_store(tiny_run / f"results/{d}/pushes.h5", samples=False) for d in ("sim", "sim_mujoco")
     }
@@ -142,11 +153,10 @@ def test_engine_transfer_trains_on_one_engine_and_tests_on_the_other(tiny_run):
     assert len(predictions) == int((b["status"] == "ok").sum())
 
 
-def test_insert_cubes_are_a_dataset_of_their_own_with_targets_from_the_true_com(tiny_run):
+def test_insert_cubes_are_a_dataset_of_their_own_with_targets_from_the_true_com(extra_run):
     from pushinertia import store
 
-    tables = ["results/tables/table1_insert.csv", "results/tables/cross_sim_to_sim_insert.csv"]
-    _build_with(tiny_run, "sim_insert", tables)
+    tiny_run, tables = extra_run, EXTRA_TABLES["sim_insert"]
     cubes = pd.read_csv(tiny_run / "results/sim_insert/cubes.csv").set_index("cube_id")
     uniform = pd.read_csv(tiny_run / "results/sim/cubes.csv").set_index("cube_id")
     assert (cubes["insert_fraction"] == 0.8).all() and cubes["com_y_m"].abs().max() > 0.005
@@ -162,11 +172,10 @@ def test_insert_cubes_are_a_dataset_of_their_own_with_targets_from_the_true_com(
         assert len(pd.read_csv(tiny_run / path)) == 2 * 2 * 5
 
 
-def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube(tiny_run):
+def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube(extra_run):
     from pushinertia import store
 
-    tables = ["results/tables/table2_sim.csv", "results/tables/cross_sim_plates_to_mcube.csv"]
-    _build_with(tiny_run, "sim_plates", tables)
+    tiny_run, tables = extra_run, EXTRA_TABLES["sim_plates"]
     plates = store.read_store(tiny_run / "results/sim_plates/pushes.h5", samples=False)
     real = store.read_store(tiny_run / "results/mcube/pushes.h5", samples=False)
     assert set(plates.pushes["dataset"]) == {"sim_plates"} and plates.attrs["dataset"] == "sim_plates"

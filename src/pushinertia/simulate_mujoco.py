@@ -38,6 +38,11 @@ SUPPORT_RADIUS_M = 0.0005
 #: the centre of rotation resist less than μN: short off-centre pushes turned 6-17% more than
 #: the quasi-static model at 1, 1-8% at 10 (100: 0-7%)
 IMPRATIO = 10
+#: the constraint solver: conjugate gradient costs 0.71 of MuJoCo's default Newton per push on
+#: the paper plan (100 pushes alternated) and meets every engine check alike (mirror pushes
+#: within 1e-6, forces within 0.08 N of Newton's); looser tolerances than the default moved
+#: the force by up to 1.5 N
+SOLVER = "CG"
 
 # one sensor block per push; the slices below follow this order
 _SENSORS = """
@@ -119,6 +124,7 @@ def push_xml(p: SimParams, cube: Cube, tip_xyz) -> str:
     support, support_pairs = _support(p, friction, edge_m, solref)
     return f"""<mujoco>
   <option timestep="{dt:g}" cone="elliptic" impratio="{IMPRATIO:g}" integrator="implicitfast"
+          solver="{SOLVER}"
           gravity="0 0 {-p.gravity_mps2:g}">
     <flag energy="disable"/>
   </option>
