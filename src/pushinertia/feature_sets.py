@@ -103,6 +103,19 @@ def _ratio(num: float, den: float) -> float:
     return float(num / den) if den != 0 and np.isfinite(den) else 0.0
 
 
+def _median(values: np.ndarray) -> float:
+    """np.median of a 1-D array, bit for bit, without its per-call overhead: a push takes 17
+    medians, and numpy's were a third of the features' time."""
+    n = len(values)
+    if n == 0 or np.isnan(values).any():
+        return float(np.median(values))
+    mid = n // 2
+    if n % 2:
+        return float(np.partition(values, mid)[mid])
+    part = np.partition(values, [mid - 1, mid])
+    return float((part[mid - 1] + part[mid]) / 2)
+
+
 def _least_squares(a: np.ndarray, b: np.ndarray, part: slice) -> float:
     """The k minimising Σ (a − k b)² over `part`; 0 if b is 0 there."""
     den = float(np.sum(b[part] ** 2))
@@ -121,12 +134,12 @@ def _kinematic(signals: dict[str, np.ndarray]) -> list[float]:
     n = len(ux)
     lever = _per_omega(uy - upy, omega)
     late = slice(n // 2, n)
-    lever_half = float(np.median(lever[late]))
+    lever_half = _median(lever[late])
     q75, q25 = np.percentile(lever[late], [75, 25])
     slip = ux - upx
     return [
         lever_half,
-        float(np.median(lever[n - max(n // 5, 3) :])),
+        _median(lever[n - max(n // 5, 3) :]),
         _least_squares(uy - upy, omega, late),
         _ratio(float(q75 - q25), abs(lever_half)),
         _least_squares(slip, omega, slice(3, max(n // 10, 8))),
@@ -152,17 +165,17 @@ def physics_features(
     n = len(t)
     if n < 3 * start_windows:
         raise ValueError(f"{n} samples are too few for {start_windows} start windows")
-    dt = float(np.median(np.diff(t)))
+    dt = _median(np.diff(t))
     since = t - t[0]
     fx, fy, m = (np.asarray(signals[s], float) for s in FORCE_SIGNALS)
     ux, uy, omega, upx = (np.asarray(signals[s], float) for s in ("ux", "uy", "omega", "upx"))
     half = n // 2
     n_impulse = max(int(np.sum(since < impulse_s)), 1)
     early = slice(n_impulse, max(int(np.sum(since < 5 * impulse_s)), n_impulse + 1))
-    speed = float(np.median(upx))
-    early_fx = float(np.median(fx[early]))
-    steady = float(np.median(fx[half:]))
-    steady_fy, steady_m = float(np.median(fy[half:])), float(np.median(m[half:]))
+    speed = _median(upx)
+    early_fx = _median(fx[early])
+    steady = _median(fx[half:])
+    steady_fy, steady_m = _median(fy[half:]), _median(m[half:])
     impulse = float(np.sum(fx[:n_impulse] - early_fx) * dt)
     reached = np.flatnonzero(ux >= 0.9 * speed) if speed > 0 else np.zeros(0, int)
     rise = float(since[reached[0]]) if len(reached) else float(since[-1])
@@ -176,9 +189,9 @@ def physics_features(
         _ratio(steady_fy, steady),
         _ratio(steady_m, steady),
         rise,
-        _ratio(float(np.median(omega[early])), speed),
-        *(_ratio(float(np.median(omega[i])), speed) for i in thirds),
-        _ratio(float(np.median(uy)), float(np.median(ux))),
+        _ratio(_median(omega[early]), speed),
+        *(_ratio(_median(omega[i]), speed) for i in thirds),
+        _ratio(_median(uy), _median(ux)),
         speed,
         float(since[-1]),
         *_kinematic(signals),
@@ -186,10 +199,10 @@ def physics_features(
     lever_half = scalars[SCALARS.index("lever_half")]
     offset = _per_omega(ux - upx, omega)
     tenth = np.array_split(np.arange(n), 10)[1]
-    q = _ratio(float(np.median(offset[tenth])), max(lever_half, 0.0))
+    q = _ratio(_median(offset[tenth]), max(lever_half, 0.0))
     impulse_mass = scalars[SCALARS.index("impulse_per_speed")]
     scalars += [
-        _ratio(impulse, float(np.median(ux[early]))),
+        _ratio(impulse, _median(ux[early])),
         _ratio(float(fx[0] - early_fx), speed),
         _ratio(float(fx[0]), early_fx),
         _ratio(float(fx[1]), early_fx),
