@@ -155,3 +155,14 @@ def test_the_impulse_and_the_sliding_force_give_mu():
     assert f["phys_impulse_per_ux"] == pytest.approx(2.5, rel=1e-9)
     assert f["phys_peak_per_speed"] == pytest.approx(2.5 * RATE, rel=1e-9)  # M v over one sample
     assert f["phys_peak_ratio"] > 1 and f["phys_second_ratio"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 8, 101])
+def test_median_is_numpys_bit_for_bit(n):
+    values = np.random.default_rng(n).normal(size=n) * 1e3
+    assert feature_sets._median(values) == np.median(values)
+    assert feature_sets._median(np.sort(values)[::-1].copy()) == np.median(values)
+
+
+def test_median_of_values_with_nan_is_nan_as_numpys():
+    assert np.isnan(feature_sets._median(np.array([1.0, np.nan, 3.0])))
