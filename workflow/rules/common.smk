@@ -563,7 +563,7 @@ def report_notes():
     """Plain statements of where the data came from, for the report."""
     notes = []
     if "mcube" in DATASETS:
-        if MCUBE["source"] == "synthetic":
+        if mcube_synthetic("mcube"):
             notes.append(
                 "The M-Cube section used the STAND-IN, not the real dataset: "
                 f"{MCUBE['n_pushes']} pushes simulated in pybullet with the dataset's protocol "
@@ -582,7 +582,7 @@ def report_notes():
             + (
                 " The M-Cube section is the stand-in from the same simulator: the cross-test "
                 "sim_plates → mcube measures sim → sim, not transfer to reality."
-                if "mcube" in DATASETS and MCUBE["source"] == "synthetic"
+                if "mcube" in DATASETS and mcube_synthetic("mcube")
                 else ""
             )
         )
