@@ -68,7 +68,10 @@ model:
     random_forest: {n_estimators: 10, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
     extra_trees: {n_estimators: 50, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
     hist_gradient_boosting: {max_iter: 500, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20}
-    lightgbm: {n_estimators: 600, learning_rate: 0.08, num_leaves: 63, colsample_bytree: 0.5, max_bin: 127}
+    lightgbm:
+      {n_estimators: 600, learning_rate: 0.08, num_leaves: 63, colsample_bytree: 0.5, max_bin: 127,
+       # CoM x, CoM y and μ gain little beyond 200 trees; mass and Izz keep the 600
+       outputs: {com_x: {n_estimators: 200}, com_y: {n_estimators: 200}, friction: {n_estimators: 200}}}
     constant: {}
 
 compare:

@@ -294,6 +294,20 @@ BAD = [
         "On instance['simulate']:",
     ),
     (
+        "per-output-unknown-output",
+        lambda c: with_value(c, ("model", "learners", "lightgbm", "outputs"), {"mas": {"n_estimators": 5}}),
+        "mas",
+        "'mas' is not one of ['mass', 'inertia', 'com_x', 'com_y', 'friction']",
+        "On instance['model']['learners']['lightgbm']['outputs']",
+    ),
+    (
+        "per-output-not-a-block",
+        lambda c: with_value(c, ("model", "learners", "lightgbm", "outputs"), {"mass": 5}),
+        "mass",
+        "5 is not of type 'object'",
+        "On instance['model']['learners']['lightgbm']['outputs']['mass']",
+    ),
+    (
         "missing-section",
         lambda c: without_key(c, ("model",)),
         "model",
@@ -328,8 +342,9 @@ def test_bad_config_is_rejected_naming_the_key(default_config, mutate, key, mess
         (("mcube", "root"), "/data/mcube"),
         (("datasets",), ["sim"]),
         (("noise", "levels"), [0.0]),
+        (("model", "learners", "hist_gradient_boosting", "outputs"), {"com_x": {"max_iter": 100}}),
     ],
-    ids=["max-depth-int", "mcube-path", "mcube-root", "sim-only", "zero-noise"],
+    ids=["max-depth-int", "mcube-path", "mcube-root", "sim-only", "zero-noise", "per-output"],
 )
 def test_good_variants_are_accepted(default_config, path, value):
     validate(with_value(default_config, path, value))

@@ -154,6 +154,42 @@ def test_friction_gets_its_own_forest_so_the_methods_four_outputs_are_unchanged(
         np.testing.assert_array_equal(a[f"pred_{name}"], b[f"pred_{name}"])
 
 
+@pytest.mark.parametrize("learner", ["lightgbm", "hist_gradient_boosting"])
+def test_per_output_overrides_change_only_their_output(problem, learner):
+    feats, pushes, folds = problem
+    test = _test_ids(folds)
+    size = "n_estimators" if learner == "lightgbm" else "max_iter"
+    fewer = {**SMALL[learner], "outputs": {"com_x": {size: 5}, "friction": {size: 5}}}
+    base, _ = evaluation.train_bundle(feats, pushes, folds, _variant(learner, log_targets=True), 1, 0, 0.9, 0)
+    split, _ = evaluation.train_bundle(
+        feats, pushes, folds, Variant(learner, fewer, log_targets=True), 1, 0, 0.9, 0
+    )
+    assert [c for c, _ in split.estimator.models_] == [[0], [1], [2], [3], [4]]
+    sizes = [fitted.regressor_.estimators_[0].get_params()[size] for _, fitted in split.estimator.models_]
+    assert sizes == [SMALL[learner][size], SMALL[learner][size], 5, SMALL[learner][size], 5]
+    a = evaluation.predict_test(base, feats, pushes, test)
+    b = evaluation.predict_test(split, feats, pushes, test)
+    for name in ("mass", "inertia", "com_y"):  # fitted one by one, as before: the same models
+        np.testing.assert_allclose(a[f"pred_{name}"], b[f"pred_{name}"], rtol=1e-12)
+    for name in ("com_x", "friction"):
+        assert not np.allclose(a[f"pred_{name}"], b[f"pred_{name}"]), name
+
+
+@pytest.mark.parametrize(
+    "learner, outputs, message",
+    [
+        ("lightgbm", {"mas": {"n_estimators": 5}}, "unknown output(s) ['mas']"),
+        ("lightgbm", {"mass": 5}, "outputs.mass must be a parameter block"),
+        ("lightgbm", [5], "must map outputs to parameter blocks"),
+        ("random_forest", {"friction": {"n_estimators": 5}}, "fits its outputs in one model"),
+    ],
+)
+def test_bad_per_output_overrides_name_the_config_key(learner, outputs, message):
+    with pytest.raises(ValueError, match=f"model.learners.{learner}.outputs") as err:
+        model.split_params(learner, {**SMALL[learner], "outputs": outputs})
+    assert message in str(err.value)
+
+
 def test_predict_test_gives_one_row_per_test_push_with_truth_and_an_interval(trained, problem):
     feats, pushes, folds = problem
     bundle, _ = trained

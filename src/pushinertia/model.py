@@ -2,7 +2,8 @@
 
 A newcomer adds a learner in LEARNERS (a function of its parameter block, threads and seed that
 returns a scikit-learn regressor for a 2-D target) and a parameter block under config
-model.learners; nothing else names learners.
+model.learners; nothing else names learners. A one-model-per-output learner's block may hold
+`outputs: {<parameter>: {<key>: value}}`, overrides for one output's model (see OUTPUTS).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from threadpoolctl import threadpool_limits
 
-from .metrics import LOG_SCALE, parameter_columns
+from .metrics import LOG_SCALE, PARAMETERS, parameter_columns
 
 
 def _forest(kind):
@@ -120,6 +121,37 @@ JOINT = ("random_forest", "extra_trees")
 FRICTION_TREE_SHARE = 0.5
 
 
+#: the key of a learner block's per-output overrides. Outputs differ in how many trees they
+#: need: at paper scale (noise 0.05, physics features, log targets) LightGBM's mass and Izz
+#: still gain from 400 to 600 trees (3.73 -> 3.58 %, 5.66 -> 5.39 %), CoM x, CoM y and μ little
+#: beyond 200 (0.89 -> 0.77 %, 0.33 -> 0.28 mm, 3.9 -> 3.5 %); with only those at 200 the
+#: five models cost 0.6 of the trees
+OUTPUTS = "outputs"
+
+
+def split_params(learner: str, params: dict | None) -> tuple[dict, dict[str, dict]]:
+    """(shared parameters, per-output overrides) of a learner block; the overrides' outputs
+    must be parameters, and only one-model-per-output learners take them."""
+    shared = dict(params or {})
+    overrides = shared.pop(OUTPUTS, None) or {}
+    if not isinstance(overrides, dict):
+        raise ValueError(f"config model.learners.{learner}.{OUTPUTS} must map outputs to parameter blocks")
+    unknown = sorted(set(overrides) - set(PARAMETERS))
+    if unknown:
+        raise ValueError(
+            f"config model.learners.{learner}.{OUTPUTS}: unknown output(s) {unknown}; known: {list(PARAMETERS)}"
+        )
+    if overrides and learner in JOINT:
+        raise ValueError(
+            f"config model.learners.{learner}.{OUTPUTS}: {learner} fits its outputs in one model, "
+            "so it cannot take per-output parameters"
+        )
+    for name, block in overrides.items():
+        if not isinstance(block, dict):
+            raise ValueError(f"config model.learners.{learner}.{OUTPUTS}.{name} must be a parameter block")
+    return shared, overrides
+
+
 class Regressor(RegressorMixin, BaseEstimator):
     """A variant's learner on its targets: log where asked (M, Izz, μ), then standardised.
 
@@ -137,6 +169,8 @@ class Regressor(RegressorMixin, BaseEstimator):
         names = self.variant.parameters
         if self.variant.learner in JOINT and "friction" in names:
             return [[j for j, p in enumerate(names) if p != "friction"], [names.index("friction")]]
+        if split_params(self.variant.learner, self.variant.params)[1]:
+            return [[j] for j in range(len(names))]  # one model per output, each with its own block
         return [list(range(len(names)))]
 
     def _model(self, columns: list[int]) -> TransformedTargetRegressor:
@@ -144,7 +178,9 @@ class Regressor(RegressorMixin, BaseEstimator):
         names = [v.parameters[j] for j in columns]
         logged = tuple(j for j, p in enumerate(names) if v.log_targets and p in LOG_SCALE)
         transformer = make_pipeline(LogColumns(logged), StandardScaler())
-        params = dict(v.params or {})
+        params, overrides = split_params(v.learner, v.params)
+        if len(names) == 1:
+            params.update(overrides.get(names[0], {}))
         if v.learner in JOINT and names == ["friction"] and "n_estimators" in params:
             params["n_estimators"] = max(1, round(params["n_estimators"] * FRICTION_TREE_SHARE))
         regressor = make_estimator(v.learner, params, self.threads_, self.seed)
@@ -157,8 +193,10 @@ class Regressor(RegressorMixin, BaseEstimator):
         self.threads_ = 1 if len(X) < SMALL_FIT else self.n_jobs
         with threadpool_limits(self.threads_):
             for columns in self._groups():
-                # one output as a 1-D target: the forests warn on a column vector
-                y = Y[:, columns[0]] if len(columns) == 1 else Y[:, columns]
+                # one output as a 1-D target: the forests warn on a column vector (the
+                # per-output learners are wrapped in MultiOutputRegressor, which wants 2-D)
+                one = len(columns) == 1 and self.variant.learner in JOINT
+                y = Y[:, columns[0]] if one else Y[:, columns]
                 self.models_.append((columns, self._model(columns).fit(X, y)))
         self.fit_seconds_ = time.perf_counter() - began
         return self

@@ -547,6 +547,32 @@ properties:
                 type: [integer, "null"]
                 minimum: 1
                 default: null
+          hist_gradient_boosting:
+            description: "scikit-learn HistGradientBoostingRegressor, one per output."
+            type: object
+            properties:
+              outputs:
+                description: >-
+                  Per-output overrides of this block (output name -> parameters), e.g. fewer
+                  trees for an output that needs fewer. Unit: none (mapping).
+                type: object
+                propertyNames:
+                  enum: [mass, inertia, com_x, com_y, friction]
+                additionalProperties:
+                  type: object
+          lightgbm:
+            description: "LightGBM LGBMRegressor, one per output."
+            type: object
+            properties:
+              outputs:
+                description: >-
+                  Per-output overrides of this block (output name -> parameters), e.g. fewer
+                  trees for an output that needs fewer. Unit: none (mapping).
+                type: object
+                propertyNames:
+                  enum: [mass, inertia, com_x, com_y, friction]
+                additionalProperties:
+                  type: object
 
   compare:
     description: "The comparisons the report shows beside Tables I and II."
