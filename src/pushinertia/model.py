@@ -139,7 +139,8 @@ def split_params(learner: str, params: dict | None) -> tuple[dict, dict[str, dic
     unknown = sorted(set(overrides) - set(PARAMETERS))
     if unknown:
         raise ValueError(
-            f"config model.learners.{learner}.{OUTPUTS}: unknown output(s) {unknown}; known: {list(PARAMETERS)}"
+            f"config model.learners.{learner}.{OUTPUTS}: unknown output(s) {unknown}; "
+            f"known: {list(PARAMETERS)}"
         )
     if overrides and learner in JOINT:
         raise ValueError(
