@@ -33,8 +33,9 @@ TIP_MASS_KG = 1.0
 # solver leaves a sticking tip pressing the cube down by 5-10% of Mg, so |f| exceeds μMg; scaling
 # it to exactly 0 degenerates in Bullet (the tip then creeps ~7 mm along the face), 5% does not.
 TIP_ANISOTROPY = [1.0, 1.0, 0.05]
-# The cube spawns resting on the table but settles ~1 mm; pushing before that biases |f| by ~5%.
-SETTLE_S = 0.5
+# The cube spawns resting on the table but settles ~1 mm, and pushing before that biases |f| by
+# ~5%. The pusher's approach gap (simulate.approach_gap_m, 2 mm: 33 ms at the fastest 0.06 m/s)
+# gives it that time before contact; a 1 mm drop takes 14 ms.
 
 
 @dataclass(frozen=True)
