@@ -71,7 +71,8 @@ model:
     lightgbm:
       {n_estimators: 600, learning_rate: 0.08, num_leaves: 63, colsample_bytree: 0.5, max_bin: 127,
        # CoM x, CoM y and μ gain little beyond 200 trees; mass and Izz keep the 600
-       outputs: {com_x: {n_estimators: 200}, com_y: {n_estimators: 200}, friction: {n_estimators: 200}}}
+       outputs: {com_x: {n_estimators: 200}, com_y: {n_estimators: 200}, friction: {n_estimators: 200}},
+       linear_base_alpha: null}
     constant: {}
 
 compare:

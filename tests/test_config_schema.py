@@ -308,6 +308,13 @@ BAD = [
         "On instance['model']['learners']['lightgbm']['outputs']['mass']",
     ),
     (
+        "linear-base-not-positive",
+        lambda c: with_value(c, ("model", "learners", "lightgbm", "linear_base_alpha"), 0),
+        "linear_base_alpha",
+        "0 is less than or equal to the minimum of 0",
+        "On instance['model']['learners']['lightgbm']['linear_base_alpha']",
+    ),
+    (
         "missing-section",
         lambda c: without_key(c, ("model",)),
         "model",
@@ -343,8 +350,9 @@ def test_bad_config_is_rejected_naming_the_key(default_config, mutate, key, mess
         (("datasets",), ["sim"]),
         (("noise", "levels"), [0.0]),
         (("model", "learners", "hist_gradient_boosting", "outputs"), {"com_x": {"max_iter": 100}}),
+        (("model", "learners", "lightgbm", "linear_base_alpha"), 10.0),
     ],
-    ids=["max-depth-int", "mcube-path", "mcube-root", "sim-only", "zero-noise", "per-output"],
+    ids=["max-depth-int", "mcube-path", "mcube-root", "sim-only", "zero-noise", "per-output", "linear-base"],
 )
 def test_good_variants_are_accepted(default_config, path, value):
     validate(with_value(default_config, path, value))

@@ -190,6 +190,40 @@ def test_bad_per_output_overrides_name_the_config_key(learner, outputs, message)
     assert message in str(err.value)
 
 
+@pytest.mark.parametrize("per_output", [False, True], ids=["one-model", "one-model-per-output"])
+def test_a_linear_base_lets_the_trees_extrapolate_beyond_the_training_range(per_output):
+    # M = exp(x0) with log targets is linear in x0: trees alone clamp the held-out top of the
+    # range to the largest mass they saw, the ridge under them carries the trend on. Per output,
+    # each model fits a single column (where Ridge answers 1-D)
+    rng = np.random.default_rng(0)
+    X = rng.random((3000, 6)) * 2
+    Y = np.column_stack([np.exp(X[:, 0]), np.exp(X[:, 1]), X[:, 2], X[:, 3], 0.2 + 0.1 * X[:, 4]])
+    seen = X[:, 0] < 1.6
+    errors = {}
+    for alpha in (None, 10.0):
+        params = {"n_estimators": 200, "learning_rate": 0.1, "num_leaves": 15, model.LINEAR_BASE: alpha}
+        if per_output:
+            params["outputs"] = {"com_x": {"n_estimators": 100}}
+        est = Regressor(Variant("lightgbm", params, log_targets=True), n_jobs=1).fit(X[seen], Y[seen])
+        pred = est.predict(X[~seen])
+        assert pred.shape == (len(X) - seen.sum(), 5)
+        errors[alpha] = np.abs(np.log(pred[:, 0] / Y[~seen, 0])).mean()
+    assert errors[10.0] < 0.05 < 0.15 < errors[None], errors
+    assert len(est.models_) == (5 if per_output else 1)
+    est.single_threaded()
+    for _, fitted in est.models_:
+        assert isinstance(fitted.regressor_, model.LinearBase)
+        assert all(e.get_params()["n_jobs"] == 1 for e in fitted.regressor_.estimator_.estimators_)
+
+
+def test_a_linear_base_refuses_non_finite_features():
+    X = np.ones((40, 2))
+    X[3, 1] = np.nan
+    est = Regressor(Variant("lightgbm", {"n_estimators": 5, model.LINEAR_BASE: 1.0}), n_jobs=1)
+    with pytest.raises(ValueError, match="finite features"):
+        est.fit(X, np.ones((40, 5)))
+
+
 def test_predict_test_gives_one_row_per_test_push_with_truth_and_an_interval(trained, problem):
     feats, pushes, folds = problem
     bundle, _ = trained

@@ -3,7 +3,8 @@
 A newcomer adds a learner in LEARNERS (a function of its parameter block, threads and seed that
 returns a scikit-learn regressor for a 2-D target) and a parameter block under config
 model.learners; nothing else names learners. A one-model-per-output learner's block may hold
-`outputs: {<parameter>: {<key>: value}}`, overrides for one output's model (see OUTPUTS).
+`outputs: {<parameter>: {<key>: value}}`, overrides for one output's model (see OUTPUTS), and
+`linear_base_alpha`: the learner then fits what a ridge regression leaves (LinearBase).
 """
 
 from __future__ import annotations
@@ -13,10 +14,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from sklearn.base import BaseEstimator, RegressorMixin, TransformerMixin
+from sklearn.base import BaseEstimator, RegressorMixin, TransformerMixin, clone
 from sklearn.compose import TransformedTargetRegressor
 from sklearn.dummy import DummyRegressor
 from sklearn.ensemble import ExtraTreesRegressor, HistGradientBoostingRegressor, RandomForestRegressor
+from sklearn.linear_model import Ridge
 from sklearn.multioutput import MultiOutputRegressor
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
@@ -90,6 +92,45 @@ class LogColumns(TransformerMixin, BaseEstimator):
         Y = np.array(Y, dtype=float, copy=True)
         Y[:, list(self.columns)] = np.exp(Y[:, list(self.columns)])
         return Y
+
+
+#: the learner-block key that puts a ridge regression under the learner (None: none)
+LINEAR_BASE = "linear_base_alpha"
+
+
+class LinearBase(RegressorMixin, BaseEstimator):
+    """`estimator` fitted to the residual of a ridge regression on the features.
+
+    Trees predict within the range of the targets they saw, so a held-out friction level at
+    the edge of the grid is read as its nearest seen level; a linear trend extrapolates. The
+    ridge sees each feature as it is and as a signed log of its size (the physics features are
+    ratios and products, spanning decades), standardised; the trees then model what it leaves.
+    """
+
+    def __init__(self, estimator, alpha: float = 10.0):
+        self.estimator = estimator
+        self.alpha = alpha
+
+    def _expand(self, X: np.ndarray) -> np.ndarray:
+        return np.hstack([np.sign(X) * np.log1p(np.abs(X) / self.scale_), X])
+
+    def fit(self, X, y):
+        X = np.asarray(X, dtype=float)
+        if not np.isfinite(X).all():
+            raise ValueError("the linear base needs finite features")
+        self.scale_ = np.median(np.abs(X), axis=0) + 1e-12
+        Z = self._expand(X)
+        y = np.asarray(y, dtype=float)
+        self.ridge_ = make_pipeline(StandardScaler(), Ridge(alpha=self.alpha)).fit(Z, y)
+        # Ridge returns a single column as 1-D: shape it back, or (n,1) - (n,) broadcasts to (n,n)
+        base = self.ridge_.predict(Z).reshape(y.shape)
+        self.estimator_ = clone(self.estimator).fit(X, y - base)
+        return self
+
+    def predict(self, X):
+        X = np.asarray(X, dtype=float)
+        trees = self.estimator_.predict(X)
+        return self.ridge_.predict(self._expand(X)).reshape(trees.shape) + trees
 
 
 @dataclass
@@ -182,9 +223,12 @@ class Regressor(RegressorMixin, BaseEstimator):
         params, overrides = split_params(v.learner, v.params)
         if len(names) == 1:
             params.update(overrides.get(names[0], {}))
+        alpha = params.pop(LINEAR_BASE, None)
         if v.learner in JOINT and names == ["friction"] and "n_estimators" in params:
             params["n_estimators"] = max(1, round(params["n_estimators"] * FRICTION_TREE_SHARE))
         regressor = make_estimator(v.learner, params, self.threads_, self.seed)
+        if alpha is not None:
+            regressor = LinearBase(regressor, float(alpha))
         return TransformedTargetRegressor(regressor=regressor, transformer=transformer, check_inverse=False)
 
     def fit(self, X, Y):
@@ -215,6 +259,7 @@ class Regressor(RegressorMixin, BaseEstimator):
         self.n_jobs = self.threads_ = 1
         for _, fitted in self.models_:
             inner = fitted.regressor_
+            inner = getattr(inner, "estimator_", inner)  # under a linear base
             for est in [inner, *getattr(inner, "estimators_", [])]:
                 if hasattr(est, "get_params") and "n_jobs" in est.get_params(deep=False):
                     est.set_params(n_jobs=1)

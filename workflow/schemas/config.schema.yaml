@@ -564,6 +564,14 @@ properties:
             description: "LightGBM LGBMRegressor, one per output."
             type: object
             properties:
+              linear_base_alpha:
+                description: >-
+                  Ridge penalty of a linear regression fitted first, the trees then fitting what it
+                  leaves (so a prediction can extrapolate); null fits the trees alone. Unit: none
+                  (penalty on standardised features).
+                type: [number, "null"]
+                exclusiveMinimum: 0
+                default: null
               outputs:
                 description: >-
                   Per-output overrides of this block (output name -> parameters), e.g. fewer
