@@ -192,13 +192,15 @@ def test_bad_per_output_overrides_name_the_config_key(learner, outputs, message)
 
 @pytest.mark.parametrize("per_output", [False, True], ids=["one-model", "one-model-per-output"])
 def test_a_linear_base_lets_the_trees_extrapolate_beyond_the_training_range(per_output):
-    # M = exp(x0) with log targets is linear in x0: trees alone clamp the held-out top of the
-    # range to the largest mass they saw, the ridge under them carries the trend on. Per output,
-    # each model fits a single column (where Ridge answers 1-D)
+    # M = exp(x0 + x1) with log targets is linear in the features. The held-out pushes are an
+    # unseen combination, as a held-out μ level is (each feature within its seen range, the
+    # target beyond it): trees alone clamp them to the largest mass they saw, the ridge under
+    # them carries the trend on. Per output, each model fits a single column (where Ridge
+    # answers 1-D)
     rng = np.random.default_rng(0)
-    X = rng.random((3000, 6)) * 2
-    Y = np.column_stack([np.exp(X[:, 0]), np.exp(X[:, 1]), X[:, 2], X[:, 3], 0.2 + 0.1 * X[:, 4]])
-    seen = X[:, 0] < 1.6
+    X = rng.random((4000, 6)) * 2
+    Y = np.column_stack([np.exp(X[:, 0] + X[:, 1]), np.exp(X[:, 1]), X[:, 2], X[:, 3], 0.2 + 0.1 * X[:, 4]])
+    seen = X[:, 0] + X[:, 1] < 3.2
     errors = {}
     for alpha in (None, 10.0):
         params = {"n_estimators": 200, "learning_rate": 0.1, "num_leaves": 15, model.LINEAR_BASE: alpha}
@@ -214,6 +216,21 @@ def test_a_linear_base_lets_the_trees_extrapolate_beyond_the_training_range(per_
     for _, fitted in est.models_:
         assert isinstance(fitted.regressor_, model.LinearBase)
         assert all(e.get_params()["n_jobs"] == 1 for e in fitted.regressor_.estimator_.estimators_)
+
+
+def test_a_linear_base_extrapolates_a_step_not_without_bound():
+    # an object unlike any seen (features far outside the training range, as M-Cube's plates
+    # are for a cube model) must not be read as exp(100 x0): the ridge reads clipped features
+    # and predicts at most LINEAR_MARGIN of the targets' span beyond them
+    rng = np.random.default_rng(1)
+    X = rng.random((2000, 3))
+    Y = np.column_stack([np.exp(3 * X[:, 0]), np.exp(X[:, 1]), X[:, 2], X[:, 2], 0.2 + 0.1 * X[:, 1]])
+    params = {"n_estimators": 50, "learning_rate": 0.1, "num_leaves": 15, model.LINEAR_BASE: 1.0}
+    est = Regressor(Variant("lightgbm", params, log_targets=True), n_jobs=1).fit(X, Y)
+    far = est.predict(np.array([[100.0, 0.5, 0.5], [-100.0, 0.5, 0.5]]))
+    top = 3 * (1 + model.LINEAR_MARGIN)  # log M's span is [0, 3], widened by the margin
+    assert np.all(np.isfinite(far))
+    assert np.log(far[0, 0]) < top + 0.3 and np.log(far[1, 0]) > -3 * model.LINEAR_MARGIN - 0.3, far[:, 0]
 
 
 def test_a_linear_base_refuses_non_finite_features():

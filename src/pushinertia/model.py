@@ -98,6 +98,15 @@ class LogColumns(TransformerMixin, BaseEstimator):
 LINEAR_BASE = "linear_base_alpha"
 
 
+#: how far beyond the training targets' range, as a fraction of its span, the linear base may
+#: predict: one grid step of μ lies outside when an edge level is held out (log 0.28/0.2 is
+#: 0.31 of log 0.6/0.2), an object unlike any seen should not be read as exp(50). Its features
+#: are clipped to the range seen: at paper scale that costs nothing with a μ level held out
+#: (mass 7.31 % against 7.37 unclipped), and unclipped the sim model read M-Cube plates as up
+#: to 10⁸ kg.
+LINEAR_MARGIN = 0.5
+
+
 class LinearBase(RegressorMixin, BaseEstimator):
     """`estimator` fitted to the residual of a ridge regression on the features.
 
@@ -105,6 +114,8 @@ class LinearBase(RegressorMixin, BaseEstimator):
     the edge of the grid is read as its nearest seen level; a linear trend extrapolates. The
     ridge sees each feature as it is and as a signed log of its size (the physics features are
     ratios and products, spanning decades), standardised; the trees then model what it leaves.
+    The ridge reads features clipped to their training range and its predictions are clipped
+    to LINEAR_MARGIN beyond the targets': the trend extrapolates a step, not without bound.
     """
 
     def __init__(self, estimator, alpha: float = 10.0):
@@ -112,25 +123,32 @@ class LinearBase(RegressorMixin, BaseEstimator):
         self.alpha = alpha
 
     def _expand(self, X: np.ndarray) -> np.ndarray:
+        X = np.clip(X, self.x_lo_, self.x_hi_)
         return np.hstack([np.sign(X) * np.log1p(np.abs(X) / self.scale_), X])
+
+    def _base(self, X: np.ndarray) -> np.ndarray:
+        # Ridge returns a single column as 1-D: shape it back, or (n,1) - (n,) broadcasts to (n,n)
+        base = self.ridge_.predict(self._expand(X)).reshape((len(X), *np.shape(self.y_lo_)))
+        return np.clip(base, self.y_lo_, self.y_hi_)
 
     def fit(self, X, y):
         X = np.asarray(X, dtype=float)
         if not np.isfinite(X).all():
             raise ValueError("the linear base needs finite features")
-        self.scale_ = np.median(np.abs(X), axis=0) + 1e-12
-        Z = self._expand(X)
         y = np.asarray(y, dtype=float)
-        self.ridge_ = make_pipeline(StandardScaler(), Ridge(alpha=self.alpha)).fit(Z, y)
-        # Ridge returns a single column as 1-D: shape it back, or (n,1) - (n,) broadcasts to (n,n)
-        base = self.ridge_.predict(Z).reshape(y.shape)
-        self.estimator_ = clone(self.estimator).fit(X, y - base)
+        self.x_lo_, self.x_hi_ = X.min(axis=0), X.max(axis=0)
+        lo, hi = y.min(axis=0), y.max(axis=0)
+        self.y_lo_, self.y_hi_ = lo - LINEAR_MARGIN * (hi - lo), hi + LINEAR_MARGIN * (hi - lo)
+        self.scale_ = np.median(np.abs(X), axis=0) + 1e-12
+        self.ridge_ = make_pipeline(StandardScaler(), Ridge(alpha=self.alpha))
+        self.ridge_.fit(self._expand(X), y)
+        self.estimator_ = clone(self.estimator).fit(X, y - self._base(X))
         return self
 
     def predict(self, X):
         X = np.asarray(X, dtype=float)
         trees = self.estimator_.predict(X)
-        return self.ridge_.predict(self._expand(X)).reshape(trees.shape) + trees
+        return self._base(X).reshape(trees.shape) + trees
 
 
 @dataclass
