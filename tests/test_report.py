@@ -282,7 +282,9 @@ def _protocol_table(tmp_path, preds):
 def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     protocols_csv = _protocol_table(tmp_path, inputs["preds"])
     out = tmp_path / "report.html"
-    config = {"model": {"learner": "random_forest"}, "features": {"set": "paper72"}}
+    lightgbm = {"n_estimators": 5, "linear_base_alpha": None, "outputs": {"mass": {"linear_base_alpha": 10}}}
+    config = {"model": {"learner": "random_forest", "learners": {"lightgbm": lightgbm}}}
+    config["features"] = {"set": "paper72"}
     config["compare"] = {"best": {"learner": "lightgbm", "features": "physics", "log_targets": True}}
     report.build_report(
         out,
@@ -300,7 +302,8 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     assert order == sorted(order)
     summary = body[body.index('id="summary"') : body.index("<nav>")]
     assert "random_forest, paper72 features, raw targets (the method&#x27;s MORRF)" in summary
-    assert "Best configuration (compare.best): lightgbm, physics features, log M, log Izz, log μ" in summary
+    best = "Best configuration (compare.best): lightgbm, physics features, log M, log Izz, log μ"
+    assert f"{best}, a ridge regression under Mass." in summary
     for label in ("configured model", "best configuration", "constant guess (training mean)"):
         assert summary.count(f"<td>{label}</td>") == 2  # one row per protocol
     assert "the method&#x27;s MORRF, as published" in summary and "7.59 ± 11.04" in summary

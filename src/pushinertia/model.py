@@ -212,6 +212,13 @@ def split_params(learner: str, params: dict | None) -> tuple[dict, dict[str, dic
     return shared, overrides
 
 
+def linear_base_outputs(learner: str, params: dict | None) -> list[str]:
+    """The outputs a learner block puts a linear base under (shared or per output)."""
+    shared, overrides = split_params(learner, params)
+    alpha = {p: overrides.get(p, {}).get(LINEAR_BASE, shared.get(LINEAR_BASE)) for p in PARAMETERS}
+    return [p for p in PARAMETERS if alpha[p] is not None]
+
+
 class Regressor(RegressorMixin, BaseEstimator):
     """A variant's learner on its targets: log where asked (M, Izz, μ), then standardised.
 

@@ -22,6 +22,7 @@ import yaml
 
 from pushinertia import tables as tables_module
 from pushinertia.metrics import LABELS, PARAMETERS
+from pushinertia.model import linear_base_outputs
 from pushinertia.tables import HEADERS, comparison_with_paper, fixed2, format_value
 
 #: distributions whose versions the report lists
@@ -501,10 +502,15 @@ def software_versions() -> dict[str, str]:
     return versions
 
 
-def describe(variant: dict) -> str:
-    """One line naming a configuration: learner, feature set, targets."""
+def describe(variant: dict, learners: dict | None = None) -> str:
+    """One line naming a configuration: learner, feature set, targets, and any linear base
+    (from the learner's block in `learners`, config model.learners)."""
     targets = "log M, log Izz, log μ" if variant.get("log_targets") else "raw targets"
-    return f"{variant['learner']}, {variant['features']} features, {targets}"
+    text = f"{variant['learner']}, {variant['features']} features, {targets}"
+    under = linear_base_outputs(variant["learner"], (learners or {}).get(variant["learner"]))
+    if under:
+        text += f", a ridge regression under {', '.join(LABELS[p] for p in under)}"
+    return text
 
 
 def _pivot(frame: pd.DataFrame, keys: list[str]) -> tuple[list[str], list[list[str]]]:
@@ -569,11 +575,12 @@ def _summary_section(
     level = float(protocols["noise_level"].min())
     model = dict(config.get("model", {}), features=config.get("features", {}).get("set", "paper72"))
     best = (config.get("compare") or {}).get("best")
-    text = f"Noise ±{level:.0%}. Configured model: {describe(model)}"
+    learners = model.get("learners")
+    text = f"Noise ±{level:.0%}. Configured model: {describe(model, learners)}"
     if model.get("learner") == "random_forest" and model["features"] == "paper72":
         text += " (the method's MORRF)"
     if best:
-        text += f". Best configuration (compare.best): {describe(best)}"
+        text += f". Best configuration (compare.best): {describe(best, learners)}"
     text += (
         ". Mean |APD| ± std over the pushes each protocol tests; the constant guess predicts the "
         "training mean and shows what the estimators add beyond it."
