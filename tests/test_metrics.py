@@ -156,3 +156,15 @@ def test_apd_refuses_non_finite_values_rather_than_scoring_them_zero(bad):
         apd([1.0, bad], [1.0, 1.0])
     with pytest.raises(ValueError, match="non-finite"):
         apd([1.0, 1.0], [bad, 1.0])
+
+
+def test_a_bound_that_equals_the_truth_up_to_rounding_covers_it():
+    # μ takes grid levels, so a conformal bound is often exactly a push's μ: computed as
+    # pred · exp(−w) it lands a bit either side, and a last-bit change must not flip coverage
+    preds = _hand_predictions()
+    gt = preds["gt_mass"].to_numpy()
+    preds["lo_mass"] = np.nextafter(gt, np.inf)  # one ulp above the truth
+    preds["hi_mass"] = gt + 1.0
+    assert summarize(preds, by=[]).set_index("parameter").at["mass", "coverage_pct"] == 100.0
+    preds["lo_mass"] = gt * (1 + 1e-6)  # a real miss is still a miss
+    assert summarize(preds, by=[]).set_index("parameter").at["mass", "coverage_pct"] == 0.0

@@ -306,3 +306,16 @@ def test_a_saved_estimator_runs_on_one_thread():
     assert est.n_jobs == 1
     for _, fitted in est.models_:
         assert all(e.get_params()["n_jobs"] == 1 for e in fitted.regressor_.estimators_)
+
+
+def test_a_forest_predicts_on_one_thread_so_its_sum_is_the_same_every_run():
+    # a forest adds its trees' predictions in the order its threads finish; two runs of the
+    # paper-scale workflow differed in the last bit (and flipped coverage at ties) until
+    # prediction ran on one thread. The fit keeps its threads.
+    rng = np.random.default_rng(0)
+    X = rng.random((model.SMALL_FIT, 4))
+    Y = rng.random((model.SMALL_FIT, 5))
+    est = Regressor(Variant("random_forest", SMALL["random_forest"]), n_jobs=2).fit(X, Y)
+    assert est.threads_ == 2
+    for _, fitted in est.models_:
+        assert fitted.regressor_.n_jobs == 1

@@ -50,6 +50,11 @@ def apd(truth, pred) -> np.ndarray:
     return np.clip(out, -200.0, 200.0)
 
 
+#: relative slack of the coverage check: two runs whose predictions differed in the last bit
+#: (a forest summed over threads) once flipped 363 pushes whose lower bound was their μ
+TIE_TOLERANCE = 1e-9
+
+
 def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
     """Long frame, one row per push and parameter: apd_pct, abs_apd_pct, abs_error (display unit)."""
     rows = []
@@ -64,8 +69,12 @@ def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
         part["unit"] = unit
         if f"lo_{name}" in predictions and f"hi_{name}" in predictions:
             lo, hi, gt = (predictions[f"{k}_{name}"] for k in ("lo", "hi", "gt"))
-            # no interval (an uncalibrated variant: NaN bounds) is no coverage, not 0 % coverage
-            part["covered"] = ((lo <= gt) & (gt <= hi)).astype(float).where(lo.notna() & hi.notna())
+            # the interval is closed, and with discrete targets (μ levels) a bound often equals
+            # the truth up to rounding: TIE_TOLERANCE counts those ties as the theory does.
+            # No interval (an uncalibrated variant: NaN bounds) is no coverage, not 0 % coverage
+            tie = TIE_TOLERANCE * np.maximum(gt.abs(), 1e-12)
+            covered = (lo - tie <= gt) & (gt <= hi + tie)
+            part["covered"] = covered.astype(float).where(lo.notna() & hi.notna())
             part["width"] = (hi - lo) * factor
         else:
             part["covered"] = part["width"] = np.nan

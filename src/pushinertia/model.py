@@ -267,7 +267,12 @@ class Regressor(RegressorMixin, BaseEstimator):
                 # per-output learners are wrapped in MultiOutputRegressor, which wants 2-D)
                 one = len(columns) == 1 and self.variant.learner in JOINT
                 y = Y[:, columns[0]] if one else Y[:, columns]
-                self.models_.append((columns, self._model(columns).fit(X, y)))
+                fitted = self._model(columns).fit(X, y)
+                if self.variant.learner in JOINT:
+                    # a forest sums its trees in the order its threads finish: on one thread
+                    # its predictions, and every table, are the same to the last bit each run
+                    _one_thread(fitted)
+                self.models_.append((columns, fitted))
         self.fit_seconds_ = time.perf_counter() - began
         return self
 
@@ -283,9 +288,15 @@ class Regressor(RegressorMixin, BaseEstimator):
         """This estimator set to one thread: a saved model should not assume the job's threads."""
         self.n_jobs = self.threads_ = 1
         for _, fitted in self.models_:
-            inner = fitted.regressor_
-            inner = getattr(inner, "estimator_", inner)  # under a linear base
-            for est in [inner, *getattr(inner, "estimators_", [])]:
-                if hasattr(est, "get_params") and "n_jobs" in est.get_params(deep=False):
-                    est.set_params(n_jobs=1)
+            _one_thread(fitted)
         return self
+
+
+def _one_thread(fitted: TransformedTargetRegressor) -> None:
+    """Set a fitted output group's estimators (under any linear base and wrapper) to one thread."""
+    inner = fitted.regressor_
+    if isinstance(inner, LinearBase):
+        inner = inner.estimator_  # (a forest's own estimator_ is its tree template)
+    for est in [inner, *getattr(inner, "estimators_", [])]:
+        if hasattr(est, "get_params") and "n_jobs" in est.get_params(deep=False):
+            est.set_params(n_jobs=1)
