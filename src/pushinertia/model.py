@@ -212,11 +212,18 @@ def split_params(learner: str, params: dict | None) -> tuple[dict, dict[str, dic
     return shared, overrides
 
 
+def output_params(learner: str, params: dict | None, outputs: list[str]) -> dict:
+    """The parameters of the model that fits `outputs`: the block's shared ones, with that
+    output's overrides when it is one output."""
+    shared, overrides = split_params(learner, params)
+    if len(outputs) == 1:
+        shared.update(overrides.get(outputs[0], {}))
+    return shared
+
+
 def linear_base_outputs(learner: str, params: dict | None) -> list[str]:
     """The outputs a learner block puts a linear base under (shared or per output)."""
-    shared, overrides = split_params(learner, params)
-    alpha = {p: overrides.get(p, {}).get(LINEAR_BASE, shared.get(LINEAR_BASE)) for p in PARAMETERS}
-    return [p for p in PARAMETERS if alpha[p] is not None]
+    return [p for p in PARAMETERS if output_params(learner, params, [p]).get(LINEAR_BASE) is not None]
 
 
 class Regressor(RegressorMixin, BaseEstimator):
@@ -245,9 +252,7 @@ class Regressor(RegressorMixin, BaseEstimator):
         names = [v.parameters[j] for j in columns]
         logged = tuple(j for j, p in enumerate(names) if v.log_targets and p in LOG_SCALE)
         transformer = make_pipeline(LogColumns(logged), StandardScaler())
-        params, overrides = split_params(v.learner, v.params)
-        if len(names) == 1:
-            params.update(overrides.get(names[0], {}))
+        params = output_params(v.learner, v.params, names)
         alpha = params.pop(LINEAR_BASE, None)
         if v.learner in JOINT and names == ["friction"] and "n_estimators" in params:
             params["n_estimators"] = max(1, round(params["n_estimators"] * FRICTION_TREE_SHARE))
