@@ -291,6 +291,7 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
         **{
             **inputs["kwargs"],
             "comparison_tables": {"Protocols (sim)": str(protocols_csv)},
+            "headline_tables": {"sim": "table1"},
             "summary_figure": inputs["kwargs"]["figures"]["Error by surface"],
             "targets_csv": str(PAPER_CSV.parent / "accuracy_targets.csv"),
             "config": config,
@@ -316,3 +317,29 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     # ... and every column (bias, MAE) of the comparison behind a fold-out
     details = body[body.index("<details>") : body.index("</details>")]
     assert "Bias APD (%)" in details and "MAE" in details
+
+
+def test_a_configuration_is_described_by_the_outputs_it_fits():
+    lightgbm = {"linear_base_alpha": None, "outputs": {"mass": {"linear_base_alpha": 10}}}
+    lightgbm["outputs"]["friction"] = {"linear_base_alpha": 10}
+    best = {"learner": "lightgbm", "features": "physics", "log_targets": True}
+    with_mu = report.describe(best, {"lightgbm": lightgbm})
+    assert (
+        with_mu
+        == "lightgbm, physics features, log M, log Izz, log μ, a ridge regression under Mass, Friction μ"
+    )
+    # model.friction_output false: μ is neither a log target nor under the ridge
+    without = report.describe(best, {"lightgbm": lightgbm}, friction_output=False)
+    assert without == "lightgbm, physics features, log M, log Izz, a ridge regression under Mass"
+    plain = {"learner": "random_forest", "features": "paper72", "log_targets": False}
+    assert report.describe(plain, {}) == "random_forest, paper72 features, raw targets"
+
+
+def test_the_headline_sets_a_dataset_beside_the_paper_table_of_its_sheet_key(tmp_path, inputs):
+    protocols = pd.read_csv(_protocol_table(tmp_path, inputs["preds"]))
+    paper = pd.read_csv(PAPER_CSV)
+    as_table1 = report._headline(protocols, paper, 0.05, {"sim": "table1"})
+    assert "the method&#x27;s MORRF, as published" in as_table1 and "7.59 ± 11.04" in as_table1
+    # a key the paper has no table of (an engine's own Table I): no paper row, not another's
+    for keys in ({"sim": "table1_mujoco"}, {}):
+        assert "as published" not in report._headline(protocols, paper, 0.05, keys)

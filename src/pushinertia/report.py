@@ -21,7 +21,7 @@ import pandas as pd
 import yaml
 
 from pushinertia import tables as tables_module
-from pushinertia.metrics import LABELS, PARAMETERS
+from pushinertia.metrics import LABELS, LOG_SCALE, PARAMETERS, parameter_columns
 from pushinertia.model import linear_base_outputs
 from pushinertia.tables import HEADERS, comparison_with_paper, fixed2, format_value
 
@@ -40,6 +40,8 @@ PACKAGES = [
     "lightgbm",
 ]
 
+#: the symbols of the log-scale targets, as a configuration's description names them
+SYMBOLS = {"mass": "M", "inertia": "Izz", "friction": "μ"}
 #: the report's names of the estimator variants (workflow/rules/common.smk variant_spec)
 CONFIGURATION_LABELS = {
     "model": "configured model",
@@ -502,12 +504,16 @@ def software_versions() -> dict[str, str]:
     return versions
 
 
-def describe(variant: dict, learners: dict | None = None) -> str:
+def describe(variant: dict, learners: dict | None = None, friction_output: bool = True) -> str:
     """One line naming a configuration: learner, feature set, targets, and any linear base
-    (from the learner's block in `learners`, config model.learners)."""
-    targets = "log M, log Izz, log μ" if variant.get("log_targets") else "raw targets"
+    (from the learner's block in `learners`, config model.learners), over the outputs it fits
+    (μ only with model.friction_output)."""
+    fitted = parameter_columns(friction_output)
+    logged = [SYMBOLS[p] for p in LOG_SCALE if p in fitted]
+    targets = ", ".join(f"log {s}" for s in logged) if variant.get("log_targets") else "raw targets"
     text = f"{variant['learner']}, {variant['features']} features, {targets}"
-    under = linear_base_outputs(variant["learner"], (learners or {}).get(variant["learner"]))
+    learner = variant["learner"]
+    under = [p for p in linear_base_outputs(learner, (learners or {}).get(learner)) if p in fitted]
     if under:
         text += f", a ridge regression under {', '.join(LABELS[p] for p in under)}"
     return text
@@ -540,15 +546,15 @@ def _pivot(frame: pd.DataFrame, keys: list[str]) -> tuple[list[str], list[list[s
     return header, body
 
 
-def _headline(protocols: pd.DataFrame, paper: pd.DataFrame, level: float) -> str:
-    """The headline table of one dataset: each protocol's configurations, and the paper's."""
+def _headline(protocols: pd.DataFrame, paper: pd.DataFrame, level: float, keys: Mapping[str, str]) -> str:
+    """The headline table of each dataset: its protocols' configurations, and the paper's row
+    where the paper has a table of the dataset's key (keys: dataset -> table key)."""
     parts = []
     table = protocols[protocols["noise_level"].round(6) == round(level, 6)].copy()
     table["configuration"] = table["configuration"].map(lambda c: CONFIGURATION_LABELS.get(c, c))
     for dataset, sub in table.groupby("dataset", sort=False):
         header, body = _pivot(sub, ["protocol", "configuration"])
-        paper_name = {"sim": "table1", "mcube": "table2"}.get(dataset)
-        ref = paper[paper["table"] == paper_name].set_index("parameter") if paper_name else pd.DataFrame()
+        ref = paper[paper["table"] == keys.get(dataset)].set_index("parameter")
         if len(ref):
             row = ["paper", "the method's MORRF, as published"]
             for h in header[2:]:
@@ -566,7 +572,12 @@ def _headline(protocols: pd.DataFrame, paper: pd.DataFrame, level: float) -> str
 
 
 def _summary_section(
-    protocol_csvs: list[str], paper: pd.DataFrame, figure: str | None, config: dict, checks: pd.DataFrame
+    protocol_csvs: list[str],
+    paper: pd.DataFrame,
+    figure: str | None,
+    config: dict,
+    checks: pd.DataFrame,
+    headline_tables: Mapping[str, str],
 ) -> str:
     parts = ['<section class="summary"><h2 id="summary">Summary</h2>']
     if not protocol_csvs:
@@ -576,11 +587,12 @@ def _summary_section(
     model = dict(config.get("model", {}), features=config.get("features", {}).get("set", "paper72"))
     best = (config.get("compare") or {}).get("best")
     learners = model.get("learners")
-    text = f"Noise ±{level:.0%}. Configured model: {describe(model, learners)}"
+    with_mu = bool(model.get("friction_output", True))
+    text = f"Noise ±{level:.0%}. Configured model: {describe(model, learners, with_mu)}"
     if model.get("learner") == "random_forest" and model["features"] == "paper72":
         text += " (the method's MORRF)"
     if best:
-        text += f". Best configuration (compare.best): {describe(best, learners)}"
+        text += f". Best configuration (compare.best): {describe(best, learners, with_mu)}"
     text += (
         ". Mean |APD| ± std over the pushes each protocol tests; the constant guess predicts the "
         "training mean and shows what the estimators add beyond it."
@@ -592,7 +604,7 @@ def _summary_section(
             f'<p class="{"" if met == len(checks) else "warn"}">Accuracy targets: {met} of {len(checks)} met '
             '(see <a href="#targets">Accuracy targets</a>).</p>'
         )
-    parts.append(_headline(protocols, paper, level))
+    parts.append(_headline(protocols, paper, level, headline_tables))
     if figure:
         data = base64.b64encode(Path(figure).read_bytes()).decode("ascii")
         parts.append(
@@ -701,6 +713,7 @@ def build_report(
     title: str,
     tables: dict[str, str],
     paper_csv,
+    headline_tables: dict[str, str] | None = None,
     figures: dict[str, str] | None = None,
     status_csvs: list[str] | None = None,
     cv_csvs: list[str] | None = None,
@@ -723,6 +736,8 @@ def build_report(
     tables : heading -> Table I / II / cross-test CSV (per configuration, noise level,
         parameter). A heading naming a paper table ("Table I") is compared with that table.
     paper_csv : resources/paper_results.csv.
+    headline_tables : dataset -> its table key (the dataset sheet's table column); the summary
+        sets each dataset beside the paper's table of that key ("table1", "table2").
     figures : caption -> PNG, embedded as base64.
     status_csvs : per-dataset push status summaries (dataset, status, n_pushes[, reason]).
     cv_csvs : per-fold cross-validation summaries.
@@ -769,7 +784,7 @@ def build_report(
     ]
     config = config or {}
     body = [f"<h1>{esc(title)}</h1>"]
-    body.append(_summary_section(protocol_csvs, paper, summary_figure, config, checks))
+    body.append(_summary_section(protocol_csvs, paper, summary_figure, config, checks, headline_tables or {}))
     absent = {"mcube"} if not mcube_self_check else set()
     absent |= {"physics"} if not engine_checks else set()
     body.append(_toc([a for a in anchors if a[0] not in absent]))

@@ -377,6 +377,12 @@ def report_tables():
     }
 
 
+def headline_tables():
+    """Each predicted dataset's table key (the sheet's table column): the report's headline
+    sets a dataset beside the paper's table of the same key, where the paper has one."""
+    return {d: sheet(d, "table") for d in PREDICTED}
+
+
 def report_figures():
     captions = {
         "a": "mean |APD| per surface / friction coefficient (bars: mean, whiskers: std)",

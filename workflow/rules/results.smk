@@ -197,6 +197,7 @@ rule report:
         runtime=5,
     params:
         tables=report_tables(),
+        headline_tables=headline_tables(),
         figures=report_figures(),
         extra=extra_tables(),
         comparisons=comparison_tables(),

@@ -8,6 +8,7 @@ if __name__ == "__main__":
         snakemake.log[0],
         out_html=snakemake.output[0],
         tables=dict(snakemake.params.tables),
+        headline_tables=dict(snakemake.params.headline_tables),
         paper_csv=snakemake.input.paper,
         figures=dict(snakemake.params.figures),
         status_csvs=list(snakemake.input.status),
