@@ -128,11 +128,14 @@ def test_log_targets_fit_log_mass_inertia_and_friction_only(problem):
     feats, pushes, folds = problem
     variant = _variant("hist_gradient_boosting", log_targets=True)
     bundle, _ = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, calibration_folds=0)
-    ((columns, fitted),) = bundle.estimator.models_
-    assert fitted.transformer_[0].columns == (0, 1, 4)  # mass, inertia, friction
+    groups = bundle.estimator.models_
+    assert [columns for columns, _ in groups] == [[0], [1], [2], [3], [4]]  # one model per output
+    logged = [j for j, (_, fitted) in enumerate(groups) if fitted.transformer_[0].columns == (0,)]
+    assert logged == [0, 1, 4]  # mass, inertia, friction
     train = pushes.set_index("push_id").loc[folds.loc[folds["role"] != "test", "push_id"]]
     expected = [np.log(train["mass_kg"]).mean(), np.log(train["izz_kgm2"]).mean(), train["rx_m"].mean()]
-    np.testing.assert_allclose(fitted.transformer_[-1].mean_[:3], expected, rtol=1e-9)
+    means = [fitted.transformer_[-1].mean_[0] for _, fitted in groups[:3]]
+    np.testing.assert_allclose(means, expected, rtol=1e-9)
     preds = evaluation.predict_test(bundle, feats, pushes, _test_ids(folds))
     assert (preds[["pred_mass", "pred_inertia", "pred_friction"]] > 0).all().all()
 
@@ -190,13 +193,13 @@ def test_bad_per_output_overrides_name_the_config_key(learner, outputs, message)
     assert message in str(err.value)
 
 
-@pytest.mark.parametrize("per_output", [False, True], ids=["one-model", "one-model-per-output"])
+@pytest.mark.parametrize("per_output", [False, True], ids=["shared-block", "per-output-overrides"])
 def test_a_linear_base_lets_the_trees_extrapolate_beyond_the_training_range(per_output):
     # M = exp(x0 + x1) with log targets is linear in the features. The held-out pushes are an
     # unseen combination, as a held-out μ level is (each feature within its seen range, the
     # target beyond it): trees alone clamp them to the largest mass they saw, the ridge under
-    # them carries the trend on. Per output, each model fits a single column (where Ridge
-    # answers 1-D)
+    # them carries the trend on. Each output's model fits a single column (where Ridge answers
+    # 1-D), with the shared block or with per-output overrides
     rng = np.random.default_rng(0)
     X = rng.random((4000, 6)) * 2
     Y = np.column_stack([np.exp(X[:, 0] + X[:, 1]), np.exp(X[:, 1]), X[:, 2], X[:, 3], 0.2 + 0.1 * X[:, 4]])
@@ -211,7 +214,7 @@ def test_a_linear_base_lets_the_trees_extrapolate_beyond_the_training_range(per_
         assert pred.shape == (len(X) - seen.sum(), 5)
         errors[alpha] = np.abs(np.log(pred[:, 0] / Y[~seen, 0])).mean()
     assert errors[10.0] < 0.05 < 0.15 < errors[None], errors
-    assert len(est.models_) == (5 if per_output else 1)
+    assert len(est.models_) == 5  # one model per output, each a single column
     est.single_threaded()
     for _, fitted in est.models_:
         assert isinstance(fitted.regressor_, model.LinearBase)
@@ -306,6 +309,23 @@ def test_a_saved_estimator_runs_on_one_thread():
     assert est.n_jobs == 1
     for _, fitted in est.models_:
         assert all(e.get_params()["n_jobs"] == 1 for e in fitted.regressor_.estimators_)
+
+
+@pytest.mark.parametrize("learner", ["lightgbm", "hist_gradient_boosting"])
+def test_per_output_models_fit_side_by_side_and_are_the_same_on_any_threads(learner):
+    # two threads fit the outputs' models side by side, one thread each: the same models as
+    # on one thread, bit for bit (at paper scale a two-thread LightGBM differed in the last bit)
+    rng = np.random.default_rng(0)
+    X = rng.random((model.SMALL_FIT, 6))
+    Y = np.column_stack([X[:, 0] + X[:, 1] ** 2, X[:, 2], X[:, 3] * X[:, 4], X[:, 5], X[:, 0] - X[:, 2]])
+    params = {"lightgbm": {"n_estimators": 40, "num_leaves": 31}, "hist_gradient_boosting": {"max_iter": 40}}
+    variant = Variant(learner, params[learner])
+    one = Regressor(variant, n_jobs=1).fit(X, Y)
+    two = Regressor(variant, n_jobs=2).fit(X, Y)
+    assert two.threads_ == 2 and len(two.models_) == 5
+    if learner == "lightgbm":  # each model was built for one thread
+        assert all(f.regressor_.estimators_[0].get_params()["n_jobs"] == 1 for _, f in two.models_)
+    np.testing.assert_array_equal(one.predict(X), two.predict(X))
 
 
 def test_a_forest_predicts_on_one_thread_so_its_sum_is_the_same_every_run():

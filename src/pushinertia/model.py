@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -174,6 +175,14 @@ SMALL_FIT = 2000
 #: own there, so adding it leaves the method's four-output MORRF as it was
 JOINT = ("random_forest", "extra_trees")
 
+#: learners that fit one model per output (and take per-output parameter blocks). A fit runs
+#: their models side by side, one thread each: a one-thread model is the same to the last bit
+#: whatever the job's threads (a two-thread LightGBM is not), and it is a little faster (the
+#: best configuration's training at paper scale, noise 0.05: 53.1-53.6 s against 54.5-57.9 s
+#: one model after another on two threads; on a loaded machine, five bare LightGBM fits 18.4 s
+#: against 25.1 s, since OpenMP threads wait for each other)
+PER_OUTPUT = ("hist_gradient_boosting", "lightgbm")
+
 #: μ's own forest there has this share of the trees: μ is the side output, and a full forest
 #: would double the method's cost (paper scale, noise 0.05: 10 trees μ 8.1 % APD in 3.8 s,
 #: 5 trees 8.5 % in 2.4 s, against 4.7 s for the four-output forest)
@@ -243,11 +252,11 @@ class Regressor(RegressorMixin, BaseEstimator):
         names = self.variant.parameters
         if self.variant.learner in JOINT and "friction" in names:
             return [[j for j, p in enumerate(names) if p != "friction"], [names.index("friction")]]
-        if split_params(self.variant.learner, self.variant.params)[1]:
+        if self.variant.learner in PER_OUTPUT:
             return [[j] for j in range(len(names))]  # one model per output, each with its own block
         return [list(range(len(names)))]
 
-    def _model(self, columns: list[int]) -> TransformedTargetRegressor:
+    def _model(self, columns: list[int], threads: int) -> TransformedTargetRegressor:
         v = self.variant
         names = [v.parameters[j] for j in columns]
         logged = tuple(j for j, p in enumerate(names) if v.log_targets and p in LOG_SCALE)
@@ -256,28 +265,36 @@ class Regressor(RegressorMixin, BaseEstimator):
         alpha = params.pop(LINEAR_BASE, None)
         if v.learner in JOINT and names == ["friction"] and "n_estimators" in params:
             params["n_estimators"] = max(1, round(params["n_estimators"] * FRICTION_TREE_SHARE))
-        regressor = make_estimator(v.learner, params, self.threads_, self.seed)
+        regressor = make_estimator(v.learner, params, threads, self.seed)
         if alpha is not None:
             regressor = LinearBase(regressor, float(alpha))
         return TransformedTargetRegressor(regressor=regressor, transformer=transformer, check_inverse=False)
 
+    def _fit_group(self, X, Y, columns: list[int], threads: int):
+        # one output as a 1-D target: the forests warn on a column vector (the per-output
+        # learners are wrapped in MultiOutputRegressor, which wants 2-D)
+        one = len(columns) == 1 and self.variant.learner in JOINT
+        y = Y[:, columns[0]] if one else Y[:, columns]
+        # OpenMP's thread cap belongs to the calling thread: a worker of fit sets its own
+        with threadpool_limits(threads, user_api="openmp"):
+            fitted = self._model(columns, threads).fit(X, y)
+        if self.variant.learner in JOINT:
+            # a forest sums its trees in the order its threads finish: on one thread its
+            # predictions, and every table, are the same to the last bit each run
+            _one_thread(fitted)
+        return columns, fitted
+
     def fit(self, X, Y):
         X, Y = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
         began = time.perf_counter()
-        self.models_ = []
         self.threads_ = 1 if len(X) < SMALL_FIT else self.n_jobs
+        groups = self._groups()
         with threadpool_limits(self.threads_):
-            for columns in self._groups():
-                # one output as a 1-D target: the forests warn on a column vector (the
-                # per-output learners are wrapped in MultiOutputRegressor, which wants 2-D)
-                one = len(columns) == 1 and self.variant.learner in JOINT
-                y = Y[:, columns[0]] if one else Y[:, columns]
-                fitted = self._model(columns).fit(X, y)
-                if self.variant.learner in JOINT:
-                    # a forest sums its trees in the order its threads finish: on one thread
-                    # its predictions, and every table, are the same to the last bit each run
-                    _one_thread(fitted)
-                self.models_.append((columns, fitted))
+            if self.variant.learner in PER_OUTPUT and self.threads_ > 1:
+                with ThreadPoolExecutor(min(self.threads_, len(groups))) as pool:
+                    self.models_ = list(pool.map(lambda columns: self._fit_group(X, Y, columns, 1), groups))
+            else:
+                self.models_ = [self._fit_group(X, Y, columns, self.threads_) for columns in groups]
         self.fit_seconds_ = time.perf_counter() - began
         return self
 
