@@ -16,8 +16,8 @@ WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs", "profi
 #: left out of every copy: caches and build products of the checkout
 _IGNORED = shutil.ignore_patterns("__pycache__", "*.egg-info", "build", ".pytest_cache", ".ruff_cache")
 #: every product a user reads: both stores, the method's tables and predictions of each protocol
-#: kind. The reliability and SLURM runs build only these (half the tiny run's jobs); the
-#: comparisons go through the same rules, which test_workflow runs in full.
+#: kind. The reliability and SLURM runs build only these (half the tiny run's jobs) and compare
+#: them with the session's tiny run (tests/conftest.py), whose default targets include them all.
 PRODUCTS = (
     "results/sim/pushes.h5",
     "results/mcube/pushes.h5",
@@ -52,6 +52,13 @@ def snakemake(*args: str, cwd: Path, timeout: float = 900) -> subprocess.Complet
     return subprocess.run(
         [sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout
     )
+
+
+def product_digests(work: Path) -> dict[str, str]:
+    """sha256 of every PRODUCTS file of a run, byte for byte."""
+    import hashlib
+
+    return {p: hashlib.sha256((work / p).read_bytes()).hexdigest() for p in PRODUCTS}
 
 
 #: columns that hold measured times: they differ from run to run by nature

@@ -1,11 +1,13 @@
-"""Shared fixtures: one-row push plans and cached short simulated pushes."""
+"""Shared fixtures: one-row push plans, cached short simulated pushes, and the tiny workflow run."""
 
 from __future__ import annotations
 
 import functools
+from pathlib import Path
 
 import pandas as pd
 import pytest
+from _workflow import copy_workflow, product_digests, result_digests, snakemake
 
 from pushinertia import signals, simulate
 
@@ -72,3 +74,31 @@ def simulated():
 def push_row():
     """The make_push factory, for tests that call simulate_push themselves."""
     return make_push
+
+
+#: the tiny run's digests as tiny_run built them, by its path
+_AS_BUILT: dict[Path, dict[str, dict[str, str]]] = {}
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory) -> Path:
+    """A copy of the workflow run on config/test.yaml, as `snakemake --cores 2` would run it.
+
+    One per session: test_workflow reads it, test_reliability and test_slurm compare their runs
+    with it (tiny_digests).
+    """
+    work = copy_workflow(tmp_path_factory.mktemp("tiny"))
+    result = snakemake("--cores", "2", "--configfile", "config/test.yaml", cwd=work)
+    assert result.returncode == 0, result.stderr[-4000:]
+    _AS_BUILT[work] = {"products": product_digests(work), "results": result_digests(work)}
+    return work
+
+
+@pytest.fixture(scope="session")
+def tiny_digests(tiny_run) -> dict[str, dict[str, str]]:
+    """The tiny run's "products" (product_digests) and "results" (result_digests), as built.
+
+    Taken before any test reads the run: test_workflow's later tests add outputs to it and
+    re-ingest its M-Cube store, and the comparisons must not depend on the modules' order.
+    """
+    return _AS_BUILT[tiny_run]

@@ -1,8 +1,11 @@
-"""Deterministic, resumable runs: a killed run finishes only what is missing, with the same result."""
+"""Deterministic, resumable runs: a killed run finishes only what is missing, with the same result.
+
+Both tests compare their run's PRODUCTS byte for byte with the session's tiny run (tests/conftest.py),
+the first unbroken run.
+"""
 
 from __future__ import annotations
 
-import hashlib
 import os
 import re
 import signal
@@ -12,23 +15,11 @@ import time
 from pathlib import Path
 
 import pytest
-from _workflow import PRODUCTS, copy_workflow, snakemake
+from _workflow import PRODUCTS, copy_workflow, product_digests, snakemake
 
 pytestmark = pytest.mark.workflow
 
 TINY = ("--configfile", "config/test.yaml")
-
-
-def digests(work: Path) -> dict[str, str]:
-    return {p: hashlib.sha256((work / p).read_bytes()).hexdigest() for p in PRODUCTS}
-
-
-@pytest.fixture(scope="module")
-def unbroken(tmp_path_factory) -> Path:
-    work = copy_workflow(tmp_path_factory.mktemp("unbroken"))
-    result = snakemake("--cores", "2", *PRODUCTS, *TINY, cwd=work)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return work
 
 
 def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
@@ -62,14 +53,17 @@ def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
     pytest.fail("the run ended before the kill: no shard had finished in time")
 
 
-def test_two_unbroken_runs_give_byte_identical_stores_and_tables(unbroken, tmp_path):
+def test_two_unbroken_runs_give_byte_identical_stores_and_tables(tiny_digests, tmp_path):
+    # the tiny run (every default target) is the first; this one builds only PRODUCTS
     again = copy_workflow(tmp_path / "again")
     result = snakemake("--cores", "2", *PRODUCTS, *TINY, cwd=again)
     assert result.returncode == 0, result.stderr[-4000:]
-    assert digests(again) == digests(unbroken)
+    assert product_digests(again) == tiny_digests["products"]
 
 
-def test_run_killed_mid_simulation_resumes_only_the_missing_shards_with_the_same_result(unbroken, tmp_path):
+def test_run_killed_mid_simulation_resumes_only_the_missing_shards_with_the_same_result(
+    tiny_digests, tmp_path
+):
     # Six shards instead of two: a push's data must not depend on the shard count, and the kill
     # has shards to miss.
     work = copy_workflow(tmp_path / "killed")
@@ -85,4 +79,4 @@ def test_run_killed_mid_simulation_resumes_only_the_missing_shards_with_the_same
     log = resumed.stdout + resumed.stderr
     again = set(re.findall(r"output: results/sim/shards/(\S+)\.h5", log))
     assert again == {f"{k}-of-6" for k in range(1, 7)} - done, f"simulated again {again}, done {done}"
-    assert digests(work) == digests(unbroken)
+    assert product_digests(work) == tiny_digests["products"]

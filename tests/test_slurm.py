@@ -1,5 +1,6 @@
 """The SLURM profile, for real: the tiny config's products built on a one-node SLURM cluster on this
-host are byte-identical (tables and predictions) to a local build.
+host are byte-identical (every table and prediction file the cluster run writes) to the same files
+of the session's local tiny run (tests/conftest.py).
 
 The cluster (munged, slurmctld, slurmd) is brought up by tests/slurm/start.sh, which needs root
 and the Debian packages `slurm-wlm munge`; if it cannot bring the node up, the test fails with
@@ -46,17 +47,21 @@ def _start(*args: str, cwd: Path, log: Path) -> subprocess.Popen:
     )
 
 
+def _stop(process: subprocess.Popen) -> None:
+    # SIGINT: Snakemake cancels its SLURM jobs (scancel) before it exits
+    os.killpg(process.pid, signal.SIGINT)
+    try:
+        process.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+
+
 def _wait(process: subprocess.Popen, log: Path, what: str) -> str:
     try:
         process.wait(timeout=TIMEOUT_S)
     except subprocess.TimeoutExpired:
-        # SIGINT: Snakemake cancels its SLURM jobs (scancel) before it exits
-        os.killpg(process.pid, signal.SIGINT)
-        try:
-            process.wait(timeout=60)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
+        _stop(process)
         pytest.fail(f"{what} did not finish in {TIMEOUT_S} s:\n{log.read_text()[-6000:]}")
     text = log.read_text()
     assert process.returncode == 0, f"{what} failed ({process.returncode}):\n{text[-6000:]}"
@@ -99,13 +104,11 @@ def slurm_cluster():
 
 
 @pytest.fixture(scope="module")
-def local_and_slurm_runs(slurm_cluster, tmp_path_factory) -> tuple[Path, Path, str]:
-    """The tiny config's products built locally and through profiles/slurm, side by side."""
+def slurm_run(slurm_cluster, request, tmp_path_factory) -> tuple[Path, str]:
+    """The tiny config's products built through profiles/slurm: the copy and the run's log."""
     base = tmp_path_factory.mktemp("slurm")
-    local = copy_workflow(base / "local")
     cluster = copy_workflow(base / "cluster")
-    # The cluster run mostly waits (submission, status checks), so both runs go at once.
-    slurm_run = _start(
+    process = _start(
         "--profile",
         "profiles/slurm",
         "--workflow-profile",
@@ -116,18 +119,19 @@ def local_and_slurm_runs(slurm_cluster, tmp_path_factory) -> tuple[Path, Path, s
         cwd=cluster,
         log=base / "cluster.log",
     )
-    local_run = _start("--cores", "2", *PRODUCTS, *CONFIG, cwd=local, log=base / "local.log")
-    _wait(local_run, base / "local.log", "the local run")
-    log = _wait(slurm_run, base / "cluster.log", "the SLURM run")
-    return local, cluster, log
+    # The cluster run mostly waits (submission, status checks): if this session has not built
+    # the tiny run yet, it is built meanwhile.
+    try:
+        request.getfixturevalue("tiny_digests")
+    except BaseException:
+        _stop(process)
+        raise
+    log = _wait(process, base / "cluster.log", "the SLURM run")
+    return cluster, log
 
 
-def _outputs(work: Path) -> dict[str, str]:
-    return result_digests(work)
-
-
-def test_slurm_run_submits_every_job_to_slurm(local_and_slurm_runs):
-    _, cluster, log = local_and_slurm_runs
+def test_slurm_run_submits_every_job_to_slurm(slurm_run):
+    cluster, log = slurm_run
     submitted = log.count("has been submitted with SLURM jobid")
     finished = [line for line in log.splitlines() if line.startswith("Finished jobid:")]
     rules = [line for line in finished if "(Rule: all)" not in line]
@@ -143,12 +147,15 @@ def test_slurm_run_submits_every_job_to_slurm(local_and_slurm_runs):
     assert "Nothing to be done" in dry.stdout + dry.stderr, dry.stdout + dry.stderr
 
 
-def test_slurm_run_tables_and_predictions_equal_the_local_run(local_and_slurm_runs):
-    local, cluster, _ = local_and_slurm_runs
-    expected = _outputs(local)
-    assert set(p for p in PRODUCTS if p.endswith(".csv")) <= set(expected)
-    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in expected)
-    got = _outputs(cluster)
-    assert sorted(got) == sorted(expected)
-    differ = [name for name in expected if got[name] != expected[name]]
-    assert not differ, f"differ between the local and the SLURM run: {differ}"
+def test_slurm_run_tables_and_predictions_equal_the_tiny_run(slurm_run, tiny_digests):
+    cluster, _ = slurm_run
+    got = result_digests(cluster)
+    assert set(p for p in PRODUCTS if p.endswith(".csv")) <= set(got)
+    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in got)
+    # the tiny run builds every default target, more than PRODUCTS: compare the files the
+    # cluster run wrote, each of which the tiny run must have too
+    expected = tiny_digests["results"]
+    missing = sorted(set(got) - set(expected))
+    assert not missing, f"written by the SLURM run, not by the tiny run: {missing}"
+    differ = [name for name in got if got[name] != expected[name]]
+    assert not differ, f"differ between the tiny run and the SLURM run: {differ}"

@@ -11,17 +11,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from _workflow import ROOT, copy_workflow
+from _workflow import ROOT
 from _workflow import snakemake as _snakemake
 
-
-@pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory) -> Path:
-    """A copy of the workflow run on config/test.yaml, as `snakemake --cores 2` would run it."""
-    work = copy_workflow(tmp_path_factory.mktemp("tiny"))
-    result = _snakemake("--cores", "2", "--configfile", "config/test.yaml", cwd=work)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return work
+# tiny_run: tests/conftest.py (one per session, shared with test_reliability and test_slurm)
 
 
 def test_lint_is_clean():
