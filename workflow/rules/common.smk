@@ -74,6 +74,19 @@ def _variant(learner, feature_set, log_targets, calibration_folds):
     }
 
 
+def train_threads(wildcards):
+    """Two threads for the configured model's training, one for every other fit.
+
+    Two one-thread jobs side by side keep both cores busier than one job on two: a fitting
+    job's reading, predicting and writing run on one thread, and the 20:07 run's train and
+    evaluate jobs used 1.0-1.7 of their 2 cores. The configured model's 10-fold CV is the step
+    the issue's speed target times, and its forest's trees fit two at a time. A model's
+    predictions do not depend on its job's threads (pushinertia.model: forests predict on one
+    thread, per-output learners fit one thread per output).
+    """
+    return 2 if wildcards.variant == "model" else 1
+
+
 def variant_spec(name):
     """An estimator variant by its wildcard name: model (the configured estimator, the
     method's MORRF by default), best (compare.best), baseline (the training mean),

@@ -26,7 +26,7 @@ rule train:
         "results/benchmarks/train/{dataset}_{variant}_noise{noise}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
-    threads: 2
+    threads: train_threads
     resources:
         mem_mb=4000,
         runtime=60,
@@ -65,7 +65,8 @@ rule evaluate:
         "results/benchmarks/evaluate/{dataset}_{protocol}_{variant}_noise{noise}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
-    threads: 2
+    # one thread: see train_threads
+    threads: 1
     resources:
         mem_mb=4000,
         runtime=60,
