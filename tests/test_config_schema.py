@@ -74,12 +74,24 @@ def test_shipped_configs_validate(path):
     assert checked == config
 
 
-def _leaves(schema: dict, prefix: tuple[str, ...] = ()):
+def _resolve(root: dict, sub: dict) -> dict:
+    """A subschema with its local $ref ("#/$defs/<name>") followed."""
+    while "$ref" in sub:
+        node = root
+        for key in sub["$ref"].removeprefix("#/").split("/"):
+            node = node[key]
+        sub = node
+    return sub
+
+
+def _leaves(schema: dict, prefix: tuple[str, ...] = (), root: dict | None = None):
     """(path, subschema) for every non-object property below schema."""
+    root = schema if root is None else root
     for key, sub in schema.get("properties", {}).items():
         path = prefix + (key,)
+        sub = _resolve(root, sub)
         if sub.get("type") == "object" and "properties" in sub:
-            yield from _leaves(sub, path)
+            yield from _leaves(sub, path, root)
         elif sub.get("type") != "object":
             yield path, sub
 

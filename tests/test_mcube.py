@@ -450,6 +450,20 @@ def test_push_ids_depend_on_the_surface_and_shape_never_on_the_shard_count(tmp_p
     assert group * protocol.GROUP_ID_STRIDE in whole.pushes["push_id"].tolist()
 
 
+def test_files_in_the_dataset_format_that_are_not_the_dataset_are_named_so(tmp_path):
+    root = tmp_path / "root"
+    name = push_name("abs", "rect1", s=0.4)
+    write_push(root, name, named_streams(name, duration_s=0.2))
+    settings = ingest.IngestSettings(rate_hz=RATE)
+    real, _ = ingest.build_shard(root, 0, 1, settings)
+    plates, _ = ingest.build_shard(root, 0, 1, settings, dataset="sim_plates")
+    assert real.pushes["dataset"].tolist() == ["mcube"] and real.attrs["dataset"] == "mcube"
+    assert plates.pushes["dataset"].tolist() == ["sim_plates"] and plates.attrs["dataset"] == "sim_plates"
+    assert plates.attrs["source"] == f"simulated in the format of: {real.attrs['source']}"
+    columns = [c for c in real.pushes.columns if c != "dataset"]
+    pd.testing.assert_frame_equal(plates.pushes[columns], real.pushes[columns])
+
+
 def test_accelerating_pushes_are_skipped_by_default_and_kept_on_request(tmp_path):
     root = tmp_path / "root"
     write_push(root, push_name(speed=20), streams(Motion(duration_s=0.2)))

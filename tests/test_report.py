@@ -217,10 +217,11 @@ def test_the_mcube_section_shows_the_self_check_figures_and_the_ingest_rate(tmp_
     groups.to_csv(groups_csv, index=False)
     columns = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time"
     bench = []
-    for k in range(2):
-        path = tmp_path / "results" / "benchmarks" / "mcube_ingest" / f"{k + 1}-of-2.tsv"
+    # two shards of the M-Cube set, and one of the simulated plates, whose time is not the set's
+    for mset, k, seconds in (("mcube", 1, 2.0), ("mcube", 2, 2.0), ("sim_plates", 1, 50.0)):
+        path = tmp_path / "results" / "benchmarks" / "mcube_ingest" / mset / f"{k}-of-2.tsv"
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(f"{columns}\n2.0\t0:00:02\t100\t1\t1\t1\t0\t0\t50\t1.5\n")
+        path.write_text(f"{columns}\n{seconds}\t0:00:02\t100\t1\t1\t1\t0\t0\t50\t1.5\n")
         bench.append(str(path))
     assert report.mcube_ingest_rate(groups, bench) == (8, pytest.approx(2.0))
     out = tmp_path / "report.html"

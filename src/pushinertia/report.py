@@ -338,12 +338,9 @@ def mcube_ingest_rate(self_check: pd.DataFrame, benchmarks: list[str]) -> tuple[
     """(files read, files per second of ingest-shard wall time) from the self-check table and the
     mcube_ingest benchmarks; NaN rate without benchmarks."""
     n_files = int((self_check["n_files"] + self_check["n_skipped"]).sum())
-    # the M-Cube dataset's own jobs: results/benchmarks/mcube_ingest[/mcube]/<shard>.tsv
-    ours = [
-        p
-        for p in benchmarks
-        if benchmark_rule(p) == "mcube_ingest" and Path(p).parent.name in {"mcube_ingest", "mcube"}
-    ]
+    # the M-Cube dataset's own jobs, results/benchmarks/mcube_ingest/mcube/<shard>.tsv, not the
+    # simulated plates' (mcube_ingest/sim_plates/), which the same rule reads
+    ours = [p for p in benchmarks if benchmark_rule(p) == "mcube_ingest" and Path(p).parent.name == "mcube"]
     summary = benchmark_summary(ours)
     seconds = float(summary["wall_s"].sum())
     return n_files, (n_files / seconds if seconds > 0 else float("nan"))

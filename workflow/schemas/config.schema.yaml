@@ -11,6 +11,17 @@ description: >-
   Relations between keys (grid min <= max, savgol_polyorder < savgol_window,
   savgol_window odd, length_m > lateral travel) cannot be expressed here and are
   checked by the code that uses them.
+$defs:
+  per_output:
+    description: >-
+      Per-output overrides of a one-model-per-output learner's block (output name ->
+      parameters), e.g. fewer trees for an output that needs fewer. Unit: none (mapping).
+    type: object
+    propertyNames:
+      enum: [mass, inertia, com_x, com_y, friction]
+    additionalProperties:
+      type: object
+
 type: object
 additionalProperties: false
 required: [datasets, seed, cube_grid, cube_insert, sim_plates, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
@@ -551,15 +562,7 @@ properties:
             description: "scikit-learn HistGradientBoostingRegressor, one per output."
             type: object
             properties:
-              outputs:
-                description: >-
-                  Per-output overrides of this block (output name -> parameters), e.g. fewer
-                  trees for an output that needs fewer. Unit: none (mapping).
-                type: object
-                propertyNames:
-                  enum: [mass, inertia, com_x, com_y, friction]
-                additionalProperties:
-                  type: object
+              outputs: {$ref: "#/$defs/per_output"}
           lightgbm:
             description: "LightGBM LGBMRegressor, one per output."
             type: object
@@ -572,15 +575,7 @@ properties:
                 type: [number, "null"]
                 exclusiveMinimum: 0
                 default: null
-              outputs:
-                description: >-
-                  Per-output overrides of this block (output name -> parameters), e.g. fewer
-                  trees for an output that needs fewer. Unit: none (mapping).
-                type: object
-                propertyNames:
-                  enum: [mass, inertia, com_x, com_y, friction]
-                additionalProperties:
-                  type: object
+              outputs: {$ref: "#/$defs/per_output"}
 
   compare:
     description: "The comparisons the report shows beside Tables I and II."

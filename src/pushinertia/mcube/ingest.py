@@ -336,12 +336,16 @@ def build_group(
     settings: IngestSettings,
     objects_csv: str | Path = geo.DEFAULT_OBJECTS_CSV,
     surfaces_csv: str | Path = DEFAULT_SURFACES_CSV,
+    dataset: str = DATASET,
 ) -> tuple[PushStore, IngestResult]:
     """The push store of one surface × shape (protocol.GROUPS[group]) of an M-Cube copy at root.
 
     push_id = group × GROUP_ID_STRIDE + the file's rank among the group's files sorted by name,
     so ids are unique across groups and do not depend on which others exist. Raises
     ConventionError (see `convention_check`).
+
+    dataset : the store's dataset name: mcube, or another for files in the dataset's format
+        that are not the dataset (sim_plates, the plates simulated here), whose source says so.
     """
     surface, shape = GROUPS[group]
     objects = geo.load_objects(objects_csv)
@@ -361,6 +365,7 @@ def build_group(
             skipped.append((entry.label, surface, shape, skip.category, skip.reason))
             continue
         row["push_id"] = group * GROUP_ID_STRIDE + rank
+        row["dataset"] = dataset
         rows.append(row)
         recordings.append({k: v.astype(np.float32) for k, v in recording.items()})  # as stored
         checks.append(
@@ -369,8 +374,9 @@ def build_group(
     columns = [c for c in PUSH_COLUMNS if c not in ("offset", "n_samples")]
     kinds = {"i": "int64", "f": "float64", "s": object}
     pushes = pd.DataFrame(rows, columns=columns).astype({c: kinds[PUSH_COLUMNS[c]] for c in columns})
+    source = SOURCE if dataset == DATASET else f"simulated in the format of: {SOURCE}"
     store = from_recordings(
-        pushes, recordings, {"dataset": DATASET, "source": SOURCE, "rate_hz": settings.rate_hz}
+        pushes, recordings, {"dataset": dataset, "source": source, "rate_hz": settings.rate_hz}
     )
     result = IngestResult(
         n_found=len(found),
@@ -390,12 +396,14 @@ def build_shard(
     objects_csv: str | Path = geo.DEFAULT_OBJECTS_CSV,
     surfaces_csv: str | Path = DEFAULT_SURFACES_CSV,
     groups: list[int] | None = None,
+    dataset: str = DATASET,
 ) -> tuple[PushStore, IngestResult]:
     """The push store of ingest shard `shard` of `n_shards` (protocol.shard_groups), or of the
-    given group indices: its groups' stores merged, their results combined."""
+    given group indices: its groups' stores merged, their results combined (dataset: as in
+    build_group)."""
     stores, results = [], []
     for group in shard_groups(shard, n_shards) if groups is None else groups:
-        store, result = build_group(root, group, settings, objects_csv, surfaces_csv)
+        store, result = build_group(root, group, settings, objects_csv, surfaces_csv, dataset)
         stores.append(store)
         results.append(result)
     return merge_stores(stores), combine_results(results)

@@ -35,12 +35,14 @@ def mcube_ingest_shard(
     dataset : the store's dataset name (mcube; sim_plates for the simulated plates).
     """
     shard_store, result = mcube_ingest.build_shard(
-        root, shard, n_shards, mcube_ingest.IngestSettings(**settings), objects_csv, surfaces_csv
+        root,
+        shard,
+        n_shards,
+        mcube_ingest.IngestSettings(**settings),
+        objects_csv,
+        surfaces_csv,
+        dataset=dataset,
     )
-    shard_store.pushes["dataset"] = dataset
-    shard_store.attrs["dataset"] = dataset
-    if dataset != mcube_ingest.DATASET:  # the plates simulated here, in the dataset's format
-        shard_store.attrs["source"] = f"simulated in the format of: {shard_store.attrs.get('source', '')}"
     store.write_store(out_h5, shard_store)
     result.checks.to_csv(out_checks_csv, index=False)
     result.skipped.to_csv(out_skipped_csv, index=False)
