@@ -66,6 +66,8 @@ def trained(tmp_path_factory) -> dict[str, Path]:
         str(model),
         str(card_path(model)),
         str(work / "cv.csv"),
+        str(work / "paper.csv"),
+        str(work / "paper_fits.csv"),
         VARIANT,
         SETTINGS,
         1,
@@ -75,6 +77,24 @@ def trained(tmp_path_factory) -> dict[str, Path]:
         "best",
     )
     return {"work": work, "store": store_h5, "features": features_h5, "folds": folds_csv, "model": model}
+
+
+def test_train_predicts_the_test_pushes_as_the_saved_bundle_does(trained):
+    """Rule train writes the paper protocol's predictions itself: they must be those of the
+    bundle it saved, read back, for exactly the split's test pushes."""
+    written = pd.read_csv(trained["work"] / "paper.csv")
+    folds = pd.read_csv(trained["folds"])
+    test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+    assert len(test) and sorted(written["push_id"].unique()) == sorted(test)
+    assert (written[["fold", "protocol", "variant"]] == [-1, "paper", "best"]).all(axis=None)
+    pushes = store.read_store(trained["store"], samples=False).pushes
+    again = evaluation.predict_test(
+        joblib.load(trained["model"]), store.read_frame(trained["features"]), pushes, test
+    )
+    assert any(c.startswith("lo_") for c in again.columns)
+    pd.testing.assert_frame_equal(written[list(again.columns)], again, check_dtype=False)
+    fits = pd.read_csv(trained["work"] / "paper_fits.csv")
+    assert -1 in fits["fold"].tolist()  # the final fit is recorded
 
 
 def _csv(path: Path, recording: dict) -> Path:

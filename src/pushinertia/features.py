@@ -121,20 +121,16 @@ def store_features(
     feature_sets. Noise is drawn per push from its stored seed, so a push's features do not
     depend on the other pushes in the store.
     """
-    rows, ids = [], []
     began = time.perf_counter()
     pushes = store.pushes
-    for row in np.flatnonzero(pushes["status"].to_numpy() == "ok"):
-        rows.append(
-            push_features(
-                store.recording(row),
-                float(pushes["face_angle_rad"].iat[row]),
-                settings,
-                noise_level,
-                int(pushes["seed"].iat[row]),
-            )
-        )
-        ids.append(int(pushes["push_id"].iat[row]))
+    usable = np.flatnonzero(pushes["status"].to_numpy() == "ok")
+    faces = pushes["face_angle_rad"].to_numpy(float)[usable]
+    seeds = pushes["seed"].to_numpy()[usable]
+    ids = pushes["push_id"].to_numpy()[usable].tolist()
+    rows = [
+        push_features(recording, float(face), settings, noise_level, int(seed))
+        for recording, face, seed in zip(store.recordings(usable), faces, seeds, strict=True)
+    ]
     log.info("features of %d pushes in %.1f s", len(ids), time.perf_counter() - began)
     names = settings.names
     frame = pd.DataFrame(np.asarray(rows).reshape(len(ids), len(names)), columns=names)

@@ -101,9 +101,20 @@ class PushStore:
 
     def recording(self, row: int) -> dict[str, np.ndarray]:
         """The samples of the push in metadata row `row` (a view, not a copy)."""
-        start = int(self.pushes["offset"].iat[row])
-        stop = start + int(self.pushes["n_samples"].iat[row])
-        return {name: values[start:stop] for name, values in self.samples.items()}
+        return next(self.recordings([row]))
+
+    def recordings(self, rows) -> Iterator[dict[str, np.ndarray]]:
+        """The samples of the pushes in metadata rows `rows`, in that order (views).
+
+        Reads the offsets once: pandas' per-row lookups cost a features pass more than
+        slicing the samples.
+        """
+        offsets = self.pushes["offset"].to_numpy()
+        counts = self.pushes["n_samples"].to_numpy()
+        for row in rows:
+            start = int(offsets[row])
+            stop = start + int(counts[row])
+            yield {name: values[start:stop] for name, values in self.samples.items()}
 
 
 def from_recordings(pushes: pd.DataFrame, recordings: list[dict], attrs: dict) -> PushStore:

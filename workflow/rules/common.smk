@@ -58,6 +58,9 @@ if MODEL["learner"] == "constant":
         "config key model.learner: 'constant' is the baseline, not a model"
     )
 PROTOCOLS = COMPARE["protocols"]
+# the protocols rule evaluate fits folds for; the paper protocol's test set is predicted by
+# rule train, with the model it saves
+HELDOUT_PROTOCOLS = ["heldout_objects", "heldout_friction", "heldout_mass"]
 # the report's headline configurations, and the baseline computed the same way
 CONFIGURATIONS = ["model", "best"]
 HEADLINE = CONFIGURATIONS + ["baseline"]
@@ -154,7 +157,7 @@ wildcard_constraints:
     scatteritem=r"[0-9]+-of-[0-9]+",
     name=r"[A-Za-z0-9_.-]+",
     noise=r"[0-9.]+",
-    protocol="|".join(["paper", "heldout_objects", "heldout_friction", "heldout_mass"]),
+    protocol="|".join(["paper", *HELDOUT_PROTOCOLS]),
     variant=r"model|best|baseline|learner_[a-z_]+|features_[a-z0-9_]+",
     comparison="protocols|learners|ablation",
     table="|".join(SHEET["table"]),
@@ -239,14 +242,6 @@ def noise_level(wildcards):
 
 def variant_params(wildcards):
     return variant_spec(wildcards.variant)
-
-
-def evaluate_model(wildcards):
-    """The paper protocol predicts the test set with the trained bundle; the held-out
-    protocols fit their own folds."""
-    if wildcards.protocol != "paper":
-        return []
-    return f"results/models/{wildcards.dataset}/{wildcards.variant}/noise{wildcards.noise}.joblib"
 
 
 def cross_model(wildcards):
@@ -443,7 +438,9 @@ def benchmark_files():
     )
     keys = evaluation_keys()
     files += [
-        f"results/benchmarks/evaluate/{d}_{p}_{v}_noise{n}.tsv" for d, p, v, n in keys
+        f"results/benchmarks/evaluate/{d}_{p}_{v}_noise{n}.tsv"
+        for d, p, v, n in keys
+        if p != "paper"
     ]
     files += sorted(
         {

@@ -1,5 +1,6 @@
-# Estimators: the paper protocol's cross-validation and final fit (train), the predictions of
-# every protocol with their conformal intervals (evaluate); `variant` names the configuration.
+# Estimators: the paper protocol's cross-validation, final fit and test predictions (train),
+# the held-out protocols' fits and predictions (evaluate), each with conformal intervals;
+# `variant` names the configuration.
 
 
 rule train:
@@ -20,6 +21,18 @@ rule train:
                 "noise": "{noise}",
             },
         ),
+        predictions=report(
+            "results/evaluations/{dataset}/paper/{variant}/noise{noise}.csv",
+            caption="../report/predictions.rst",
+            category="Predictions",
+            labels={
+                "dataset": "{dataset}",
+                "protocol": "paper",
+                "variant": "{variant}",
+                "noise": "{noise}",
+            },
+        ),
+        fits="results/evaluations/{dataset}/paper/{variant}/noise{noise}_fits.csv",
     log:
         "results/logs/train/{dataset}_{variant}_noise{noise}.log",
     benchmark:
@@ -45,7 +58,6 @@ rule evaluate:
         features="results/features/{dataset}/noise{noise}.h5",
         pushes="results/{dataset}/pushes.h5",
         folds="results/{dataset}/folds/{protocol}.csv",
-        model=evaluate_model,
     output:
         predictions=report(
             "results/evaluations/{dataset}/{protocol}/{variant}/noise{noise}.csv",
@@ -63,6 +75,8 @@ rule evaluate:
         "results/logs/evaluate/{dataset}_{protocol}_{variant}_noise{noise}.log",
     benchmark:
         "results/benchmarks/evaluate/{dataset}_{protocol}_{variant}_noise{noise}.tsv"
+    wildcard_constraints:
+        protocol="|".join(HELDOUT_PROTOCOLS),
     conda:
         "../../envs/pushinertia.yaml"
     # one thread: see train_threads

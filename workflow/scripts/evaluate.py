@@ -9,7 +9,6 @@ if __name__ == "__main__":
         features_h5=snakemake.input.features,
         store_h5=snakemake.input.pushes,
         folds_csv=snakemake.input.folds,
-        model_file=snakemake.input.model or None,
         out_csv=snakemake.output.predictions,
         out_fits_csv=snakemake.output.fits,
         variant=dict(snakemake.params.variant),

@@ -12,6 +12,8 @@ if __name__ == "__main__":
         out_model=snakemake.output.model,
         out_card=snakemake.output.card,
         out_cv_csv=snakemake.output.cv,
+        out_csv=snakemake.output.predictions,
+        out_fits_csv=snakemake.output.fits,
         variant=dict(snakemake.params.variant),
         settings=dict(snakemake.params.settings),
         threads=snakemake.threads,

@@ -189,10 +189,11 @@ def _collision_shape(client: int, spec: geo.ObjectSpec, workdir: Path) -> int:
     if spec.kind != "butterfly":
         points = [(x, y, z) for x, y in geo.outline(spec, n_points=96) for z in (-half, half)]
         return pb.createCollisionShape(pb.GEOM_MESH, vertices=points, physicsClientId=client)
-    files = []
-    for k, piece in enumerate(convex_strips(geo.vertices(spec))):
-        files.append(str(workdir / f"{spec.shape}_{k}.obj"))
-        _prism_obj(Path(files[-1]), piece, half)
+    files = sorted(str(f) for f in workdir.glob(f"{spec.shape}_*.obj"))
+    if not files:  # written once per run: the strips cost a tenth of a butterfly push
+        for k, piece in enumerate(convex_strips(geo.vertices(spec))):
+            files.append(str(workdir / f"{spec.shape}_{k:02d}.obj"))
+            _prism_obj(Path(files[-1]), piece, half)
     return pb.createCollisionShapeArray(
         [pb.GEOM_MESH] * len(files),
         fileNames=files,
@@ -261,26 +262,21 @@ def simulate_push(client: int, push, spec: geo.ObjectSpec, params: SynthParams, 
     duration = proto.REST_S + proto.push_duration_s(info) + p.end_rest_s
     n_steps = int(np.ceil(duration / p.timestep_s))
     travel = proto.rod_travel_m(info, np.arange(1, n_steps + 1) * p.timestep_s - proto.REST_S)
-    rows = np.empty((n_steps, 10))
-    for step in range(n_steps):
-        target = start + inward * travel[step]
-        pb.changeConstraint(
-            constraint, [target[0], target[1], height], maxForce=p.max_force_n, physicsClientId=client
-        )
+    # the rod's targets all at once, and the rows as tuples: numpy per step costs a third as
+    # much as the physics step at 500 Hz
+    targets = (start + inward * travel[:, None]).tolist()
+    rows = []
+    for step, (x, y) in enumerate(targets):
+        pb.changeConstraint(constraint, [x, y, height], maxForce=p.max_force_n, physicsClientId=client)
         pb.stepSimulation(physicsClientId=client)
         tip = pb.getBasePositionAndOrientation(rod, physicsClientId=client)[0]
         fx, fy, moment, _ = contact_wrench(client, body, rod, tip[0], tip[1])
-        rows[step] = (
-            (step + 1) * p.timestep_s,
-            tip[0],
-            tip[1],
-            0.0,
-            *tracked_pose(client, body, spec),
-            fx,
-            fy,
-            moment,
+        rows.append(
+            ((step + 1) * p.timestep_s, tip[0], tip[1], 0.0)
+            + tracked_pose(client, body, spec)
+            + (fx, fy, moment)
         )
-    return rows
+    return np.array(rows, dtype=float).reshape(n_steps, 10)
 
 
 # ----------------------------------------------------------------------------- as the sensors wrote it

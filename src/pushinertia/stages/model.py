@@ -37,6 +37,8 @@ def train(
     out_model: str,
     out_card: str,
     out_cv_csv: str,
+    out_csv: str,
+    out_fits_csv: str,
     variant: dict,
     settings: dict,
     threads: int,
@@ -46,7 +48,12 @@ def train(
     name: str,
 ) -> None:
     """Cross-validate one variant on the paper protocol, fit it on the training set, save it
-    with its model card."""
+    with its model card, and predict the protocol's test pushes (with their intervals).
+
+    The test predictions are the paper protocol's evaluation. They are made here, by the bundle
+    just saved, rather than by a job of their own: at paper scale that job was two seconds of
+    imports and reading for a fraction of a second of predicting, forty times a run.
+    """
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
     spec, calibration_folds = _variant(variant)
     settings = feats.FeatureSettings.from_dict(settings)
@@ -63,6 +70,15 @@ def train(
     cv.insert(0, "variant", name)
     cv.insert(0, "dataset", pushes["dataset"].iat[0] if len(pushes) else "")
     cv.to_csv(out_cv_csv, index=False)
+    _write_predictions(
+        _test_predictions(bundle, frame, pushes, folds),
+        bundle.fits,
+        out_csv,
+        out_fits_csv,
+        protocol="paper",
+        variant=name,
+        noise_level=noise_level,
+    )
     trained = folds.loc[folds["role"] != "test", "push_id"]
     meta = pushes.set_index("push_id").loc[trained]
     values = cards.domain_values(
@@ -91,7 +107,6 @@ def evaluate(
     features_h5: str,
     store_h5: str,
     folds_csv: str,
-    model_file: str | None,
     out_csv: str,
     out_fits_csv: str,
     variant: dict,
@@ -102,22 +117,29 @@ def evaluate(
     noise_level: float,
     name: str,
 ) -> None:
-    """Predictions with intervals for the pushes a protocol tests: the paper's test set by the
-    trained bundle, or every held-out fold by a model fitted without it."""
+    """Predictions with intervals for every held-out fold of a protocol, each by a model fitted
+    without it (the paper protocol's test predictions come from train)."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
-    if protocol == "paper":
-        bundle = load_model(model_file)
-        test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
-        preds = evaluation.predict_test(bundle, frame, pushes, test)
-        preds.insert(1, "fold", -1)
-        fits = bundle.fits
-    else:
-        spec, _ = _variant(variant)
-        preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage)
-    preds = _label(preds, protocol=protocol, variant=name, noise_level=noise_level)
-    preds.to_csv(out_csv, index=False)
+    spec, _ = _variant(variant)
+    preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage)
+    _write_predictions(
+        preds, fits, out_csv, out_fits_csv, protocol=protocol, variant=name, noise_level=noise_level
+    )
+
+
+def _test_predictions(bundle, frame: pd.DataFrame, pushes: pd.DataFrame, folds: pd.DataFrame) -> pd.DataFrame:
+    test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+    preds = evaluation.predict_test(bundle, frame, pushes, test)
+    preds.insert(1, "fold", -1)
+    return preds
+
+
+def _write_predictions(
+    preds: pd.DataFrame, fits: list[dict], out_csv: str, out_fits_csv: str, **labels
+) -> None:
+    _label(preds, **labels).to_csv(out_csv, index=False)
     pd.DataFrame(fits).to_csv(out_fits_csv, index=False)
-    log.info("%s/%s: %d pushes predicted", protocol, name, len(preds))
+    log.info("%s/%s: %d pushes predicted", labels["protocol"], labels["variant"], len(preds))
 
 
 def cross_test(
