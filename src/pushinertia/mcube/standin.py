@@ -190,7 +190,7 @@ def _collision_shape(client: int, spec: geo.ObjectSpec, workdir: Path) -> int:
         points = [(x, y, z) for x, y in geo.outline(spec, n_points=96) for z in (-half, half)]
         return pb.createCollisionShape(pb.GEOM_MESH, vertices=points, physicsClientId=client)
     files = sorted(str(f) for f in workdir.glob(f"{spec.shape}_*.obj"))
-    if not files:  # written once per run: the strips cost a tenth of a butterfly push
+    if not files:  # the same strips for every push: written once per run, not per push
         for k, piece in enumerate(convex_strips(geo.vertices(spec))):
             files.append(str(workdir / f"{spec.shape}_{k:02d}.obj"))
             _prism_obj(Path(files[-1]), piece, half)
@@ -262,8 +262,7 @@ def simulate_push(client: int, push, spec: geo.ObjectSpec, params: SynthParams, 
     duration = proto.REST_S + proto.push_duration_s(info) + p.end_rest_s
     n_steps = int(np.ceil(duration / p.timestep_s))
     travel = proto.rod_travel_m(info, np.arange(1, n_steps + 1) * p.timestep_s - proto.REST_S)
-    # the rod's targets all at once, and the rows as tuples: numpy per step costs a third as
-    # much as the physics step at 500 Hz
+    # the rod's targets all at once (the same values), and rows as tuples, not numpy per step
     targets = (start + inward * travel[:, None]).tolist()
     rows = []
     for step, (x, y) in enumerate(targets):
