@@ -344,3 +344,64 @@ def test_the_headline_sets_a_dataset_beside_the_paper_table_of_its_sheet_key(tmp
     # a key the paper has no table of (an engine's own Table I): no paper row, not another's
     for keys in ({"sim": "table1_mujoco"}, {}):
         assert "as published" not in report._headline(protocols, paper, 0.05, keys)
+
+
+def _benchmark(tmp_path, rule: str, name: str, seconds: float) -> str:
+    columns = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time"
+    path = tmp_path / "results" / "benchmarks" / rule / f"{name}.tsv"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(f"{columns}\n{seconds}\t0:00:01\t100\t1\t1\t1\t0\t0\t50\t1\n")
+    return str(path)
+
+
+SPEED_TARGETS = Path(__file__).resolve().parents[1] / "resources" / "speed_targets.csv"
+
+
+def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_benchmarks(tmp_path):
+    bench = [
+        _benchmark(tmp_path, "simulate/sim", "1-of-2", 10.0),
+        _benchmark(tmp_path, "simulate/sim", "2-of-2", 30.0),
+        _benchmark(tmp_path, "train", "sim_model_noise0.05", 50.0),
+        _benchmark(tmp_path, "train", "sim_model_noise0.12", 70.0),
+        # neither is the configured model's training on sim
+        _benchmark(tmp_path, "train", "sim_best_noise0.05", 500.0),
+        _benchmark(tmp_path, "train", "sim_mujoco_model_noise0.05", 900.0),
+    ]
+    statuses = pd.DataFrame({"dataset": "sim", "status": ["ok", "lost_contact"], "n_pushes": [3000, 200]})
+    checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), bench, statuses, cores=2).set_index("check")
+    assert "sim_mujoco" not in set(checks["dataset"])  # not simulated in this run: left out
+    # 3,200 pushes in 40 s of shard time, on 2 cores
+    assert checks.at["simulation_rate", "measured"] == pytest.approx(160.0)
+    assert checks.at["simulation_rate", "met"]
+    assert checks.at["cv_final_fit", "measured"] == pytest.approx(70.0)  # the slowest noise level
+    assert not checks.at["cv_final_fit", "met"]
+    # 1,560 s of jobs over 2 cores: at least 13 min, so the benchmarks cannot say whether 20 is met
+    assert checks.at["whole_run", "measured"] == pytest.approx(1560 / 2 / 60)
+    assert pd.isna(checks.at["whole_run", "met"])
+    slow = bench + [_benchmark(tmp_path, "evaluate", "long", 1200.0)]
+    bound = report.speed_checks(pd.read_csv(SPEED_TARGETS), slow, statuses, cores=2).set_index("check")
+    assert bound.at["whole_run", "met"] == False  # noqa: E712 (False, not None: the bound is 23 min)
+
+
+def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_path, inputs):
+    # the fixture's statuses count 1,642 sim pushes; its shards took 40 s
+    bench = [_benchmark(tmp_path, "simulate/sim", f"{k}-of-2", 20.0) for k in (1, 2)]
+    out = tmp_path / "report.html"
+    kwargs = {
+        **inputs["kwargs"],
+        "benchmarks": bench,
+        "comparison_tables": {"Protocols (sim)": str(_protocol_table(tmp_path, inputs["preds"]))},
+        "speed_targets_csv": str(SPEED_TARGETS),
+        "cores": 2,
+        "config": {"model": {"learner": "random_forest", "learners": {}}, "features": {"set": "paper72"}},
+    }
+    report.build_report(out, **kwargs)
+    page = out.read_text(encoding="utf-8")
+    health = page[page.index('id="health"') :]
+    assert "Speed targets against this run's benchmarks, on 2 cores" in health
+    assert "simulation_rate" in health and "82.1" in health  # 1,642 / 40 s × 2
+    assert "whole_run" in health and "not known" in health
+    summary = page[: page.index('id="health"')]
+    assert "Speed targets: 1 of 2 met, 1 not known from the benchmarks" in summary
+    report.build_report(out, **{**kwargs, "cores": None})  # a cluster run: no speed checks
+    assert "Speed targets" not in out.read_text(encoding="utf-8")

@@ -459,11 +459,89 @@ def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
     )
 
 
-def _health_section(benchmarks: list[str]) -> str:
+def _benchmark_wall(path) -> float:
+    return float(pd.to_numeric(pd.read_csv(path, sep="\t")["s"], errors="coerce").mean())
+
+
+def speed_checks(
+    targets: pd.DataFrame, benchmarks: list[str], statuses: pd.DataFrame, cores: int
+) -> pd.DataFrame:
+    """Each speed target (resources/speed_targets.csv) beside what the run's benchmarks measured.
+
+    simulation_rate : a simulated dataset's pushes (its status counts) over its shards' summed
+        wall time, times `cores`: the rate with every core simulating.
+    cv_final_fit : the slowest noise level's train job of the configured model (its benchmark:
+        the paper protocol's cross-validation and final fit, with reading and writing).
+    whole_run : a lower bound on the run's length, the jobs' summed wall time over `cores`
+        (a two-thread job counted once). It can show the target missed, never met: `met` is
+        False when the bound exceeds the target, else None (the benchmarks cannot tell).
+    Rows whose dataset did not run are left out. `met` is measured against the target as a
+    floor (rates) or a ceiling (times).
+    """
+    by_rule: dict[str, list[str]] = {}
+    for path in benchmarks:
+        by_rule.setdefault(benchmark_rule(path), []).append(path)
+    counts = statuses.groupby("dataset")["n_pushes"].sum() if len(statuses) else pd.Series(dtype=float)
+    rows = []
+    for t in targets.itertuples(index=False):
+        met = None
+        if t.check == "simulation_rate":
+            shards = [p for p in by_rule.get("simulate", []) if Path(p).parent.name == t.dataset]
+            if not shards or t.dataset not in counts.index:
+                continue
+            measured = float(counts[t.dataset]) / sum(_benchmark_wall(p) for p in shards) * cores
+            met = measured >= t.target
+        elif t.check == "cv_final_fit":
+            pattern = re.compile(rf"^{re.escape(str(t.dataset))}_model_noise[0-9.]+$")
+            trains = [p for p in by_rule.get("train", []) if pattern.match(Path(p).stem)]
+            if not trains:
+                continue
+            measured = max(_benchmark_wall(p) for p in trains)
+            met = measured <= t.target
+        elif t.check == "whole_run":
+            if not benchmarks:
+                continue
+            measured = sum(_benchmark_wall(p) for p in benchmarks) / cores / 60
+            met = False if measured > t.target else None
+        else:
+            raise ValueError(f"unknown speed check {t.check!r} in the speed targets")
+        rows.append({**t._asdict(), "measured": measured, "met": met})
+    return pd.DataFrame(rows)
+
+
+def _speed_section(checks: pd.DataFrame, cores: int) -> str:
+    if not len(checks):
+        return "<p>No speed target applies to the benchmarks of this run.</p>"
+    header = ["Check", "Dataset", "Target", "Unit", "Measured", "Met", "Source"]
+    verdict = {True: "yes", False: "<b>no</b>", None: "not known"}
+    body = [
+        [
+            esc(r.check),
+            esc(r.dataset if isinstance(r.dataset, str) else ""),
+            f"{r.target:g}",
+            esc(r.unit),
+            f"{r.measured:.1f}",
+            verdict[None if pd.isna(r.met) else bool(r.met)],
+            esc(r.source),
+        ]
+        for r in checks.itertuples()
+    ]
+    return (
+        f"<p>Speed targets against this run's benchmarks, on {cores} cores "
+        "(resources/speed_targets.csv). The whole run's row is a lower bound, the jobs' summed "
+        "wall time over the cores: it can show the target missed, not met (Snakemake's log has the "
+        "run's length). On a shared machine these times vary with its load.</p>\n"
+        + _table(header, body, numeric=[False, False, True, False, True, False, False])
+    )
+
+
+def _health_section(benchmarks: list[str], speed: pd.DataFrame | None = None, cores: int = 2) -> str:
     parts = ['<h2 id="health">Run health (Snakemake benchmarks)</h2>']
     summary = benchmark_summary(benchmarks)
     if not len(summary):
         return parts[0] + "\n<p>No benchmark files were given.</p>"
+    if speed is not None:
+        parts.append(_speed_section(speed, cores))
     header = ["Rule", "Jobs", "Total wall time (s)", "Summed CPU time (s)", "Max RSS (MB)"]
     body = [
         [
@@ -575,6 +653,7 @@ def _summary_section(
     config: dict,
     checks: pd.DataFrame,
     headline_tables: Mapping[str, str],
+    speed: pd.DataFrame | None = None,
 ) -> str:
     parts = ['<section class="summary"><h2 id="summary">Summary</h2>']
     if not protocol_csvs:
@@ -600,6 +679,14 @@ def _summary_section(
         parts.append(
             f'<p class="{"" if met == len(checks) else "warn"}">Accuracy targets: {met} of {len(checks)} met '
             '(see <a href="#targets">Accuracy targets</a>).</p>'
+        )
+    if speed is not None and len(speed):
+        met = int((speed["met"] == True).sum())  # noqa: E712 (None: not known)
+        unknown = int(speed["met"].isna().sum())
+        parts.append(
+            f'<p class="{"" if met == len(speed) else "warn"}">Speed targets: {met} of {len(speed)} met'
+            + (f", {unknown} not known from the benchmarks" if unknown else "")
+            + ' (see <a href="#health">Run health</a>).</p>'
         )
     parts.append(_headline(protocols, paper, level, headline_tables))
     if figure:
@@ -723,6 +810,8 @@ def build_report(
     notes: list[str] | None = None,
     mcube_self_check: str | None = None,
     engine_checks: str | None = None,
+    speed_targets_csv: str | None = None,
+    cores: int | None = None,
 ) -> None:
     """Write one self-contained HTML report: a one-screen summary, contents, then the detail.
 
@@ -748,6 +837,9 @@ def build_report(
     notes : free-text remarks on the data.
     mcube_self_check : results/mcube/self_check.csv (one row per surface × shape), if M-Cube ran.
     engine_checks : results/sim/engine_checks.csv (engine_checks.engine_checks), if sim ran.
+    speed_targets_csv : resources/speed_targets.csv, checked against the benchmarks.
+    cores : the run's cores (Snakemake's --cores), for the rates and the whole run's bound;
+        None (a cluster run) checks no speed target.
     """
     paper = pd.read_csv(paper_csv)
     table_frames = {name: pd.read_csv(path) for name, path in tables.items()}
@@ -765,6 +857,11 @@ def build_report(
         paper_tables = [f for f in table_frames.values() if "configuration" in f]
         combined = pd.concat(paper_tables, ignore_index=True) if paper_tables else pd.DataFrame()
         checks = tables_module.target_check(pd.read_csv(targets_csv), protocols, combined, "best")
+    speed = (
+        speed_checks(pd.read_csv(speed_targets_csv), list(benchmarks or []), statuses, cores)
+        if speed_targets_csv and cores
+        else None
+    )
     sections = [(f"table-{i}", name) for i, name in enumerate(table_frames)]
     anchors = [
         ("targets", "Accuracy targets"),
@@ -781,7 +878,9 @@ def build_report(
     ]
     config = config or {}
     body = [f"<h1>{esc(title)}</h1>"]
-    body.append(_summary_section(protocol_csvs, paper, summary_figure, config, checks, headline_tables or {}))
+    body.append(
+        _summary_section(protocol_csvs, paper, summary_figure, config, checks, headline_tables or {}, speed)
+    )
     absent = {"mcube"} if not mcube_self_check else set()
     absent |= {"physics"} if not engine_checks else set()
     body.append(_toc([a for a in anchors if a[0] not in absent]))
@@ -802,7 +901,7 @@ def build_report(
     body.append(_mcube_section(mcube_self_check, list(benchmarks or [])))
     body.append('<div id="extra"></div>' + _extra_section(dict(extra_tables or {})))
     body.append('<div id="figures"></div>' + _figure_section(dict(figures or {})))
-    body.append(_health_section(list(benchmarks or [])))
+    body.append(_health_section(list(benchmarks or []), speed, cores or 0))
     config_yaml = yaml.safe_dump(_plain(config), sort_keys=False, allow_unicode=True)
     body.append(f'<h2 id="config">Configuration</h2>\n<pre>{esc(config_yaml)}</pre>')
     versions = software_versions()

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import pandas as pd
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 validate(config, schema="../schemas/config.schema.yaml")
@@ -573,6 +574,15 @@ def mcube_ingest_input(wildcards):
     if mcube_synthetic(wildcards.mset):
         tables["root"] = f"results/{wildcards.mset}/synthetic"
     return tables
+
+
+def run_cores():
+    """The run's --cores; None for a run without them (a cluster executor's), whose jobs'
+    times say nothing of one machine's speed targets."""
+    try:
+        return workflow.cores
+    except WorkflowError:
+        return None
 
 
 def report_notes():

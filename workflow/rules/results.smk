@@ -173,6 +173,7 @@ rule report:
         comparisons=comparison_table_files,
         summary_figure="results/figures/summary.png",
         targets="resources/accuracy_targets.csv",
+        speed_targets="resources/speed_targets.csv",
         extra=extra_table_files,
         mcube_self_check=mcube_self_check(),
         engine_checks=engine_checks_file(),
@@ -203,5 +204,7 @@ rule report:
         comparisons=comparison_tables(),
         config=config,
         notes=report_notes(),
+        # the run's cores: the speed targets' rates and the whole run's bound are per core
+        cores=run_cores(),
     script:
         "../scripts/report.py"

@@ -17,6 +17,8 @@ if __name__ == "__main__":
         comparison_tables=dict(snakemake.params.comparisons),
         summary_figure=snakemake.input.summary_figure,
         targets_csv=snakemake.input.targets,
+        speed_targets_csv=snakemake.input.speed_targets,
+        cores=snakemake.params.cores,
         benchmarks=list(snakemake.input.benchmarks),
         config=dict(snakemake.params.config),
         notes=list(snakemake.params.notes),
