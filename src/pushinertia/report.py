@@ -513,25 +513,19 @@ def _speed_section(checks: pd.DataFrame, cores: int) -> str:
     if not len(checks):
         return "<p>No speed target applies to the benchmarks of this run.</p>"
     header = ["Check", "Dataset", "Target", "Unit", "Measured", "Met", "Source"]
-    verdict = {True: "yes", False: "<b>no</b>", None: "not known"}
-    body = [
-        [
-            esc(r.check),
-            esc(r.dataset if isinstance(r.dataset, str) else ""),
-            f"{r.target:g}",
-            esc(r.unit),
-            f"{r.measured:.1f}",
-            verdict[None if pd.isna(r.met) else bool(r.met)],
-            esc(r.source),
-        ]
-        for r in checks.itertuples()
-    ]
+    body, classes = [], []
+    for r in checks.itertuples():
+        met = None if pd.isna(r.met) else bool(r.met)
+        dataset = r.dataset if isinstance(r.dataset, str) else ""
+        verdict = {True: "yes", False: "no", None: "not known"}[met]
+        body.append([r.check, dataset, f"{r.target:g}", r.unit, f"{r.measured:.1f}", verdict, r.source])
+        classes.append([""] * 4 + ["worse" if met is False else ""] * 2 + [""])
     return (
         f"<p>Speed targets against this run's benchmarks, on {cores} cores "
         "(resources/speed_targets.csv). The whole run's row is a lower bound, the jobs' summed "
         "wall time over the cores: it can show the target missed, not met (Snakemake's log has the "
         "run's length). On a shared machine these times vary with its load.</p>\n"
-        + _table(header, body, numeric=[False, False, True, False, True, False, False])
+        + _table(header, body, numeric=[False, False, True, False, True, False, False], cell_classes=classes)
     )
 
 
