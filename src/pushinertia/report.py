@@ -472,9 +472,10 @@ def speed_checks(
         wall time, times `cores`: the rate with every core simulating.
     cv_final_fit : the slowest noise level's train job of the configured model (its benchmark:
         the paper protocol's cross-validation and final fit, with reading and writing).
-    whole_run : a lower bound on the run's length, the jobs' summed wall time over `cores`
-        (a two-thread job counted once). It can show the target missed, never met: `met` is
-        False when the bound exceeds the target, else None (the benchmarks cannot tell).
+    whole_run : a lower bound on the length of a run that builds these results from scratch,
+        the jobs' summed wall time over `cores` (a two-thread job counted once; benchmarks of
+        an earlier or `dvc pull`ed build count as they were measured). It can show the target
+        missed, never met: `met` is False when the bound exceeds the target, else None.
     Rows whose dataset did not run are left out. `met` is measured against the target as a
     floor (rates) or a ceiling (times).
     """
@@ -522,9 +523,11 @@ def _speed_section(checks: pd.DataFrame, cores: int) -> str:
         classes.append([""] * 4 + ["worse" if met is False else ""] * 2 + [""])
     return (
         f"<p>Speed targets against this run's benchmarks, on {cores} cores "
-        "(resources/speed_targets.csv). The whole run's row is a lower bound, the jobs' summed "
-        "wall time over the cores: it can show the target missed, not met (Snakemake's log has the "
-        "run's length). On a shared machine these times vary with its load.</p>\n"
+        "(resources/speed_targets.csv). The whole run's row is a lower bound on a run that builds "
+        "these results from scratch, the jobs' summed wall time over the cores (a resumed or "
+        "DVC-pulled build's earlier jobs included): it can show the target missed, not met "
+        "(Snakemake's log has a run's length). On a shared machine these times vary with its "
+        "load.</p>\n"
         + _table(header, body, numeric=[False, False, True, False, True, False, False], cell_classes=classes)
     )
 
