@@ -429,8 +429,8 @@ def benchmark_rule(path) -> str:
     return Path(path).parent.name
 
 
-def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
-    """Per rule: jobs (files), total wall time (s), summed cpu_time (s), max max_rss (MB)."""
+def benchmark_jobs(benchmarks: list[str]) -> pd.DataFrame:
+    """One row per benchmark file (a job): path, rule, wall time s, cpu_time (s), max_rss (MB)."""
     rows = []
     for path in benchmarks:
         frame = pd.read_csv(path, sep="\t")
@@ -438,15 +438,21 @@ def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
         # A file holds one row per benchmark repeat; average repeats so they count as one job.
         rows.append(
             {
+                "path": str(path),
                 "rule": benchmark_rule(path),
                 "s": numbers["s"].mean(),
                 "cpu_time": numbers["cpu_time"].mean(),
                 "max_rss": numbers["max_rss"].max(),
             }
         )
-    if not rows:
+    return pd.DataFrame(rows, columns=["path", "rule", "s", "cpu_time", "max_rss"])
+
+
+def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
+    """Per rule: jobs (files), total wall time (s), summed cpu_time (s), max max_rss (MB)."""
+    frame = benchmark_jobs(benchmarks)
+    if not len(frame):
         return pd.DataFrame(columns=["rule", "jobs", "wall_s", "cpu_time_s", "max_rss_mb"])
-    frame = pd.DataFrame(rows)
     return (
         frame.groupby("rule", sort=True)
         .agg(
@@ -457,10 +463,6 @@ def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
         )
         .reset_index()
     )
-
-
-def _benchmark_wall(path) -> float:
-    return float(pd.to_numeric(pd.read_csv(path, sep="\t")["s"], errors="coerce").mean())
 
 
 def speed_checks(
@@ -479,30 +481,30 @@ def speed_checks(
     Rows whose dataset did not run are left out. `met` is measured against the target as a
     floor (rates) or a ceiling (times).
     """
-    by_rule: dict[str, list[str]] = {}
-    for path in benchmarks:
-        by_rule.setdefault(benchmark_rule(path), []).append(path)
+    jobs = benchmark_jobs(benchmarks)
+    if not len(jobs):
+        return pd.DataFrame()  # no benchmark measured anything
+    names = jobs["path"].map(lambda p: Path(p).stem)
+    folders = jobs["path"].map(lambda p: Path(p).parent.name)
     counts = statuses.groupby("dataset")["n_pushes"].sum() if len(statuses) else pd.Series(dtype=float)
     rows = []
     for t in targets.itertuples(index=False):
         met = None
         if t.check == "simulation_rate":
-            shards = [p for p in by_rule.get("simulate", []) if Path(p).parent.name == t.dataset]
-            if not shards or t.dataset not in counts.index:
+            shards = jobs.loc[(jobs["rule"] == "simulate") & (folders == t.dataset), "s"]
+            if not len(shards) or t.dataset not in counts.index:
                 continue
-            measured = float(counts[t.dataset]) / sum(_benchmark_wall(p) for p in shards) * cores
+            measured = float(counts[t.dataset]) / float(shards.sum()) * cores
             met = measured >= t.target
         elif t.check == "cv_final_fit":
-            pattern = re.compile(rf"^{re.escape(str(t.dataset))}_model_noise[0-9.]+$")
-            trains = [p for p in by_rule.get("train", []) if pattern.match(Path(p).stem)]
-            if not trains:
+            pattern = rf"^{re.escape(str(t.dataset))}_model_noise[0-9.]+$"
+            trains = jobs.loc[(jobs["rule"] == "train") & names.str.match(pattern), "s"]
+            if not len(trains):
                 continue
-            measured = max(_benchmark_wall(p) for p in trains)
+            measured = float(trains.max())
             met = measured <= t.target
         elif t.check == "whole_run":
-            if not benchmarks:
-                continue
-            measured = sum(_benchmark_wall(p) for p in benchmarks) / cores / 60
+            measured = float(jobs["s"].sum()) / cores / 60
             met = False if measured > t.target else None
         else:
             raise ValueError(f"unknown speed check {t.check!r} in the speed targets")
@@ -678,7 +680,7 @@ def _summary_section(
             '(see <a href="#targets">Accuracy targets</a>).</p>'
         )
     if speed is not None and len(speed):
-        met = int((speed["met"] == True).sum())  # noqa: E712 (None: not known)
+        met = int(speed["met"].eq(True).sum())  # None (not known) is not met
         unknown = int(speed["met"].isna().sum())
         parts.append(
             f'<p class="{"" if met == len(speed) else "warn"}">Speed targets: {met} of {len(speed)} met'
