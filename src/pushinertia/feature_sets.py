@@ -50,9 +50,12 @@ From the start impulse J = ∫(fx − fx_early) dt over the first impulse_s:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .signals import SIGNALS
+from .signals import SIGNALS, mean, stack_signals
+from .signals import median as _median
 
 #: feature sets a config may name (features.set, compare.ablation)
 FEATURE_SETS = ("paper72", "physics", "physics_start", "forces", "kinematics", "no_window1")
@@ -100,57 +103,83 @@ def physics_names(start_windows: int) -> list[str]:
 
 def _ratio(num: float, den: float) -> float:
     """num / den, 0 where den is 0: a push with no force or motion has no direction either."""
-    return float(num / den) if den != 0 and np.isfinite(den) else 0.0
+    return float(num / den) if den != 0 and math.isfinite(den) else 0.0
 
 
-def _median(values: np.ndarray) -> float:
-    """np.median of a 1-D array, bit for bit, without its per-call overhead: a push takes 17
-    medians, and this made the whole features pass 11% faster."""
+def _rows(names: tuple[str, ...]) -> list[int]:
+    """The rows of stacked signals (signals.stack_signals) holding `names`."""
+    return [SIGNALS.index(name) for name in names]
+
+
+def _slices(bounds: list[int]) -> list[slice]:
+    return [slice(lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
+
+
+def window_slices(n: int, parts: int) -> list[slice]:
+    """n samples in `parts` near-equal windows, bounded at np.linspace(0, n, parts + 1).round()
+    (the same products, rounded half to even) without numpy's per-call overhead."""
+    step = n / parts
+    return _slices([round(k * step) for k in range(parts)] + [n])
+
+
+def _split(n: int, parts: int) -> list[slice]:
+    """np.array_split(np.arange(n), parts) as slices: the first n % parts parts one longer."""
+    size, extra = divmod(n, parts)
+    return _slices([k * size + min(k, extra) for k in range(parts + 1)])
+
+
+def _percentiles(values: np.ndarray, q: tuple[int, ...]) -> list[float]:
+    """np.percentile(values, q) of a 1-D array for 0 < q < 100, bit for bit (the same index
+    arithmetic and interpolation), without its per-call overhead."""
     n = len(values)
-    if n == 0 or np.isnan(values).any():
-        return float(np.median(values))
-    mid = n // 2
-    if n % 2:
-        return float(np.partition(values, mid)[mid])
-    part = np.partition(values, [mid - 1, mid])
-    return float((part[mid - 1] + part[mid]) / 2)
+    if n < 2 or np.isnan(values).any():
+        return np.percentile(values, q).tolist()
+    at = [(n - 1) * (p / 100) for p in q]
+    below = [math.floor(v) for v in at]
+    part = np.partition(values, sorted({k + step for k in below for step in (0, 1)}))
+    out = []
+    for v, k in zip(at, below, strict=True):
+        lo, hi, gamma = part[k], part[k + 1], v - k
+        # as numpy: from the nearer neighbour
+        out.append(lo + (hi - lo) * gamma if gamma < 0.5 else hi - (hi - lo) * (1 - gamma))
+    return out
 
 
-def _least_squares(a: np.ndarray, b: np.ndarray, part: slice) -> float:
-    """The k minimising Σ (a − k b)² over `part`; 0 if b is 0 there."""
-    den = float(np.sum(b[part] ** 2))
-    return float(np.sum(a[part] * b[part]) / den) if den > 0 else 0.0
+def _least_squares(moments: np.ndarray, part: slice) -> np.ndarray:
+    """The k minimising Σ (a − k b)² over `part` for each a of the rows a·b of `moments`, whose
+    last row is b²; 0 if b is 0 there."""
+    sums = np.add.reduce(moments[:, part], axis=-1)
+    return sums[:-1] / sums[-1] if sums[-1] > 0 else np.zeros(len(sums) - 1)
 
 
 def _per_omega(values: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """values / ω sample by sample, 0 where the object does not turn."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.nan_to_num(values / omega, nan=0.0, posinf=0.0, neginf=0.0)
+        ratio = values / omega
+    return np.where(np.isfinite(ratio), ratio, 0.0)
 
 
-def _kinematic(signals: dict[str, np.ndarray]) -> list[float]:
-    """The lever and offset features (see the module docstring), in SCALARS order."""
-    ux, uy, omega, upx, upy = (np.asarray(signals[s], float) for s in ("ux", "uy", "omega", "upx", "upy"))
-    n = len(ux)
-    lever = _per_omega(uy - upy, omega)
+def _kinematic(relative: np.ndarray, lever: np.ndarray, omega: np.ndarray) -> list[float]:
+    """The lever and offset features (see the module docstring), in SCALARS order, from the
+    rows ux − upx, uy − upy, the lever (uy − upy)/ω and ω."""
+    n = len(omega)
     late = slice(n // 2, n)
     lever_half = _median(lever[late])
-    q75, q25 = np.percentile(lever[late], [75, 25])
-    slip = ux - upx
+    q75, q25 = _percentiles(lever[late], (75, 25))
+    # (ux − upx)·ω, (uy − upy)·ω and ω²: each fit below sums a slice of these
+    moments = np.concatenate([relative * omega, [omega**2]])
+    offsets = [slice(3, max(n // 10, 8)), slice(0, n // 4), slice(0, n // 2), slice(0, n)]
     return [
         lever_half,
         _median(lever[n - max(n // 5, 3) :]),
-        _least_squares(uy - upy, omega, late),
+        _least_squares(moments, late)[1],
         _ratio(float(q75 - q25), abs(lever_half)),
-        _least_squares(slip, omega, slice(3, max(n // 10, 8))),
-        _least_squares(slip, omega, slice(0, n // 4)),
-        _least_squares(slip, omega, slice(0, n // 2)),
-        _least_squares(slip, omega, slice(0, n)),
+        *(_least_squares(moments, part)[0] for part in offsets),
     ]
 
 
 def physics_features(
-    signals: dict[str, np.ndarray],
+    signals: dict[str, np.ndarray] | np.ndarray,
     t_s: np.ndarray,
     start_windows: int = 4,
     start_s: float = 0.4,
@@ -159,7 +188,8 @@ def physics_features(
     """The physics features of one push, ordered as physics_names(start_windows).
 
     Windows are set in seconds of the recording's own clock, so they mean the same physical
-    phase of the push at every speed and sample rate.
+    phase of the push at every speed and sample rate. Signals may also come stacked in SIGNALS
+    order (signals.stack_signals).
     """
     t = np.asarray(t_s, dtype=float)
     n = len(t)
@@ -167,19 +197,20 @@ def physics_features(
         raise ValueError(f"{n} samples are too few for {start_windows} start windows")
     dt = _median(np.diff(t))
     since = t - t[0]
-    fx, fy, m = (np.asarray(signals[s], float) for s in FORCE_SIGNALS)
-    ux, uy, omega, upx = (np.asarray(signals[s], float) for s in ("ux", "uy", "omega", "upx"))
+    stacked = stack_signals(signals)
+    fx, ux, omega = (stacked[k] for k in _rows(("fx", "ux", "omega")))
     half = n // 2
-    n_impulse = max(int(np.sum(since < impulse_s)), 1)
-    early = slice(n_impulse, max(int(np.sum(since < 5 * impulse_s)), n_impulse + 1))
-    speed = _median(upx)
-    early_fx = _median(fx[early])
-    steady = _median(fx[half:])
-    steady_fy, steady_m = _median(fy[half:]), _median(m[half:])
+    n_impulse = max(np.count_nonzero(since < impulse_s), 1)
+    early = slice(n_impulse, max(np.count_nonzero(since < 5 * impulse_s), n_impulse + 1))
+    # medians over the same samples in one call each
+    median_ux, median_uy, speed = _median(stacked[_rows(("ux", "uy", "upx"))])
+    early_fx, early_omega, early_ux = _median(stacked[_rows(("fx", "omega", "ux")), early])
+    steady, steady_fy, steady_m = _median(stacked[_rows(FORCE_SIGNALS), half:])
     impulse = float(np.sum(fx[:n_impulse] - early_fx) * dt)
     reached = np.flatnonzero(ux >= 0.9 * speed) if speed > 0 else np.zeros(0, int)
     rise = float(since[reached[0]]) if len(reached) else float(since[-1])
-    thirds = np.array_split(np.arange(n), 3)
+    relative = stacked[_rows(("ux", "uy"))] - stacked[_rows(("upx", "upy"))]
+    offset, lever = _per_omega(relative, omega)
     scalars = [
         _ratio(impulse, speed),
         early_fx,
@@ -189,31 +220,29 @@ def physics_features(
         _ratio(steady_fy, steady),
         _ratio(steady_m, steady),
         rise,
-        _ratio(_median(omega[early]), speed),
-        *(_ratio(_median(omega[i]), speed) for i in thirds),
-        _ratio(_median(uy), _median(ux)),
+        _ratio(early_omega, speed),
+        *(_ratio(_median(omega[part]), speed) for part in _split(n, 3)),
+        _ratio(median_uy, median_ux),
         speed,
         float(since[-1]),
-        *_kinematic(signals),
+        *_kinematic(relative, lever, omega),
     ]
     lever_half = scalars[SCALARS.index("lever_half")]
-    offset = _per_omega(ux - upx, omega)
-    tenth = np.array_split(np.arange(n), 10)[1]
-    q = _ratio(_median(offset[tenth]), max(lever_half, 0.0))
+    q = _ratio(_median(offset[_split(n, 10)[1]]), max(lever_half, 0.0))
     impulse_mass = scalars[SCALARS.index("impulse_per_speed")]
     scalars += [
-        _ratio(impulse, _median(ux[early])),
+        _ratio(impulse, early_ux),
         _ratio(float(fx[0] - early_fx), speed),
         _ratio(float(fx[0]), early_fx),
         _ratio(float(fx[1]), early_fx),
         _ratio(steady, G * impulse_mass),
         _ratio(steady, G * impulse_mass * (1 + 1.5 * q * q)),
     ]
-    stop = max(int(np.sum(since < start_s)), start_windows)
-    bounds = np.linspace(0, stop, start_windows + 1).round().astype(int)
-    stacked = np.stack([np.asarray(signals[s], float) for s in SIGNALS])
-    starts = [stacked[:, lo:hi].mean(axis=1) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
-    return np.concatenate([np.asarray(scalars), np.stack(starts, axis=1).ravel()])
+    stop = max(np.count_nonzero(since < start_s), start_windows)
+    starts = np.empty((len(SIGNALS), start_windows))
+    for k, part in enumerate(window_slices(stop, start_windows)):
+        starts[:, k] = mean(stacked[:, part])
+    return np.concatenate([np.asarray(scalars), starts.ravel()])
 
 
 def select(names: list[str], feature_set: str) -> list[str]:

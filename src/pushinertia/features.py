@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .feature_sets import physics_features, physics_names
-from .noise import add_noise, noise_rng
-from .signals import SIGNALS, derive_signals
+from .feature_sets import physics_features, physics_names, window_slices
+from .noise import add_noise_rows, noise_rng
+from .signals import SIGNALS, derive_signals, mean, stack_signals
 from .store import PushStore
 
 log = logging.getLogger(__name__)
@@ -19,12 +19,14 @@ log = logging.getLogger(__name__)
 #: bumped whenever a feature's definition changes: a model card from another version is refused
 FEATURES_VERSION = 1
 
+#: each maps a (signal, sample) array to one value per signal, bit for bit as numpy's mean, std,
+#: min and max would (signals.mean: numpy's sum and division without their per-call overhead)
 STATISTICS = {
-    "mean": np.mean,
-    "std": np.std,
-    "rms": lambda x, axis: np.sqrt(np.mean(np.square(x), axis=axis)),
-    "min": np.min,
-    "max": np.max,
+    "mean": mean,
+    "std": lambda x: np.sqrt(mean(np.square(x - mean(x)[..., None]))),
+    "rms": lambda x: np.sqrt(mean(np.square(x))),
+    "min": lambda x: np.min(x, axis=-1),
+    "max": lambda x: np.max(x, axis=-1),
 }
 
 
@@ -33,24 +35,26 @@ def feature_names(windows: int, statistics: list[str]) -> list[str]:
     return [f"{s}_w{w + 1}_{stat}" for s in SIGNALS for w in range(windows) for stat in statistics]
 
 
-def window_features(signals: dict[str, np.ndarray], windows: int, statistics: list[str]) -> np.ndarray:
+def window_features(
+    signals: dict[str, np.ndarray] | np.ndarray, windows: int, statistics: list[str]
+) -> np.ndarray:
     """The feature vector of one push: each signal cut into `windows` near-equal time windows.
 
-    Ordered as feature_names: signal, then window, then statistic.
+    Ordered as feature_names: signal, then window, then statistic. Signals may also come
+    stacked in SIGNALS order (signals.stack_signals).
     """
     unknown = sorted(set(statistics) - set(STATISTICS))
     if unknown:
         raise ValueError(f"unknown feature statistic(s) {unknown}; known: {sorted(STATISTICS)}")
-    stacked = np.stack([np.asarray(signals[name], dtype=float) for name in SIGNALS])
+    stacked = stack_signals(signals)
     n = stacked.shape[1]
     if n < windows:
         raise ValueError(f"{n} samples cannot fill {windows} windows")
-    bounds = np.linspace(0, n, windows + 1).round().astype(int)
     out = np.empty((len(SIGNALS), windows, len(statistics)))
-    for w, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:], strict=True)):
-        part = stacked[:, lo:hi]
+    for w, part in enumerate(window_slices(n, windows)):
+        values = stacked[:, part]
         for k, stat in enumerate(statistics):
-            out[:, w, k] = STATISTICS[stat](part, axis=1)
+            out[:, w, k] = STATISTICS[stat](values)
     return out.ravel()
 
 
@@ -99,9 +103,11 @@ def push_features(
     Noise of `noise_level` is drawn from the push's seed (noise.noise_rng), as for training; a
     real recording already carries its sensors' noise, so it takes noise_level 0.
     """
-    signals = derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
+    signals = stack_signals(
+        derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
+    )
     if noise_level:
-        signals = add_noise(signals, noise_level, noise_rng(int(seed), noise_level))
+        signals = add_noise_rows(signals, noise_level, noise_rng(int(seed), noise_level))
     out = window_features(signals, settings.windows, list(settings.statistics))
     if settings.start_windows is not None:
         extra = physics_features(

@@ -15,12 +15,18 @@ def add_noise(signals: dict[str, np.ndarray], level: float, rng: np.random.Gener
 
     Signals are drawn in their dict order, so a push's noise is fixed by its seed and the level.
     """
+    if level == 0:
+        return dict(signals)
+    # one draw for all signals (in dict order): cheaper than one call per signal
+    stacked = np.stack([np.asarray(v, dtype=float) for v in signals.values()])
+    return dict(zip(signals, add_noise_rows(stacked, level, rng), strict=True))
+
+
+def add_noise_rows(stacked: np.ndarray, level: float, rng: np.random.Generator) -> np.ndarray:
+    """add_noise of signals stacked as the rows of a float array: the same draws, row by row."""
     if not 0 <= level < 1:
         raise ValueError(f"noise level {level} must lie in [0, 1)")
     if level == 0:
-        return dict(signals)
+        return stacked
     sigma = level / 3.0
-    # one draw for all signals (in dict order): cheaper than one call per signal
-    stacked = np.stack([np.asarray(v, dtype=float) for v in signals.values()])
-    noisy = stacked + sigma * np.abs(stacked) * rng.standard_normal(stacked.shape)
-    return dict(zip(signals, noisy, strict=True))
+    return stacked + sigma * np.abs(stacked) * rng.standard_normal(stacked.shape)

@@ -29,6 +29,33 @@ def rotate(x, y, angle_rad):
     return c * x - s * y, s * x + c * y
 
 
+def mean(values: np.ndarray) -> np.ndarray:
+    """np.mean along the last axis, bit for bit (the same sum and division), without its
+    per-call overhead: a push's features take a dozen means."""
+    return np.add.reduce(values, axis=-1) / values.shape[-1]
+
+
+def median(values: np.ndarray) -> np.ndarray | np.floating:
+    """np.median along the last axis, bit for bit, without its per-call overhead: a push's
+    features take a dozen medians, and rows of equal length share one call."""
+    n = values.shape[-1]
+    if n == 0 or np.isnan(values).any():
+        return np.median(values, axis=-1)
+    mid = n // 2
+    if n % 2:
+        return np.partition(values, mid, axis=-1)[..., mid]
+    part = np.partition(values, [mid - 1, mid], axis=-1)
+    return (part[..., mid - 1] + part[..., mid]) / 2
+
+
+def stack_signals(signals: dict[str, np.ndarray] | np.ndarray) -> np.ndarray:
+    """The (8, n) float array of the signals in SIGNALS order; such an array is passed through,
+    so one push's features stack its signals once."""
+    if isinstance(signals, np.ndarray):
+        return signals
+    return np.stack([np.asarray(signals[name], dtype=float) for name in SIGNALS])
+
+
 def contact_fraction(recording: dict[str, np.ndarray], contact_force_n: float) -> float:
     """Share of samples whose F/T force magnitude exceeds contact_force_n (N): a sensor-side check."""
     force = np.hypot(np.asarray(recording["fx_n"], float), np.asarray(recording["fy_n"], float))
@@ -73,7 +100,8 @@ def savgol_derivative(values: np.ndarray, window: int, polyorder: int, dt: float
     out[..., half : n - half] = sliding_window_view(values, window, axis=-1) @ rows[half]
     out[..., :half] = values[..., :window] @ rows[:half].T
     out[..., n - half :] = values[..., n - window :] @ rows[half + 1 :].T
-    return out / dt
+    out /= dt
+    return out
 
 
 def derive_signals(
@@ -99,7 +127,7 @@ def derive_signals(
     t = np.asarray(recording["t_s"], dtype=float)
     if len(t) < 2:
         raise ValueError(f"{len(t)} samples are too few for a Savitzky–Golay fit of order {savgol_polyorder}")
-    dt = float(np.median(np.diff(t)))
+    dt = float(median(np.diff(t)))
     if not dt > 0:
         raise ValueError("the time base is not increasing")
     yaw = np.unwrap(np.asarray(recording["object_yaw_rad"], dtype=float))
@@ -109,9 +137,10 @@ def derive_signals(
     # one call for all five pose channels: the differentiator runs once per push
     vx, vy, omega, vpx, vpy = savgol_derivative(poses, savgol_window, savgol_polyorder, dt)
     to_face = -(yaw + face_angle_rad)
-    fx, fy = rotate(np.asarray(recording["fx_n"], float), np.asarray(recording["fy_n"], float), to_face)
-    ux, uy = rotate(vx, vy, to_face)
-    upx, upy = rotate(vpx, vpy, to_face)
+    # the three vectors in one call: the angle's cos and sin are taken once per push
+    (fx, ux, upx), (fy, uy, upy) = rotate(
+        np.stack([recording["fx_n"], vx, vpx]), np.stack([recording["fy_n"], vy, vpy]), to_face
+    )
     return {
         "fx": fx,
         "fy": fy,
