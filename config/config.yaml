@@ -70,12 +70,15 @@ model:
     hist_gradient_boosting: {max_iter: 500, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20}
     lightgbm:
       {n_estimators: 600, learning_rate: 0.08, num_leaves: 63, colsample_bytree: 0.5, max_bin: 127,
+       force_col_wise: true,
        # CoM x, CoM y and μ gain little beyond 200 trees; mass and Izz keep the 600. A ridge
        # base under M, Izz and μ lets them extrapolate to an unseen μ (heldout_friction);
-       # under CoM it costs accuracy, so the CoM outputs go without
-       outputs: {mass: {linear_base_alpha: 10}, inertia: {linear_base_alpha: 10},
+       # under CoM it costs accuracy, so the CoM outputs go without. M, Izz and μ read a
+       # quarter of the features per tree (a third less time, within 0.1 point); CoM a half
+       outputs: {mass: {linear_base_alpha: 10, colsample_bytree: 0.25},
+                 inertia: {linear_base_alpha: 10, colsample_bytree: 0.25},
                  com_x: {n_estimators: 200}, com_y: {n_estimators: 200},
-                 friction: {n_estimators: 200, linear_base_alpha: 10}},
+                 friction: {n_estimators: 200, linear_base_alpha: 10, colsample_bytree: 0.25}},
        linear_base_alpha: null}
     constant: {}
 

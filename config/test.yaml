@@ -72,9 +72,11 @@ model:
     hist_gradient_boosting: {max_iter: 20, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20}
     lightgbm:
       {n_estimators: 20, learning_rate: 0.06, num_leaves: 31, colsample_bytree: 0.5, max_bin: 63,
-       outputs: {mass: {linear_base_alpha: 10}, inertia: {linear_base_alpha: 10},
+       force_col_wise: true,
+       outputs: {mass: {linear_base_alpha: 10, colsample_bytree: 0.25},
+                 inertia: {linear_base_alpha: 10, colsample_bytree: 0.25},
                  com_x: {n_estimators: 10}, com_y: {n_estimators: 10},
-                 friction: {n_estimators: 10, linear_base_alpha: 10}},
+                 friction: {n_estimators: 10, linear_base_alpha: 10, colsample_bytree: 0.25}},
        linear_base_alpha: null}
     constant: {}
 

@@ -10,7 +10,7 @@ channels:
 dependencies:
   - python>=3.10,<3.14
   - pip
-  - snakemake>=9.0,<10
+  - snakemake>=9.27,<10
   - pybullet>=3.2.6,<3.3
   - mujoco>=4.0,<5
   - numpy>=1.26,<3

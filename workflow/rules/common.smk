@@ -91,6 +91,22 @@ def train_threads(wildcards):
     return 2 if wildcards.variant == "model" else 1
 
 
+def fit_priority(wildcards):
+    """The longest one-thread fits first: the best configuration's held-out protocols (five
+    or six of its fits), then its training (three) and the model's held-out protocols, then
+    the single fits.
+
+    Snakemake starts a two-thread job (the model's training) only when both cores are free
+    and fills a free core with any ready one-thread job, so the model's trainings run after
+    every one-thread fit, and the last of those runs alone: in the 03:06 run a 68-s training
+    of the best configuration ran alone for 65 s. Long fits first leave short ones last.
+    """
+    heldout = getattr(wildcards, "protocol", "paper") != "paper"
+    if wildcards.variant == "best":
+        return 3 if heldout else 2
+    return 2 if wildcards.variant == "model" and heldout else 1
+
+
 def variant_spec(name):
     """An estimator variant by its wildcard name: model (the configured estimator, the
     method's MORRF by default), best (compare.best), baseline (the training mean),

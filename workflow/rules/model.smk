@@ -37,6 +37,7 @@ rule train:
         "results/logs/train/{dataset}_{variant}_noise{noise}.log",
     benchmark:
         "results/benchmarks/train/{dataset}_{variant}_noise{noise}.tsv"
+    priority: fit_priority
     conda:
         "../../envs/pushinertia.yaml"
     threads: train_threads
@@ -77,6 +78,7 @@ rule evaluate:
         "results/benchmarks/evaluate/{dataset}_{protocol}_{variant}_noise{noise}.tsv"
     wildcard_constraints:
         protocol="|".join(HELDOUT_PROTOCOLS),
+    priority: fit_priority
     conda:
         "../../envs/pushinertia.yaml"
     # one thread: see train_threads
