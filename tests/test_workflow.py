@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import re
 import shutil
 import subprocess
 import sys
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from _workflow import ROOT
+from _workflow import ROOT, copy_workflow
 from _workflow import snakemake as _snakemake
 
 # tiny_run: tests/conftest.py (one per session, shared with test_reliability and test_slurm)
@@ -43,6 +44,28 @@ def test_python_is_ruff_clean():
             text=True,
         )
         assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_longest_one_thread_fits_are_planned_first(tmp_path):
+    """Rule priorities (common.smk fit_priority): the best configuration's held-out protocols,
+    then its training and the model's held-out protocols, then single fits."""
+    work = copy_workflow(tmp_path)
+    dry = _snakemake("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", cwd=work)
+    assert dry.returncode == 0, dry.stderr[-3000:]
+    priority = {}
+    for block in re.split(r"\n\s*\n", dry.stdout + dry.stderr):
+        rule = re.search(r"^rule (train|evaluate):", block, flags=re.MULTILINE)
+        wildcards = re.search(r"wildcards: (.*)", block)
+        if rule and wildcards:
+            w = dict(item.split("=") for item in wildcards.group(1).split(", "))
+            level = re.search(r"priority: (\d+)", block)
+            key = (rule.group(1), w["dataset"], w.get("protocol", "paper"), w["variant"])
+            priority[key] = int(level.group(1)) if level else 0
+    assert priority[("evaluate", "sim", "heldout_objects", "best")] == 3
+    assert priority[("train", "sim", "paper", "best")] == 2
+    assert priority[("evaluate", "sim", "heldout_objects", "model")] == 2
+    assert priority[("train", "sim", "paper", "learner_random_forest")] == 1
+    assert priority[("evaluate", "mcube", "heldout_objects", "baseline")] == 1
 
 
 def test_tiny_run_produces_every_final_output(tiny_run):
