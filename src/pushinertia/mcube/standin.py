@@ -226,9 +226,13 @@ def object_body(client: int, spec: geo.ObjectSpec, position, yaw: float, workdir
 def tracked_pose(client: int, body: int, spec: geo.ObjectSpec) -> tuple[float, float, float]:
     """Pose of the dataset's tracked frame; pybullet reports the CoM's."""
     pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=client)
-    yaw = pb.getEulerFromQuaternion(orn)[2]
+    return tracked_frame(spec, pos[0], pos[1], pb.getEulerFromQuaternion(orn)[2])
+
+
+def tracked_frame(spec: geo.ObjectSpec, com_x, com_y, yaw):
+    """The tracked frame's (x, y, yaw) from the CoM's (floats or arrays): off it by the CoM offset."""
     dx, dy = rotate(spec.com_x_m, spec.com_y_m, yaw)
-    return pos[0] - dx, pos[1] - dy, yaw
+    return com_x - dx, com_y - dy, yaw
 
 
 def simulate_push(client: int, push, spec: geo.ObjectSpec, params: SynthParams, workdir: Path) -> np.ndarray:
@@ -264,18 +268,21 @@ def simulate_push(client: int, push, spec: geo.ObjectSpec, params: SynthParams, 
     travel = proto.rod_travel_m(info, np.arange(1, n_steps + 1) * p.timestep_s - proto.REST_S)
     # the rod's targets all at once (the same values), and rows as tuples, not numpy per step
     targets = (start + inward * travel[:, None]).tolist()
-    rows = []
-    for step, (x, y) in enumerate(targets):
-        pb.changeConstraint(constraint, [x, y, height], maxForce=p.max_force_n, physicsClientId=client)
+    rows, held = [], None
+    for target in targets:
+        if target != held:  # the rod rests before and after the push: a held target is set once
+            pb.changeConstraint(constraint, [*target, height], maxForce=p.max_force_n, physicsClientId=client)
+            held = target
         pb.stepSimulation(physicsClientId=client)
         tip = pb.getBasePositionAndOrientation(rod, physicsClientId=client)[0]
+        com, orn = pb.getBasePositionAndOrientation(body, physicsClientId=client)
         fx, fy, moment, _ = contact_wrench(client, body, rod, tip[0], tip[1])
-        rows.append(
-            ((step + 1) * p.timestep_s, tip[0], tip[1], 0.0)
-            + tracked_pose(client, body, spec)
-            + (fx, fy, moment)
-        )
-    return np.array(rows, dtype=float).reshape(n_steps, 10)
+        rows.append((tip[0], tip[1], com[0], com[1], pb.getEulerFromQuaternion(orn)[2], fx, fy, moment))
+    # the clock and the tracked frame for all steps at once (the same values as step by step)
+    tip_x, tip_y, com_x, com_y, yaw, fx, fy, moment = np.array(rows, dtype=float).reshape(n_steps, 8).T
+    t = np.arange(1, n_steps + 1) * p.timestep_s
+    tracked = tracked_frame(spec, com_x, com_y, yaw)
+    return np.column_stack([t, tip_x, tip_y, np.zeros(n_steps), *tracked, fx, fy, moment])
 
 
 # ----------------------------------------------------------------------------- as the sensors wrote it
