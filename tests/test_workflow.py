@@ -47,20 +47,21 @@ def test_python_is_ruff_clean():
 
 
 def test_the_longest_one_thread_fits_are_planned_first(tmp_path):
-    """Rule priorities (common.smk fit_priority): the best configuration's held-out protocols,
-    then its training and the model's held-out protocols, then single fits."""
+    """Rule priorities (common.smk): the jobs the fits read first, then the best configuration's
+    held-out protocols, its training and the model's held-out protocols, then single fits."""
     work = copy_workflow(tmp_path)
     dry = _snakemake("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", cwd=work)
     assert dry.returncode == 0, dry.stderr[-3000:]
     priority = {}
     for block in re.split(r"\n\s*\n", dry.stdout + dry.stderr):
-        rule = re.search(r"^rule (train|evaluate):", block, flags=re.MULTILINE)
+        rule = re.search(r"^rule (\w+):", block, flags=re.MULTILINE)
         wildcards = re.search(r"wildcards: (.*)", block)
         if rule and wildcards:
             w = dict(item.split("=") for item in wildcards.group(1).split(", "))
             level = re.search(r"priority: (\d+)", block)
-            key = (rule.group(1), w["dataset"], w.get("protocol", "paper"), w["variant"])
+            key = (rule.group(1), w.get("dataset"), w.get("protocol", "paper"), w.get("variant"))
             priority[key] = int(level.group(1)) if level else 0
+    assert priority[("protocol_folds", "sim", "heldout_objects", None)] == 4
     assert priority[("evaluate", "sim", "heldout_objects", "best")] == 3
     assert priority[("train", "sim", "paper", "best")] == 2
     assert priority[("evaluate", "sim", "heldout_objects", "model")] == 2

@@ -91,10 +91,17 @@ def train_threads(wildcards):
     return 2 if wildcards.variant == "model" else 1
 
 
+# the jobs whose outputs the fits read (merged store, features, split, protocol folds) run
+# before any fit: a job's priority does not pass to its inputs, and in the 05:05 run a
+# one-second protocol_folds job waited behind every fit of priority 1, so the held-out fits it
+# gates ran last
+GATE_PRIORITY = 4
+
+
 def fit_priority(wildcards):
-    """The longest one-thread fits first: the best configuration's held-out protocols (five
-    or six of its fits), then its training (three) and the model's held-out protocols, then
-    the single fits.
+    """The longest one-thread fits first (all below GATE_PRIORITY): the best configuration's
+    held-out protocols (five or six of its fits), then its training (three) and the model's
+    held-out protocols, then the single fits.
 
     Snakemake starts a two-thread job (the model's training) only when both cores are free
     and fills a free core with any ready one-thread job, so the model's trainings run after

@@ -34,6 +34,7 @@ rule features:
         "results/logs/features/{dataset}_noise{noise}.log",
     benchmark:
         "results/benchmarks/features/{dataset}_noise{noise}.tsv"
+    priority: GATE_PRIORITY
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -56,6 +57,7 @@ rule split:
         "results/logs/split/{dataset}.log",
     benchmark:
         "results/benchmarks/split/{dataset}.tsv"
+    priority: GATE_PRIORITY
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -79,6 +81,7 @@ rule protocol_folds:
         "results/logs/protocol_folds/{dataset}_{protocol}.log",
     benchmark:
         "results/benchmarks/protocol_folds/{dataset}_{protocol}.tsv"
+    priority: GATE_PRIORITY
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1

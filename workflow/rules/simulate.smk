@@ -80,6 +80,7 @@ rule merge_shards:
         "results/logs/merge_shards/{simset}.log",
     benchmark:
         "results/benchmarks/merge_shards/{simset}.tsv"
+    priority: GATE_PRIORITY
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
