@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from _factories import make_store
 
-from pushinertia import feature_sets, features
+from pushinertia import feature_sets, features, signals
 from pushinertia.feature_sets import SCALARS, physics_features, physics_names
 
 RATE = 100.0
@@ -166,3 +166,26 @@ def test_median_is_numpys_bit_for_bit(n):
 
 def test_median_of_values_with_nan_is_nan_as_numpys():
     assert np.isnan(feature_sets._median(np.array([1.0, np.nan, 3.0])))
+
+
+@pytest.mark.parametrize("n", [2, 3, 8, 101, 750])
+def test_shortcuts_are_numpys_bit_for_bit(n):
+    """The features pass replaces numpy calls by cheaper ones of the same arithmetic: each must
+    give numpy's value to the last bit (a model card's features must not depend on the speed-up)."""
+    rng = np.random.default_rng(n)
+    values = rng.normal(size=n) * 10 ** rng.uniform(-3, 3)
+    ties = np.round(values, 0)  # repeated values: the partition must still pick numpy's
+    for v in (values, ties):
+        assert feature_sets._percentiles(v, (75, 25)) == np.percentile(v, [75, 25]).tolist()
+    rows = rng.normal(size=(8, n))
+    assert np.array_equal(signals.mean(rows), np.mean(rows, axis=1))
+    assert np.array_equal(signals.median(rows), np.median(rows, axis=1))
+    assert np.array_equal(features.STATISTICS["std"](rows), np.std(rows, axis=1))
+    assert np.array_equal(features.STATISTICS["rms"](rows), np.sqrt(np.mean(rows**2, axis=1)))
+    for parts in (3, 4, 10):
+        bounds = np.linspace(0, n, parts + 1).round().astype(int)
+        assert [(s.start, s.stop) for s in feature_sets.window_slices(n, parts)] == list(
+            zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True)
+        )
+        split = [part.tolist() for part in np.array_split(np.arange(n), parts)]
+        assert [np.arange(n)[s].tolist() for s in feature_sets._split(n, parts)] == split
