@@ -74,7 +74,7 @@ model:
        # CoM x, CoM y and μ gain little beyond 200 trees; mass and Izz keep the 600. A ridge
        # base under M, Izz and μ lets them extrapolate to an unseen μ (heldout_friction);
        # under CoM it costs accuracy, so the CoM outputs go without. M, Izz and μ read a
-       # quarter of the features per tree (a third less time, within 0.1 point); CoM a half
+       # quarter of the features per tree (0.7 of the time, mass +0.1 point); CoM a half
        outputs: {mass: {linear_base_alpha: 10, colsample_bytree: 0.25},
                  inertia: {linear_base_alpha: 10, colsample_bytree: 0.25},
                  com_x: {n_estimators: 200}, com_y: {n_estimators: 200},
