@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -381,6 +382,31 @@ def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_b
     slow = bench + [_benchmark(tmp_path, "evaluate", "long", 1200.0)]
     bound = report.speed_checks(pd.read_csv(SPEED_TARGETS), slow, statuses, cores=2).set_index("check")
     assert bound.at["whole_run", "met"] == False  # noqa: E712 (False, not None: the bound is 23 min)
+
+
+def test_the_whole_run_is_timed_from_its_first_jobs_start_when_the_files_are_one_runs(tmp_path):
+    """The span from the first job's start (file time less wall time) to the report is the
+    run's length; a span shorter than the work over the cores cannot be one run's."""
+    start = 1.8e9
+    bench = []
+    for name, begin, seconds in [("a", 0, 600.0), ("b", 0, 300.0), ("c", 300, 500.0), ("d", 800, 400.0)]:
+        path = _benchmark(tmp_path, "train", name, seconds)
+        os.utime(path, (start + begin + seconds, start + begin + seconds))
+        bench.append(path)
+    statuses = pd.DataFrame(columns=["dataset", "status", "n_pushes"])
+
+    def whole_run(now):
+        checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), bench, statuses, cores=2, now=now)
+        return checks.set_index("check").loc["whole_run", ["measured", "met"]]
+
+    # 1,800 s of jobs on 2 cores from 0 to 1,200 s, the report 60 s later: 21 min, one run's
+    assert whole_run(start + 1260).tolist() == [pytest.approx(21.0), None]  # over 20: resumed?
+    bench.pop()  # without job d the jobs end at 800 s: 14.3 min
+    assert whole_run(start + 860)["measured"] == pytest.approx(860 / 60)
+    assert whole_run(start + 860)["met"] == True  # noqa: E712
+    # a span shorter than the 11.7 min of work (the files' times moved by a copy): the bound
+    assert whole_run(start + 600).tolist() == [pytest.approx(1400 / 2 / 60), None]
+    assert whole_run(None).tolist() == [pytest.approx(1400 / 2 / 60), None]
 
 
 def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_path, inputs):

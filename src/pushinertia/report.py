@@ -430,7 +430,9 @@ def benchmark_rule(path) -> str:
 
 
 def benchmark_jobs(benchmarks: list[str]) -> pd.DataFrame:
-    """One row per benchmark file (a job): path, rule, wall time s, cpu_time (s), max_rss (MB)."""
+    """One row per benchmark file (a job): path, rule, wall time s, cpu_time (s), max_rss (MB),
+    and end: the file's modification time (s since the epoch), when Snakemake wrote it as the
+    job ended."""
     rows = []
     for path in benchmarks:
         frame = pd.read_csv(path, sep="\t")
@@ -443,9 +445,10 @@ def benchmark_jobs(benchmarks: list[str]) -> pd.DataFrame:
                 "s": numbers["s"].mean(),
                 "cpu_time": numbers["cpu_time"].mean(),
                 "max_rss": numbers["max_rss"].max(),
+                "end": Path(path).stat().st_mtime,
             }
         )
-    return pd.DataFrame(rows, columns=["path", "rule", "s", "cpu_time", "max_rss"])
+    return pd.DataFrame(rows, columns=["path", "rule", "s", "cpu_time", "max_rss", "end"])
 
 
 def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
@@ -466,7 +469,11 @@ def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
 
 
 def speed_checks(
-    targets: pd.DataFrame, benchmarks: list[str], statuses: pd.DataFrame, cores: int
+    targets: pd.DataFrame,
+    benchmarks: list[str],
+    statuses: pd.DataFrame,
+    cores: int,
+    now: float | None = None,
 ) -> pd.DataFrame:
     """Each speed target (resources/speed_targets.csv) beside what the run's benchmarks measured.
 
@@ -474,10 +481,14 @@ def speed_checks(
         wall time, times `cores`: the rate with every core simulating.
     cv_final_fit : the slowest noise level's train job of the configured model (its benchmark:
         the paper protocol's cross-validation and final fit, with reading and writing).
-    whole_run : a lower bound on the length of a run that builds these results from scratch,
-        the jobs' summed wall time over `cores` (a two-thread job counted once; benchmarks of
-        an earlier or `dvc pull`ed build count as they were measured). It can show the target
-        missed, never met: `met` is False when the bound exceeds the target, else None.
+    whole_run : the span from the first job's start (its benchmark file's time less its wall
+        time) to `now` (the report's job), in minutes: every job of these results ran within
+        it. It is the run's length only if one run built them all; jobs of an earlier run, or
+        benchmark files copied or `dvc pull`ed, move the first start (longer: the gap counts)
+        or the file times (shorter). A span shorter than the jobs' summed wall time over
+        `cores` cannot be one run's, so then (and without `now`) that sum is shown instead, a
+        lower bound on a run that builds these results from scratch. `met`: True when the span
+        is one run's and within the target, False when the lower bound exceeds it, else None.
     Rows whose dataset did not run are left out. `met` is measured against the target as a
     floor (rates) or a ceiling (times).
     """
@@ -504,8 +515,11 @@ def speed_checks(
             measured = float(trains.max())
             met = measured <= t.target
         elif t.check == "whole_run":
-            measured = float(jobs["s"].sum()) / cores / 60
-            met = False if measured > t.target else None
+            bound = float(jobs["s"].sum()) / cores / 60
+            span = (now - float((jobs["end"] - jobs["s"]).min())) / 60 if now is not None else None
+            one_run = span is not None and span >= bound
+            measured = span if one_run else bound
+            met = True if one_run and span <= t.target else (False if bound > t.target else None)
         else:
             raise ValueError(f"unknown speed check {t.check!r} in the speed targets")
         rows.append({**t._asdict(), "measured": measured, "met": met})
@@ -525,11 +539,12 @@ def _speed_section(checks: pd.DataFrame, cores: int) -> str:
         classes.append([""] * 4 + ["worse" if met is False else ""] * 2 + [""])
     return (
         f"<p>Speed targets against this run's benchmarks, on {cores} cores "
-        "(resources/speed_targets.csv). The whole run's row is a lower bound on a run that builds "
-        "these results from scratch, the jobs' summed wall time over the cores (a resumed or "
-        "DVC-pulled build's earlier jobs included): it can show the target missed, not met "
-        "(Snakemake's log has a run's length). On a shared machine these times vary with its "
-        "load.</p>\n"
+        "(resources/speed_targets.csv). The whole run's row is the time from its first job's "
+        "start to this report's, the run's length when one run built these results; if the "
+        "benchmark files' times cannot be one run's, it is the jobs' summed wall time over the "
+        "cores, a lower bound that can show the target missed, not met. A resumed or "
+        "DVC-pulled build counts its earlier jobs. On a shared machine these times vary with "
+        "its load.</p>\n"
         + _table(header, body, numeric=[False, False, True, False, True, False, False], cell_classes=classes)
     )
 
@@ -811,6 +826,7 @@ def build_report(
     engine_checks: str | None = None,
     speed_targets_csv: str | None = None,
     cores: int | None = None,
+    now: float | None = None,
 ) -> None:
     """Write one self-contained HTML report: a one-screen summary, contents, then the detail.
 
@@ -839,6 +855,8 @@ def build_report(
     speed_targets_csv : resources/speed_targets.csv, checked against the benchmarks.
     cores : the run's cores (Snakemake's --cores), for the rates and the whole run's bound;
         None (a cluster run) checks no speed target.
+    now : the time the report is built (s since the epoch), the end of the whole run's span
+        (speed_checks); None: only its lower bound.
     """
     paper = pd.read_csv(paper_csv)
     table_frames = {name: pd.read_csv(path) for name, path in tables.items()}
@@ -857,7 +875,7 @@ def build_report(
         combined = pd.concat(paper_tables, ignore_index=True) if paper_tables else pd.DataFrame()
         checks = tables_module.target_check(pd.read_csv(targets_csv), protocols, combined, "best")
     speed = (
-        speed_checks(pd.read_csv(speed_targets_csv), list(benchmarks or []), statuses, cores)
+        speed_checks(pd.read_csv(speed_targets_csv), list(benchmarks or []), statuses, cores, now)
         if speed_targets_csv and cores
         else None
     )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import pandas as pd
 
 from .. import tables
@@ -97,4 +99,7 @@ def build_report(out_html: str, config: dict, notes: list[str], **inputs) -> Non
         "read (columns, offsets, sample counts); finite features for every push that reaches "
         "the model (a NaN or inf stops the run and names the push ids)."
     )
-    report.build_report(out_html, title="pushinertia report", config=config, notes=notes, **inputs)
+    # now: the end of the whole run's span in the speed checks (report.speed_checks)
+    report.build_report(
+        out_html, title="pushinertia report", config=config, notes=notes, now=time.time(), **inputs
+    )
