@@ -64,6 +64,7 @@ model:
   friction_output: true
   interval_coverage: 0.9
   calibration_folds: null
+  noise_draws: 1
   learners:
     random_forest: {n_estimators: 10, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
     extra_trees: {n_estimators: 50, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
@@ -86,7 +87,8 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
   heldout_folds: 5
-  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2}
+  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2,
+         noise_draws: 1}
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
   ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]
 

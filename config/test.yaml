@@ -66,6 +66,7 @@ model:
   friction_output: true
   interval_coverage: 0.9
   calibration_folds: null
+  noise_draws: 1
   learners:
     random_forest: {n_estimators: 5, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
     extra_trees: {n_estimators: 5, max_features: 0.33, min_samples_leaf: 1, max_depth: null}
@@ -84,7 +85,8 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects]
   heldout_folds: 2
-  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2}
+  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2,
+         noise_draws: 1}
   learners: [random_forest, lightgbm]
   ablation: [paper72, physics]
 

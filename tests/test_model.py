@@ -339,3 +339,46 @@ def test_a_forest_predicts_on_one_thread_so_its_sum_is_the_same_every_run():
     assert est.threads_ == 2
     for _, fitted in est.models_:
         assert fitted.regressor_.n_jobs == 1
+
+
+# ---------------------------------------------------------------------------------------------
+# noise copies: extra noise draws of the training pushes
+
+
+def _copies(feats: pd.DataFrame, draws: int = 1) -> pd.DataFrame:
+    """Exact duplicates of every push's features as its draws 1..draws: a memorising learner
+    predicts a push it has a copy of exactly, so any copy leaking into a fit shows."""
+    frames = [feats.assign(draw=d) for d in range(1, draws + 1)]
+    out = pd.concat(frames, ignore_index=True)
+    return out[["push_id", "draw", *feats.columns[1:]]]
+
+
+def test_a_fit_learns_its_pushes_copies_beside_them_and_none_of_the_held_out_ones(problem):
+    feats, pushes, folds = problem
+    variant = _variant("extra_trees", log_targets=True)  # unpruned, no bootstrap: memorises
+    columns, ids, X, Y, role, fold = evaluation._inputs(feats, pushes, folds, variant)
+    copies = evaluation._copies(_copies(feats, 2), ids, list(feats.columns[1:]))
+    train = (role == "cv") & (fold != 0)
+    rows, targets = evaluation._training(X, Y, train, copies)
+    assert len(rows) == 3 * train.sum()
+    # each copy beside its own push's targets
+    np.testing.assert_array_equal(targets[train.sum() :], np.vstack([Y[train]] * 2))
+    np.testing.assert_array_equal(rows[train.sum() :], np.vstack([X[train]] * 2))
+
+    # held-out and test pushes are predicted by fits that had no copy of them: duplicates of
+    # themselves would make a memorising learner exact (error ~0), as it is on a training push
+    out, _ = evaluation.heldout(feats, pushes, folds, variant, 1, 0, 0.9, copies=_copies(feats))
+    assert (np.abs(out["pred_mass"] / out["gt_mass"] - 1) > 1e-6).mean() > 0.9
+    bundle, _ = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, 0, copies=_copies(feats))
+    test = evaluation.predict_test(bundle, feats, pushes, _test_ids(folds))
+    assert (np.abs(test["pred_mass"] / test["gt_mass"] - 1) > 1e-6).mean() > 0.9
+    trained = folds.loc[folds["role"] != "test", "push_id"].to_numpy()
+    seen = bundle.estimator.predict(evaluation.design(feats, trained, bundle.columns))
+    np.testing.assert_allclose(seen[:, 0], pushes.set_index("push_id").loc[trained, "mass_kg"], rtol=1e-9)
+
+
+def test_noise_copies_missing_for_a_push_are_named(problem):
+    feats, pushes, folds = problem
+    lacking = _copies(feats).iloc[5:]
+    with pytest.raises(ValueError, match=r"no extra noise draws for push ids \[100, 101"):
+        evaluation.heldout(feats, pushes, folds, _variant(), 1, 0, 0.9, copies=lacking)

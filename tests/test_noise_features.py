@@ -213,3 +213,54 @@ def test_check_finite_names_the_offending_push_ids():
     with pytest.raises(ValueError, match=r"2 push\(es\) have non-finite features, push ids: \[17, 42\]"):
         features.check_finite(frame)
     assert features.check_finite(frame.iloc[[0, 2]]) is None  # finite rows pass
+
+
+# ---------------------------------------------------------------------------------------------
+# noise draws: training copies of a push with noise of their own
+
+
+def test_draw_zero_is_the_pushs_own_noise_and_other_draws_are_independent():
+    signals = {"a": np.linspace(1, 2, 500)}
+    own = noise.add_noise(signals, 0.05, noise.noise_rng(7, 0.05))
+    zero = noise.add_noise(signals, 0.05, noise.noise_rng(7, 0.05, draw=0))
+    one = noise.add_noise(signals, 0.05, noise.noise_rng(7, 0.05, draw=1))
+    two = noise.add_noise(signals, 0.05, noise.noise_rng(7, 0.05, draw=2))
+    np.testing.assert_array_equal(own["a"], zero["a"])
+    errors = [d["a"] - signals["a"] for d in (own, one, two)]
+    # independent draws: their errors uncorrelated (|r| < 5/sqrt(n))
+    for i, j in [(0, 1), (0, 2), (1, 2)]:
+        assert abs(np.corrcoef(errors[i], errors[j])[0, 1]) < 5 / math.sqrt(500)
+    with pytest.raises(ValueError, match="noise draw -1"):
+        noise.noise_rng(7, 0.05, draw=-1)
+
+
+def test_store_features_of_several_draws_keep_draw_zero_and_add_copies(mixed_store):
+    own = features.store_features(mixed_store, 0.08)
+    drawn = features.store_features(mixed_store, 0.08, draws=(0, 1, 2))
+    assert list(drawn.columns[:2]) == ["push_id", "draw"]
+    assert drawn["push_id"].tolist() == [p for p in own["push_id"] for _ in range(3)]
+    assert drawn["draw"].tolist() == [0, 1, 2] * len(own)
+    values = drawn.drop(columns=["push_id", "draw"]).to_numpy()
+    np.testing.assert_array_equal(values[drawn["draw"] == 0], own.drop(columns="push_id").to_numpy())
+    stds = [k for k, name in enumerate(own.columns[1:]) if name.endswith("_std")]
+    for draw in (1, 2):
+        assert not np.allclose(values[drawn["draw"] == draw][:, stds], values[drawn["draw"] == 0][:, stds])
+    # the copies alone (as rule feature_draws writes them) are the same rows
+    copies = features.store_features(mixed_store, 0.08, draws=(1, 2))
+    np.testing.assert_array_equal(
+        copies.drop(columns=["push_id", "draw"]).to_numpy(), values[drawn["draw"] > 0]
+    )
+
+
+@pytest.mark.parametrize(
+    ("level", "draws", "message"),
+    [
+        (0.0, (0, 1), "at noise level 0"),
+        (0.05, (1, 1), "distinct"),
+        (0.05, (), "distinct"),
+        (0.05, (-1,), ">= 0"),
+    ],
+)
+def test_bad_noise_draws_are_refused(mixed_store, level, draws, message):
+    with pytest.raises(ValueError, match=message):
+        features.store_features(mixed_store, level, draws=draws)

@@ -58,31 +58,38 @@ def trained(tmp_path_factory) -> dict[str, Path]:
     features_stages.protocol_folds(
         str(store_h5), str(split_csv), str(folds_csv), "paper", 3, 7, "friction", "object"
     )
-    model = work / "model.joblib"
+    files = {"work": work, "store": store_h5, "features": features_h5, "folds": folds_csv}
+    return files | {"model": _train(files, "model", VARIANT)}
+
+
+def _train(files: dict, name: str, variant: dict, copies_h5: Path | None = None) -> Path:
+    """Rule train's stage on the fixture's store, features and folds; returns the model file."""
+    work, model = files["work"], files["work"] / f"{name}.joblib"
     model_stages.train(
-        str(features_h5),
-        str(store_h5),
-        str(folds_csv),
+        str(files["features"]),
+        str(files["store"]),
+        str(files["folds"]),
         str(model),
         str(card_path(model)),
-        str(work / "cv.csv"),
-        str(work / "paper.csv"),
-        str(work / "paper_fits.csv"),
-        VARIANT,
+        str(work / f"{name}_cv.csv"),
+        str(work / f"{name}_paper.csv"),
+        str(work / f"{name}_paper_fits.csv"),
+        variant,
         SETTINGS,
         1,
         7,
         0.9,
         NOISE,
         "best",
+        copies_h5=str(copies_h5) if copies_h5 else None,
     )
-    return {"work": work, "store": store_h5, "features": features_h5, "folds": folds_csv, "model": model}
+    return model
 
 
 def test_train_predicts_the_test_pushes_as_the_saved_bundle_does(trained):
     """Rule train writes the paper protocol's predictions itself: they must be those of the
     bundle it saved, read back, for exactly the split's test pushes."""
-    written = pd.read_csv(trained["work"] / "paper.csv")
+    written = pd.read_csv(trained["work"] / "model_paper.csv")
     folds = pd.read_csv(trained["folds"])
     test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
     assert len(test) and sorted(written["push_id"].unique()) == sorted(test)
@@ -93,13 +100,39 @@ def test_train_predicts_the_test_pushes_as_the_saved_bundle_does(trained):
     )
     assert any(c.startswith("lo_") for c in again.columns)
     pd.testing.assert_frame_equal(written[list(again.columns)], again, check_dtype=False)
-    fits = pd.read_csv(trained["work"] / "paper_fits.csv")
+    fits = pd.read_csv(trained["work"] / "model_paper_fits.csv")
     assert -1 in fits["fold"].tolist()  # the final fit is recorded
 
 
 def _csv(path: Path, recording: dict) -> Path:
     pd.DataFrame({c: recording[c] for c in CSV_COLUMNS}).to_csv(path, index=False)
     return path
+
+
+def test_a_variant_of_three_noise_draws_trains_on_rule_feature_draws_file_and_says_so(trained):
+    work = trained["work"]
+    copies = work / "features_draws3.h5"
+    features_stages.feature_draws(str(trained["store"]), str(copies), NOISE, SETTINGS, 3)
+    drawn = store.read_frame(copies)
+    assert sorted(drawn["draw"].unique()) == [1, 2]
+    assert len(drawn) == 2 * len(store.read_frame(trained["features"]))
+    variant = dict(VARIANT, noise_draws=3)
+    model = _train(trained, "drawn", variant, copies)
+    assert json.loads(card_path(model).read_text())["variant"]["noise_draws"] == 3
+    plain = joblib.load(trained["model"]).estimator.predict(
+        evaluation.design(store.read_frame(trained["features"]), [0, 1, 2], joblib.load(model).columns)
+    )
+    assert not np.allclose(
+        joblib.load(model).estimator.predict(
+            evaluation.design(store.read_frame(trained["features"]), [0, 1, 2], joblib.load(model).columns)
+        ),
+        plain,
+    )
+    # the file must hold exactly the draws asked for, and be given
+    with pytest.raises(ValueError, match=r"features_draws3.h5 holds noise draws \[1, 2\], noise_draws 4"):
+        _train(trained, "bad", dict(VARIANT, noise_draws=4), copies)
+    with pytest.raises(ValueError, match="noise_draws 3 needs the file of the extra draws"):
+        _train(trained, "bad", variant)
 
 
 def test_the_card_records_data_settings_learner_scores_and_versions(trained):

@@ -335,6 +335,8 @@ def test_a_configuration_is_described_by_the_outputs_it_fits():
     assert without == "lightgbm, physics features, log M, log Izz, a ridge regression under Mass"
     plain = {"learner": "random_forest", "features": "paper72", "log_targets": False}
     assert report.describe(plain, {}) == "random_forest, paper72 features, raw targets"
+    drawn = report.describe(dict(plain, noise_draws=3), {})
+    assert drawn == "random_forest, paper72 features, raw targets, 3 noise draws of each training push"
 
 
 def test_the_headline_sets_a_dataset_beside_the_paper_table_of_its_sheet_key(tmp_path, inputs):

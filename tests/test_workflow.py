@@ -69,6 +69,51 @@ def test_the_longest_one_thread_fits_are_planned_first(tmp_path):
     assert priority[("evaluate", "mcube", "heldout_objects", "baseline")] == 1
 
 
+def test_noise_draws_add_one_feature_draws_job_per_dataset_and_level_that_fits_read(tmp_path):
+    """compare.best.noise_draws 3: the best configuration and its comparisons train on the
+    extra draws of rule feature_draws; the method's model and the constant guess do not, and
+    by default no such job runs."""
+    work = copy_workflow(tmp_path)
+    (work / "draws.yaml").write_text(
+        "compare:\n  best: {learner: lightgbm, features: physics, log_targets: true,"
+        " calibration_folds: 2, noise_draws: 3}\n"
+    )
+    reads = {}
+    for overlay in ([], ["draws.yaml"]):
+        args = ("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", *overlay)
+        dry = _snakemake(*args, cwd=work)
+        assert dry.returncode == 0, dry.stderr[-3000:]
+        blocks = re.split(r"\n\s*\n", dry.stdout + dry.stderr)
+        fits = {}
+        for block in blocks:
+            rule = re.search(r"^rule (train|evaluate):", block, flags=re.MULTILINE)
+            if rule:
+                w = dict(
+                    item.split("=") for item in re.search(r"wildcards: (.*)", block).group(1).split(", ")
+                )
+                inputs = re.search(r"input: (.*)", block).group(1)
+                fits[(rule.group(1), w["dataset"], w.get("protocol", "paper"), w["variant"], w["noise"])] = (
+                    inputs
+                )
+        drawn = sorted(
+            set(
+                re.findall(
+                    r"output: (results/features/\w+/noise[0-9.]+_draws\d+\.h5)", dry.stdout + dry.stderr
+                )
+            )
+        )
+        reads[bool(overlay)] = (fits, drawn)
+    fits, drawn = reads[False]
+    assert drawn == [] and not any("_draws" in inputs for inputs in fits.values())
+    fits, drawn = reads[True]
+    assert drawn == [
+        f"results/features/{d}/noise{n}_draws3.h5" for d in ("mcube", "sim") for n in ("0.05", "0.12")
+    ]
+    for (rule, dataset, protocol, variant, noise), inputs in fits.items():
+        copies = f"results/features/{dataset}/noise{noise}_draws3.h5"
+        assert (copies in inputs) == (variant not in ("model", "baseline")), (rule, protocol, variant)
+
+
 def test_tiny_run_produces_every_final_output(tiny_run):
     dry = _snakemake("--cores", "2", "--configfile", "config/test.yaml", "-n", cwd=tiny_run)
     assert "Nothing to be done" in dry.stdout + dry.stderr

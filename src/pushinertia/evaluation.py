@@ -83,14 +83,39 @@ def prediction_frame(ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame)
     return out
 
 
-def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed):
+def _copies(copies: pd.DataFrame | None, ids, columns: list[str]):
+    """(design rows, row of each one's push in ids) of the extra noise draws, or None.
+
+    Every push of ids needs its copies: a push without them would weigh less in the fit than
+    its neighbours, silently.
+    """
+    if copies is None:
+        return None
+    lacking = pd.Index(ids).difference(pd.Index(copies["push_id"].unique()))
+    if len(lacking):
+        raise ValueError(f"no extra noise draws for push ids {lacking.tolist()[:20]}")
+    copies = copies[copies["push_id"].isin(ids)]
+    return copies[columns].to_numpy(dtype=float), pd.Index(ids).get_indexer(copies["push_id"])
+
+
+def _training(X, Y, train: np.ndarray, copies):
+    """The rows a fit on the pushes `train` learns from: theirs, then their extra noise draws
+    (a held-out push's draws stay out with it)."""
+    if copies is None:
+        return X[train], Y[train]
+    rows, of = copies
+    keep = train[of]
+    return np.vstack([X[train], rows[keep]]), np.vstack([Y[train], Y[of[keep]]])
+
+
+def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None):
     """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records."""
     oof = np.full(Y.shape, np.nan)
     fits = []
     for k in use_folds:
         train = (role == "train") | ((role == "cv") & (fold != k))
         held = (role == "cv") & (fold == k)
-        est = Regressor(variant, n_jobs, seed).fit(X[train], Y[train])
+        est = Regressor(variant, n_jobs, seed).fit(*_training(X, Y, train, copies))
         oof[held] = est.predict(X[held])
         fits.append(
             {
@@ -120,19 +145,24 @@ def train_bundle(
     seed: int,
     coverage: float,
     calibration_folds: int | None = None,
+    copies: pd.DataFrame | None = None,
 ) -> tuple[Bundle, pd.DataFrame]:
     """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
 
     calibration_folds : how many of the folds to cross-validate (None: all, as the method;
         0: none, so no intervals). Their out-of-fold residuals set the intervals.
+    copies : extra noise draws of the pushes (store_features with draws other than 0, a
+        `draw` column), added to every fit beside their push; pushes are validated and
+        tested with their own draw only.
 
     Returns the bundle and the per-fold table (metrics.summarize of each validated fold, with
     the fold's fit time).
     """
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
+    extra = _copies(copies, ids, columns)
     cv_folds = np.unique(fold[role == "cv"])
     use = cv_folds if calibration_folds is None else cv_folds[: max(int(calibration_folds), 0)]
-    oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed)
+    oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed, extra)
     done = ~np.isnan(oof).any(axis=1)
     widths = half_widths(residuals(variant.parameters, Y[done], oof[done]), coverage)
     rows = []
@@ -145,7 +175,7 @@ def train_bundle(
         stats["fit_s"] = record["fit_s"]
         rows.append(stats)
     trainable = role != "test"
-    final = Regressor(variant, n_jobs, seed).fit(X[trainable], Y[trainable])
+    final = Regressor(variant, n_jobs, seed).fit(*_training(X, Y, trainable, extra))
     fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
     log.info("final fit on %d pushes in %.1f s", trainable.sum(), final.fit_seconds_)
     bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits)
@@ -171,12 +201,14 @@ def heldout(
     n_jobs: int,
     seed: int,
     coverage: float,
+    copies: pd.DataFrame | None = None,
 ) -> tuple[pd.DataFrame, list[dict]]:
     """Every "cv" push predicted by a model that did not see its fold; intervals from the other
-    folds' residuals. Returns the prediction frame (with a fold column) and the fit records."""
+    folds' residuals. Returns the prediction frame (with a fold column) and the fit records.
+    copies: as for train_bundle."""
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     cv_folds = np.unique(fold[role == "cv"])
-    oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed)
+    oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed, _copies(copies, ids, columns))
     res = residuals(variant.parameters, Y, np.where(np.isnan(oof), 1.0, oof))
     lo, hi = np.full(Y.shape, np.nan), np.full(Y.shape, np.nan)
     for k in cv_folds:

@@ -97,28 +97,36 @@ def push_features(
     settings: FeatureSettings,
     noise_level: float = 0.0,
     seed: int = 0,
+    draws: tuple[int, ...] = (0,),
 ) -> np.ndarray:
-    """The feature vector of one recording (store sample columns), in settings.names order.
+    """The feature vector of one recording (store sample columns), in settings.names order; with
+    several noise draws, one row per draw.
 
-    Noise of `noise_level` is drawn from the push's seed (noise.noise_rng), as for training; a
-    real recording already carries its sensors' noise, so it takes noise_level 0.
+    Noise of `noise_level` is drawn from the push's seed and the draw (noise.noise_rng), as for
+    training; a real recording already carries its sensors' noise, so it takes noise_level 0.
     """
     signals = stack_signals(
         derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
     )
+    rows = [_features(signals, recording["t_s"], settings, noise_level, seed, draw) for draw in draws]
+    return rows[0] if tuple(draws) == (0,) else np.asarray(rows)
+
+
+def _features(signals, t_s, settings: FeatureSettings, noise_level: float, seed: int, draw: int):
     if noise_level:
-        signals = add_noise_rows(signals, noise_level, noise_rng(int(seed), noise_level))
+        signals = add_noise_rows(signals, noise_level, noise_rng(int(seed), noise_level, draw))
     out = window_features(signals, settings.windows, list(settings.statistics))
     if settings.start_windows is not None:
-        extra = physics_features(
-            signals, recording["t_s"], settings.start_windows, settings.start_s, settings.impulse_s
-        )
+        extra = physics_features(signals, t_s, settings.start_windows, settings.start_s, settings.impulse_s)
         out = np.concatenate([out, extra])
     return out
 
 
 def store_features(
-    store: PushStore, noise_level: float, settings: FeatureSettings = FeatureSettings()
+    store: PushStore,
+    noise_level: float,
+    settings: FeatureSettings = FeatureSettings(),
+    draws: tuple[int, ...] = (0,),
 ) -> pd.DataFrame:
     """Features of every usable push (status "ok") of a store, with noise applied to the signals.
 
@@ -126,21 +134,34 @@ def store_features(
     statistics, then (unless settings.start_windows is None) the physics features of
     feature_sets. Noise is drawn per push from its stored seed, so a push's features do not
     depend on the other pushes in the store.
+
+    draws : the noise draws to compute; other than (0,), the draws of one push follow each other
+        and a `draw` column follows push_id. Draw 0 is the push's own noise (the frame of
+        draws=(0,)); the others are training copies (noise_draws of an estimator variant).
     """
+    draws = tuple(int(d) for d in draws)
+    if not draws or len(set(draws)) != len(draws) or min(draws) < 0:
+        raise ValueError(f"noise draws {draws}: need distinct draws >= 0")
+    if draws != (0,) and not noise_level:
+        raise ValueError(f"noise draws {draws} at noise level 0 would be copies of one push")
     began = time.perf_counter()
     pushes = store.pushes
     usable = np.flatnonzero(pushes["status"].to_numpy() == "ok")
     faces = pushes["face_angle_rad"].to_numpy(float)[usable]
     seeds = pushes["seed"].to_numpy()[usable]
-    ids = pushes["push_id"].to_numpy()[usable].tolist()
+    ids = pushes["push_id"].to_numpy()[usable]
     rows = [
-        push_features(recording, float(face), settings, noise_level, int(seed))
+        push_features(recording, float(face), settings, noise_level, int(seed), draws)
         for recording, face, seed in zip(store.recordings(usable), faces, seeds, strict=True)
     ]
-    log.info("features of %d pushes in %.1f s", len(ids), time.perf_counter() - began)
+    log.info(
+        "features of %d pushes × %d draw(s) in %.1f s", len(ids), len(draws), time.perf_counter() - began
+    )
     names = settings.names
-    frame = pd.DataFrame(np.asarray(rows).reshape(len(ids), len(names)), columns=names)
-    frame.insert(0, "push_id", np.asarray(ids, dtype=np.int64))
+    frame = pd.DataFrame(np.asarray(rows).reshape(len(ids) * len(draws), len(names)), columns=names)
+    if draws != (0,):
+        frame.insert(0, "draw", np.tile(np.asarray(draws, dtype=np.int64), len(ids)))
+    frame.insert(0, "push_id", np.repeat(np.asarray(ids, dtype=np.int64), len(draws)))
     return frame
 
 

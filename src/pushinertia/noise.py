@@ -5,9 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 
-def noise_rng(push_seed: int, level: float) -> np.random.Generator:
-    """The generator of one push at one noise level: seeded by the push alone, never its neighbours."""
-    return np.random.default_rng([int(push_seed), int(round(level * 1e6))])
+def noise_rng(push_seed: int, level: float, draw: int = 0) -> np.random.Generator:
+    """The generator of one push at one noise level: seeded by the push alone, never its neighbours.
+
+    draw > 0: another independent draw of the same push's sensor noise (a training copy); draw 0
+    is the push's own, the one it is tested with.
+    """
+    if draw < 0:
+        raise ValueError(f"noise draw {draw} must be >= 0")
+    key = [int(push_seed), int(round(level * 1e6))]
+    return np.random.default_rng(key + [int(draw)] if draw else key)
 
 
 def add_noise(signals: dict[str, np.ndarray], level: float, rng: np.random.Generator) -> dict:

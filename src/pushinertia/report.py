@@ -594,9 +594,9 @@ def software_versions() -> dict[str, str]:
 
 
 def describe(variant: dict, learners: dict | None = None, friction_output: bool = True) -> str:
-    """One line naming a configuration: learner, feature set, targets, and any linear base
-    (from the learner's block in `learners`, config model.learners), over the outputs it fits
-    (μ only with model.friction_output)."""
+    """One line naming a configuration: learner, feature set, targets, any linear base (from
+    the learner's block in `learners`, config model.learners), over the outputs it fits (μ only
+    with model.friction_output), and its noise draws if more than one."""
     fitted = parameter_columns(friction_output)
     logged = [SYMBOLS[p] for p in LOG_SCALE if p in fitted]
     targets = ", ".join(f"log {s}" for s in logged) if variant.get("log_targets") else "raw targets"
@@ -605,6 +605,9 @@ def describe(variant: dict, learners: dict | None = None, friction_output: bool 
     under = [p for p in linear_base_outputs(learner, (learners or {}).get(learner)) if p in fitted]
     if under:
         text += f", a ridge regression under {', '.join(LABELS[p] for p in under)}"
+    draws = int(variant.get("noise_draws", 1))
+    if draws > 1:
+        text += f", {draws} noise draws of each training push"
     return text
 
 

@@ -67,7 +67,7 @@ CONFIGURATIONS = ["model", "best"]
 HEADLINE = CONFIGURATIONS + ["baseline"]
 
 
-def _variant(learner, feature_set, log_targets, calibration_folds):
+def _variant(learner, feature_set, log_targets, calibration_folds, noise_draws=1):
     return {
         "learner": learner,
         "params": dict(MODEL["learners"][learner]),
@@ -75,6 +75,7 @@ def _variant(learner, feature_set, log_targets, calibration_folds):
         "log_targets": log_targets,
         "friction_output": MODEL["friction_output"],
         "calibration_folds": calibration_folds,
+        "noise_draws": noise_draws,
     }
 
 
@@ -125,6 +126,7 @@ def variant_spec(name):
             config["features"]["set"],
             MODEL["log_targets"],
             MODEL["calibration_folds"],
+            MODEL["noise_draws"],
         )
     if name == "best":
         return _variant(
@@ -132,16 +134,25 @@ def variant_spec(name):
             best["features"],
             best["log_targets"],
             best["calibration_folds"],
+            best["noise_draws"],
         )
     if name == "baseline":
         return _variant("constant", "paper72", False, MODEL["calibration_folds"])
     if name.startswith("learner_"):
         return _variant(
-            name[len("learner_") :], best["features"], best["log_targets"], 0
+            name[len("learner_") :],
+            best["features"],
+            best["log_targets"],
+            0,
+            best["noise_draws"],
         )
     if name.startswith("features_"):
         return _variant(
-            best["learner"], name[len("features_") :], best["log_targets"], 0
+            best["learner"],
+            name[len("features_") :],
+            best["log_targets"],
+            0,
+            best["noise_draws"],
         )
     raise ValueError(f"unknown estimator variant {name!r}")
 
@@ -181,6 +192,7 @@ wildcard_constraints:
     scatteritem=r"[0-9]+-of-[0-9]+",
     name=r"[A-Za-z0-9_.-]+",
     noise=r"[0-9.]+",
+    draws=r"[2-9]|[1-9][0-9]+",
     protocol="|".join(["paper", *HELDOUT_PROTOCOLS]),
     variant=r"model|best|baseline|learner_[a-z_]+|features_[a-z0-9_]+",
     comparison="protocols|learners|ablation",
@@ -266,6 +278,29 @@ def noise_level(wildcards):
 
 def variant_params(wildcards):
     return variant_spec(wildcards.variant)
+
+
+def noise_copies(wildcards):
+    """The extra noise draws a variant trains with (from feature_draws), or none: a variant of
+    noise_draws 1 reads the features alone."""
+    draws = variant_spec(wildcards.variant)["noise_draws"]
+    if draws == 1:
+        return []
+    return (
+        f"results/features/{wildcards.dataset}/noise{wildcards.noise}_draws{draws}.h5"
+    )
+
+
+def feature_draws_benchmarks(keys):
+    """The feature_draws benchmarks of the (dataset, protocol, variant, noise) keys' fits."""
+    found = set()
+    for dataset, _, variant, noise in keys:
+        draws = variant_spec(variant)["noise_draws"]
+        if draws > 1:
+            found.add(
+                f"results/benchmarks/feature_draws/{dataset}_noise{noise}_draws{draws}.tsv"
+            )
+    return sorted(found)
 
 
 def cross_model(wildcards):
@@ -461,6 +496,7 @@ def benchmark_files():
         noise=NOISE,
     )
     keys = evaluation_keys()
+    files += feature_draws_benchmarks(keys)
     files += [
         f"results/benchmarks/evaluate/{d}_{p}_{v}_noise{n}.tsv"
         for d, p, v, n in keys

@@ -48,6 +48,30 @@ rule features:
         "../scripts/features.py"
 
 
+rule feature_draws:
+    input:
+        "results/{dataset}/pushes.h5",
+    output:
+        "results/features/{dataset}/noise{noise}_draws{draws}.h5",
+    log:
+        "results/logs/feature_draws/{dataset}_noise{noise}_draws{draws}.log",
+    benchmark:
+        "results/benchmarks/feature_draws/{dataset}_noise{noise}_draws{draws}.tsv"
+    priority: GATE_PRIORITY
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    params:
+        noise_level=noise_level,
+        settings=feature_settings(),
+        draws=lambda wildcards: int(wildcards.draws),
+    script:
+        "../scripts/feature_draws.py"
+
+
 rule split:
     input:
         "results/{dataset}/pushes.h5",

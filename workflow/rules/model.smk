@@ -8,6 +8,7 @@ rule train:
         features="results/features/{dataset}/noise{noise}.h5",
         pushes="results/{dataset}/pushes.h5",
         folds="results/{dataset}/folds/paper.csv",
+        copies=noise_copies,
     output:
         model="results/models/{dataset}/{variant}/noise{noise}.joblib",
         card="results/models/{dataset}/{variant}/noise{noise}.json",
@@ -59,6 +60,7 @@ rule evaluate:
         features="results/features/{dataset}/noise{noise}.h5",
         pushes="results/{dataset}/pushes.h5",
         folds="results/{dataset}/folds/{protocol}.csv",
+        copies=noise_copies,
     output:
         predictions=report(
             "results/evaluations/{dataset}/{protocol}/{variant}/noise{noise}.csv",

@@ -524,6 +524,14 @@ properties:
         type: [integer, "null"]
         minimum: 1
         default: null
+      noise_draws:
+        description: >-
+          Sensor-noise draws of each training push: every fit learns from this many noisy
+          copies of each of its pushes (draw 0 its own, the rest from rule feature_draws);
+          validation and test pushes keep their one draw. 1 as the method. Unit: none (count).
+        type: integer
+        minimum: 1
+        default: 1
       learners:
         description: "One parameter block per learner, passed to its scikit-learn or LightGBM class."
         type: object
@@ -630,6 +638,13 @@ properties:
             type: [integer, "null"]
             minimum: 1
             default: 2
+          noise_draws:
+            description: >-
+              Sensor-noise draws of each training push (as model.noise_draws); the learner and
+              ablation comparisons inherit it. Unit: none (count).
+            type: integer
+            minimum: 1
+            default: 1
       learners:
         description: "Learners compared on the best configuration's features and split. Unit: none (names)."
         type: array

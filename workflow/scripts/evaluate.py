@@ -18,4 +18,5 @@ if __name__ == "__main__":
         coverage=snakemake.params.coverage,
         noise_level=snakemake.params.noise_level,
         name=snakemake.wildcards.variant,
+        copies_h5=snakemake.input.get("copies") or None,
     )

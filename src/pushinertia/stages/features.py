@@ -23,6 +23,19 @@ def features(store_h5: str, out_h5: str, noise_level: float, settings: dict) -> 
     store.write_frame(out_h5, frame)
 
 
+def feature_draws(store_h5: str, out_h5: str, noise_level: float, settings: dict, draws: int) -> None:
+    """Noise draws 1 .. draws − 1 of every usable push's features: the training copies of an
+    estimator variant with noise_draws `draws` (draw 0 is rule features' file)."""
+    frame = feats.store_features(
+        store.read_store(store_h5),
+        noise_level,
+        feats.FeatureSettings.from_dict(settings),
+        draws=tuple(range(1, draws)),
+    )
+    feats.check_finite(frame)
+    store.write_frame(out_h5, frame)
+
+
 def split_pushes(
     store_h5: str,
     out_csv: str,

@@ -12,10 +12,31 @@ from ..model import Variant
 from . import load_model, log, read_csv
 
 
-def _variant(spec: dict) -> tuple[Variant, int | None]:
+def _variant(spec: dict) -> tuple[Variant, int | None, int]:
+    """The Variant of a workflow variant spec, its calibration folds and its noise draws."""
     spec = dict(spec)
     calibration_folds = spec.pop("calibration_folds")
-    return Variant(**spec), calibration_folds
+    noise_draws = int(spec.pop("noise_draws", 1))
+    return Variant(**spec), calibration_folds, noise_draws
+
+
+def _copies(copies_h5: str | None, noise_draws: int, frame: pd.DataFrame) -> pd.DataFrame | None:
+    """The extra noise draws a variant of noise_draws asks for (draws 1 .. noise_draws − 1), read
+    and checked against the features; None for one draw."""
+    if noise_draws == 1:
+        return None
+    if not copies_h5:
+        raise ValueError(f"noise_draws {noise_draws} needs the file of the extra draws; none given")
+    copies = store.read_frame(copies_h5)
+    feats.check_finite(copies)
+    if list(copies.columns[2:]) != list(frame.columns[1:]):
+        raise ValueError(f"{copies_h5}: its feature columns are not those of the features")
+    found = sorted(copies["draw"].unique().tolist())
+    if found != list(range(1, noise_draws)):
+        raise ValueError(
+            f"{copies_h5} holds noise draws {found}, noise_draws {noise_draws} needs 1..{noise_draws - 1}"
+        )
+    return copies
 
 
 def _inputs(features_h5: str, store_h5: str, folds_csv: str):
@@ -46,6 +67,7 @@ def train(
     coverage: float,
     noise_level: float,
     name: str,
+    copies_h5: str | None = None,
 ) -> None:
     """Cross-validate one variant on the paper protocol, fit it on the training set, save it
     with its model card, and predict the protocol's test pushes (with their intervals).
@@ -53,14 +75,23 @@ def train(
     The test predictions are the paper protocol's evaluation. They are made here, by the bundle
     just saved, rather than by a job of their own: at paper scale that job was two seconds of
     imports and reading for a fraction of a second of predicting, forty times a run.
+    copies_h5: the extra noise draws of the variant's noise_draws (rule feature_draws).
     """
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
-    spec, calibration_folds = _variant(variant)
+    spec, calibration_folds, noise_draws = _variant(variant)
     settings = feats.FeatureSettings.from_dict(settings)
     if list(frame.columns[1:]) != settings.names:
         raise ValueError(f"{features_h5}: its columns are not those the feature settings {settings} give")
     bundle, cv = evaluation.train_bundle(
-        frame, pushes, folds, spec, threads, seed, coverage, calibration_folds
+        frame,
+        pushes,
+        folds,
+        spec,
+        threads,
+        seed,
+        coverage,
+        calibration_folds,
+        _copies(copies_h5, noise_draws, frame),
     )
     bundle.estimator.single_threaded()
     joblib.dump(bundle, out_model, compress=3)
@@ -116,12 +147,14 @@ def evaluate(
     coverage: float,
     noise_level: float,
     name: str,
+    copies_h5: str | None = None,
 ) -> None:
     """Predictions with intervals for every held-out fold of a protocol, each by a model fitted
-    without it (the paper protocol's test predictions come from train)."""
+    without it (the paper protocol's test predictions come from train); copies_h5 as for train."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
-    spec, _ = _variant(variant)
-    preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage)
+    spec, _, noise_draws = _variant(variant)
+    copies = _copies(copies_h5, noise_draws, frame)
+    preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage, copies)
     _write_predictions(
         preds, fits, out_csv, out_fits_csv, protocol=protocol, variant=name, noise_level=noise_level
     )

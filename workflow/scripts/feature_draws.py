@@ -1,0 +1,14 @@
+"""Snakemake glue for rule feature_draws."""
+
+from pushinertia.stages import features, run
+
+if __name__ == "__main__":
+    run(
+        features.feature_draws,
+        snakemake.log[0],
+        store_h5=snakemake.input[0],
+        out_h5=snakemake.output[0],
+        noise_level=snakemake.params.noise_level,
+        settings=dict(snakemake.params.settings),
+        draws=snakemake.params.draws,
+    )
