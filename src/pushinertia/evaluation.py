@@ -115,7 +115,8 @@ def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None):
     for k in use_folds:
         train = (role == "train") | ((role == "cv") & (fold != k))
         held = (role == "cv") & (fold == k)
-        est = Regressor(variant, n_jobs, seed).fit(*_training(X, Y, train, copies))
+        rows, targets = _training(X, Y, train, copies)
+        est = Regressor(variant, n_jobs, seed).fit(rows, targets)
         oof[held] = est.predict(X[held])
         fits.append(
             {
@@ -125,7 +126,9 @@ def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None):
                 "fit_s": est.fit_seconds_,
             }
         )
-        log.info("fold %s: fitted on %d pushes in %.1f s", k, train.sum(), est.fit_seconds_)
+        log.info(
+            "fold %s: fitted on %d pushes (%d rows) in %.1f s", k, train.sum(), len(rows), est.fit_seconds_
+        )
     return oof, fits
 
 
@@ -175,9 +178,10 @@ def train_bundle(
         stats["fit_s"] = record["fit_s"]
         rows.append(stats)
     trainable = role != "test"
-    final = Regressor(variant, n_jobs, seed).fit(*_training(X, Y, trainable, extra))
+    fit_rows, fit_targets = _training(X, Y, trainable, extra)
+    final = Regressor(variant, n_jobs, seed).fit(fit_rows, fit_targets)
     fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
-    log.info("final fit on %d pushes in %.1f s", trainable.sum(), final.fit_seconds_)
+    log.info("final fit on %d pushes (%d rows) in %.1f s", trainable.sum(), len(fit_rows), final.fit_seconds_)
     bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits)
     table = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
     return bundle, table
