@@ -21,6 +21,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 CONFIGS = [ROOT / "config" / "config.yaml", ROOT / "config" / "test.yaml"]
+#: overlays a user adds with a second --configfile: Snakemake merges them over config.yaml
+OVERLAYS = [ROOT / "config" / "mcube_real.yaml", ROOT / "config" / "noise_draws.yaml"]
 
 
 def load(path: Path) -> dict:
@@ -72,6 +74,18 @@ def test_shipped_configs_validate(path):
     validate(checked)
     # Every key is given, so validation must not have filled anything in.
     assert checked == config
+
+
+@pytest.mark.parametrize("path", OVERLAYS, ids=lambda p: p.name)
+def test_shipped_overlays_merge_over_the_default_and_validate(default_config, path):
+    from snakemake.utils import update_config
+
+    merged = copy.deepcopy(default_config)
+    update_config(merged, load(path))
+    validate(merged)
+    # the overlay's keys only: every other section is the default's
+    changed = {k for k in merged if merged[k] != default_config[k]}
+    assert changed == set(load(path))
 
 
 def _resolve(root: dict, sub: dict) -> dict:
@@ -325,6 +339,13 @@ BAD = [
         "linear_base_alpha",
         "0 is less than or equal to the minimum of 0",
         "On instance['model']['learners']['lightgbm']['linear_base_alpha']",
+    ),
+    (
+        "noise-draws-zero",
+        lambda c: with_value(c, ("compare", "best", "noise_draws"), 0),
+        "noise_draws",
+        "0 is less than the minimum of 1",
+        "On instance['compare']['best']['noise_draws']",
     ),
     (
         "missing-section",
