@@ -114,6 +114,16 @@ def test_noise_draws_add_one_feature_draws_job_per_dataset_and_level_that_fits_r
         assert (copies in inputs) == (variant not in ("model", "baseline")), (rule, protocol, variant)
 
 
+def test_noise_draws_at_noise_level_0_stop_the_run_naming_the_keys(tmp_path):
+    work = copy_workflow(tmp_path)
+    (work / "bad.yaml").write_text("noise: {levels: [0.0, 0.05]}\ncompare:\n  best: {noise_draws: 2}\n")
+    dry = _snakemake("-n", "--cores", "2", "--configfile", "config/test.yaml", "bad.yaml", cwd=work)
+    assert dry.returncode != 0
+    said = dry.stdout + dry.stderr
+    assert "config key compare.best.noise_draws: 2 noise draws" in said
+    assert "noise.levels [0.0, 0.05]" in said
+
+
 def test_tiny_run_produces_every_final_output(tiny_run):
     dry = _snakemake("--cores", "2", "--configfile", "config/test.yaml", "-n", cwd=tiny_run)
     assert "Nothing to be done" in dry.stdout + dry.stderr

@@ -58,6 +58,15 @@ if MODEL["learner"] == "constant":
     raise ValueError(
         "config key model.learner: 'constant' is the baseline, not a model"
     )
+for _key, _draws in (
+    ("model.noise_draws", MODEL["noise_draws"]),
+    ("compare.best.noise_draws", COMPARE["best"]["noise_draws"]),
+):
+    if _draws > 1 and 0 in config["noise"]["levels"]:
+        raise ValueError(
+            f"config key {_key}: {_draws} noise draws of a push at noise level 0 are copies "
+            f"of one push; drop 0 from noise.levels {config['noise']['levels']} or set it to 1"
+        )
 PROTOCOLS = COMPARE["protocols"]
 # the protocols rule evaluate fits folds for; the paper protocol's test set is predicted by
 # rule train, with the model it saves
