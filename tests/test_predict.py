@@ -112,7 +112,7 @@ def _csv(path: Path, recording: dict) -> Path:
 def test_a_variant_of_three_noise_draws_trains_on_rule_feature_draws_file_and_says_so(trained):
     work = trained["work"]
     copies = work / "features_draws3.h5"
-    features_stages.feature_draws(str(trained["store"]), str(copies), NOISE, SETTINGS, 3)
+    features_stages.features(str(trained["store"]), str(copies), NOISE, SETTINGS, draws=(1, 2))
     drawn = store.read_frame(copies)
     assert sorted(drawn["draw"].unique()) == [1, 2]
     assert len(drawn) == 2 * len(store.read_frame(trained["features"]))

@@ -67,9 +67,10 @@ rule feature_draws:
     params:
         noise_level=noise_level,
         settings=feature_settings(),
-        draws=lambda wildcards: int(wildcards.draws),
+        # draw 0 is rule features' file
+        draws=lambda wildcards: list(range(1, int(wildcards.draws))),
     script:
-        "../scripts/feature_draws.py"
+        "../scripts/features.py"
 
 
 rule split:

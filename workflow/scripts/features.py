@@ -1,4 +1,4 @@
-"""Snakemake glue for rule features."""
+"""Snakemake glue for rules features (draw 0) and feature_draws (its params.draws)."""
 
 from pushinertia.stages import features, run
 
@@ -10,4 +10,5 @@ if __name__ == "__main__":
         out_h5=snakemake.output[0],
         noise_level=snakemake.params.noise_level,
         settings=dict(snakemake.params.settings),
+        draws=tuple(snakemake.params.get("draws", (0,))),
     )

@@ -13,24 +13,18 @@ def push_status(store_h5: str, out_csv: str) -> None:
     counts.to_csv(out_csv, index=False)
 
 
-def features(store_h5: str, out_h5: str, noise_level: float, settings: dict) -> None:
+def features(
+    store_h5: str, out_h5: str, noise_level: float, settings: dict, draws: tuple[int, ...] = (0,)
+) -> None:
     """The window statistics and physics features of every usable push (all feature sets);
-    settings: pushinertia.features.FeatureSettings as a dict."""
-    frame = feats.store_features(
-        store.read_store(store_h5), noise_level, feats.FeatureSettings.from_dict(settings)
-    )
-    feats.check_finite(frame)
-    store.write_frame(out_h5, frame)
+    settings: pushinertia.features.FeatureSettings as a dict.
 
-
-def feature_draws(store_h5: str, out_h5: str, noise_level: float, settings: dict, draws: int) -> None:
-    """Noise draws 1 .. draws − 1 of every usable push's features: the training copies of an
-    estimator variant with noise_draws `draws` (draw 0 is rule features' file)."""
+    draws: the noise draws (features.store_features): rule features writes draw 0, each push's
+    own noise; rule feature_draws draws 1 .. k − 1, the training copies of a variant with
+    noise_draws k.
+    """
     frame = feats.store_features(
-        store.read_store(store_h5),
-        noise_level,
-        feats.FeatureSettings.from_dict(settings),
-        draws=tuple(range(1, draws)),
+        store.read_store(store_h5), noise_level, feats.FeatureSettings.from_dict(settings), tuple(draws)
     )
     feats.check_finite(frame)
     store.write_frame(out_h5, frame)

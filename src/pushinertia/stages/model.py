@@ -20,7 +20,7 @@ def _variant(spec: dict) -> tuple[Variant, int | None, int]:
     return Variant(**spec), calibration_folds, noise_draws
 
 
-def _copies(copies_h5: str | None, noise_draws: int, frame: pd.DataFrame) -> pd.DataFrame | None:
+def _read_copies(copies_h5: str | None, noise_draws: int, frame: pd.DataFrame) -> pd.DataFrame | None:
     """The extra noise draws a variant of noise_draws asks for (draws 1 .. noise_draws − 1), read
     and checked against the features; None for one draw."""
     if noise_draws == 1:
@@ -91,7 +91,7 @@ def train(
         seed,
         coverage,
         calibration_folds,
-        _copies(copies_h5, noise_draws, frame),
+        _read_copies(copies_h5, noise_draws, frame),
     )
     bundle.estimator.single_threaded()
     joblib.dump(bundle, out_model, compress=3)
@@ -153,7 +153,7 @@ def evaluate(
     without it (the paper protocol's test predictions come from train); copies_h5 as for train."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
     spec, _, noise_draws = _variant(variant)
-    copies = _copies(copies_h5, noise_draws, frame)
+    copies = _read_copies(copies_h5, noise_draws, frame)
     preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage, copies)
     _write_predictions(
         preds, fits, out_csv, out_fits_csv, protocol=protocol, variant=name, noise_level=noise_level
