@@ -73,6 +73,24 @@ def test_level_outside_zero_to_one_raises(level):
         noise.add_noise({"a": np.ones(3)}, level, noise.noise_rng(1, 0.5))
 
 
+def test_per_sample_levels_scale_the_draws_of_the_base_level_sample_by_sample():
+    # bench/noise_transient.py: the push at 0.12, its first two samples of row 0 at 0.05 and
+    # of row 1 noise-free, with the random numbers of the push at 0.12
+    rng = np.random.default_rng(4)
+    stacked = rng.uniform(0.5, 3.0, (3, 50))
+    levels = np.full(stacked.shape, 0.12)
+    levels[0, :2], levels[1, :2] = 0.05, 0.0
+    mixed = noise.add_noise_rows(stacked, levels, noise.noise_rng(8, 0.12))
+    whole = noise.add_noise_rows(stacked, 0.12, noise.noise_rng(8, 0.12))
+    np.testing.assert_array_equal(mixed[:, 2:], whole[:, 2:])
+    np.testing.assert_array_equal(mixed[2], whole[2])
+    np.testing.assert_array_equal(mixed[1, :2], stacked[1, :2])
+    np.testing.assert_allclose(mixed[0, :2] - stacked[0, :2], (whole[0, :2] - stacked[0, :2]) * 0.05 / 0.12)
+    with pytest.raises(ValueError, match="must lie in"):
+        noise.add_noise_rows(stacked, np.where(levels == 0.0, 1.0, levels), noise.noise_rng(8, 0.12))
+    np.testing.assert_array_equal(noise.add_noise_rows(stacked, np.zeros(3)[:, None], rng), stacked)
+
+
 # ---------------------------------------------------------------------------------------------
 # feature names and window statistics
 

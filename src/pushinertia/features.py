@@ -115,6 +115,12 @@ def push_features(
 def _features(signals, t_s, settings: FeatureSettings, noise_level: float, seed: int, draw: int):
     if noise_level:
         signals = add_noise_rows(signals, noise_level, noise_rng(int(seed), noise_level, draw))
+    return signal_features(signals, t_s, settings)
+
+
+def signal_features(signals: np.ndarray, t_s: np.ndarray, settings: FeatureSettings) -> np.ndarray:
+    """The features (settings.names order) of one push's signals, stacked in SIGNALS order, as
+    they are: noise, if any, is already on them."""
     out = window_features(signals, settings.windows, list(settings.statistics))
     if settings.start_windows is not None:
         extra = physics_features(signals, t_s, settings.start_windows, settings.start_s, settings.impulse_s)

@@ -29,11 +29,16 @@ def add_noise(signals: dict[str, np.ndarray], level: float, rng: np.random.Gener
     return dict(zip(signals, add_noise_rows(stacked, level, rng), strict=True))
 
 
-def add_noise_rows(stacked: np.ndarray, level: float, rng: np.random.Generator) -> np.ndarray:
-    """add_noise of signals stacked as the rows of a float array: the same draws, row by row."""
-    if not 0 <= level < 1:
+def add_noise_rows(stacked: np.ndarray, level, rng: np.random.Generator) -> np.ndarray:
+    """add_noise of signals stacked as the rows of a float array: the same draws, row by row.
+
+    level : one noise level, or one per sample (an array broadcast to stacked's shape): a
+        study of where the noise costs accuracy (bench/noise_transient.py) draws the same
+        numbers as the scalar level would and scales them sample by sample.
+    """
+    levels = np.asarray(level, dtype=float)
+    if not ((levels >= 0) & (levels < 1)).all():
         raise ValueError(f"noise level {level} must lie in [0, 1)")
-    if level == 0:
+    if not levels.any():
         return stacked
-    sigma = level / 3.0
-    return stacked + sigma * np.abs(stacked) * rng.standard_normal(stacked.shape)
+    return stacked + (levels / 3.0) * np.abs(stacked) * rng.standard_normal(stacked.shape)
