@@ -67,6 +67,15 @@ def test_schema_is_valid_draft_2020_12():
     jsonschema.Draft202012Validator.check_schema(schema)
 
 
+def test_schema_names_the_protocols_the_package_folds():
+    # workflow/rules/common.smk reads the held-out protocols from this enum
+    from pushinertia.protocols import PROTOCOLS
+
+    protocols = load(SCHEMA)["properties"]["compare"]["properties"]["protocols"]
+    assert tuple(protocols["items"]["enum"]) == PROTOCOLS
+    assert tuple(protocols["default"]) == PROTOCOLS
+
+
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.name)
 def test_shipped_configs_validate(path):
     config = load(path)

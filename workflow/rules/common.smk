@@ -3,10 +3,12 @@
 from pathlib import Path
 
 import pandas as pd
+import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-validate(config, schema="../schemas/config.schema.yaml")
+SCHEMA_FILE = Path(workflow.current_basedir).parent / "schemas" / "config.schema.yaml"
+validate(config, schema=str(SCHEMA_FILE))
 
 MCUBE = config["mcube"]
 if MCUBE["source"] == "path" and not MCUBE["root"]:
@@ -68,9 +70,17 @@ for _key, _draws in (
             f"of one push; drop 0 from noise.levels {config['noise']['levels']} or set it to 1"
         )
 PROTOCOLS = COMPARE["protocols"]
-# the protocols rule evaluate fits folds for; the paper protocol's test set is predicted by
+# the protocols whose folds rule evaluate fits, read from the schema (a test checks it names
+# pushinertia.protocols.PROTOCOLS): all but the paper protocol, whose test set is predicted by
 # rule train, with the model it saves
-HELDOUT_PROTOCOLS = ["heldout_objects", "heldout_friction", "heldout_mass"]
+_SCHEMA = yaml.safe_load(SCHEMA_FILE.read_text())
+HELDOUT_PROTOCOLS = [
+    p
+    for p in _SCHEMA["properties"]["compare"]["properties"]["protocols"]["items"][
+        "enum"
+    ]
+    if p != "paper"
+]
 # the report's headline configurations, and the baseline computed the same way
 CONFIGURATIONS = ["model", "best"]
 HEADLINE = CONFIGURATIONS + ["baseline"]
