@@ -188,7 +188,6 @@ def _row(entry: PushFile, info: dict, spec: geo.ObjectSpec, friction: tuple[floa
     geometry = targets(spec, info["side"], info["s"])
     accelerating = is_accelerating(info)
     return {
-        "dataset": DATASET,
         "object": spec.shape,
         "shape": spec.kind,
         "surface": info["surface"],
@@ -213,7 +212,7 @@ def _empty_recording() -> dict[str, np.ndarray]:
 
 
 def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
-    """(store row without push_id, recording, check) of one file, or raises _Skip.
+    """(store row without push_id and dataset, recording, check) of one file, or raises _Skip.
 
     check: status, gap_m, force_along_n, flips, reason (see CHECK_COLUMNS).
     """
