@@ -91,6 +91,17 @@ def test_files_lie_in_the_datasets_layout(stand_in):
         assert protocol.parse_name(row.name)["side"] == row.side
 
 
+def test_an_archive_is_the_same_byte_for_byte_whenever_it_is_written(tmp_path, monkeypatch):
+    members = {"rect1_h5/a.h5": standin.h5_bytes({"x": np.arange(8.0).reshape(2, 4)}), "b.h5": b"b"}
+    standin.write_archive(tmp_path / "first.zip", members)
+    later = zipfile.time.time() + 86_400
+    monkeypatch.setattr(zipfile.time, "time", lambda: later)  # a day later, by zip's clock
+    standin.write_archive(tmp_path / "second.zip", members)
+    assert (tmp_path / "first.zip").read_bytes() == (tmp_path / "second.zip").read_bytes()
+    with zipfile.ZipFile(tmp_path / "second.zip") as zf:
+        assert {m: zf.read(m) for m in zf.namelist()} == members
+
+
 def test_streams_are_unsynchronised_250_hz_unix_time_with_rests_and_repeated_rows(stand_in):
     root, plan = stand_in
     entry = next(e for e in files.find_push_files(root) if "_v=20_" in e.name or "_v=10_" in e.name)

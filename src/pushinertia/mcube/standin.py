@@ -354,13 +354,18 @@ def archive_member(surface: str, shape: str, name: str) -> str:
     return f"{shape}_h5/{name}" if surface == "pu" else name
 
 
+#: every member's time stamp: zip stores the write time, so without one fixed date the same
+#: stand-in would differ byte for byte from run to run (and DVC would see new data)
+MEMBER_DATE = (1980, 1, 1, 0, 0, 0)
+
+
 def write_archive(path: Path, members: dict[str, bytes]) -> None:
     """``<shape>_h5.zip`` holding `members` (member name -> bytes), written under a temporary name."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
     with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as zf:
         for member, data in members.items():
-            zf.writestr(member, data)
+            zf.writestr(zipfile.ZipInfo(member, date_time=MEMBER_DATE), data)
     tmp.replace(path)
 
 
