@@ -15,25 +15,22 @@ from pathlib import Path
 
 import pandas as pd
 
-from pushinertia.report import benchmark_summary, mcube_ingest_rate
+from pushinertia.report import benchmark_jobs, benchmark_summary, mcube_ingest_rate, rule_seconds
 from pushinertia.store import read_store
 
 
 def main(results: Path, cores: int) -> None:
-    files = sorted(str(p) for p in (results / "benchmarks").glob("**/*.tsv"))
-    table = benchmark_summary(files)
+    jobs = benchmark_jobs(sorted(str(p) for p in (results / "benchmarks").glob("**/*.tsv")))
+    table = benchmark_summary(jobs)
     print("| rule | jobs | wall time, summed (s) | CPU time (s) | peak RSS (MB) |")
     print("|---|---:|---:|---:|---:|")
     for row in table.itertuples():
         print(f"| {row.rule} | {row.jobs} | {row.wall_s:.1f} | {row.cpu_time_s:.1f} | {row.max_rss_mb:.0f} |")
     for simset in sorted(p.name for p in (results / "benchmarks" / "simulate").glob("*") if p.is_dir()):
         store = results / simset / "pushes.h5"
-        shards = benchmark_summary(
-            sorted(str(p) for p in (results / "benchmarks" / "simulate" / simset).glob("*.tsv"))
-        )
-        if store.exists() and len(shards):
+        wall = rule_seconds(jobs, "simulate", simset)
+        if store.exists() and wall > 0:
             pushes = len(read_store(store, samples=False))
-            wall = float(shards["wall_s"].iloc[0])
             rate = pushes / wall
             print(f"\n{simset}: {pushes} pushes simulated in {wall:.0f} s of shard wall time:")
             print(f"{rate:.1f} pushes/s per job, about {cores * rate:.1f} pushes/s on {cores} cores.")
@@ -46,7 +43,7 @@ def main(results: Path, cores: int) -> None:
             print(f"| {path.stem} | {float(row['s']):.1f} | {float(row['max_rss']):.0f} |")
     self_check = results / "mcube" / "self_check.csv"
     if self_check.exists():
-        n_files, rate = mcube_ingest_rate(pd.read_csv(self_check), files)
+        n_files, rate = mcube_ingest_rate(pd.read_csv(self_check), jobs)
         jobs = int(table.loc[table["rule"] == "mcube_ingest", "jobs"].sum())
         print(f"\n{n_files} M-Cube files ingested by {jobs} jobs: {rate:.1f} files/s of job wall time")
         print("(each job's start-up included; bench/mcube_ingest.py measures the rate per file).")

@@ -176,7 +176,7 @@ def test_cv_summary(page, inputs):
 
 
 def test_benchmarks(page, inputs):
-    summary = report.benchmark_summary(inputs["kwargs"]["benchmarks"])
+    summary = report.benchmark_summary(report.benchmark_jobs(inputs["kwargs"]["benchmarks"]))
     simulate = summary.set_index("rule").loc["simulate"]
     assert simulate["jobs"] == 2
     assert simulate["wall_s"] == pytest.approx(30.75)
@@ -224,7 +224,7 @@ def test_the_mcube_section_shows_the_self_check_figures_and_the_ingest_rate(tmp_
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(f"{columns}\n{seconds}\t0:00:02\t100\t1\t1\t1\t0\t0\t50\t1.5\n")
         bench.append(str(path))
-    assert report.mcube_ingest_rate(groups, bench) == (8, pytest.approx(2.0))
+    assert report.mcube_ingest_rate(groups, report.benchmark_jobs(bench)) == (8, pytest.approx(2.0))
     out = tmp_path / "report.html"
     report.build_report(out, **{**inputs["kwargs"], "benchmarks": bench, "mcube_self_check": str(groups_csv)})
     page = out.read_text(encoding="utf-8")
@@ -370,11 +370,13 @@ def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_b
         _benchmark(tmp_path, "train", "sim_best_noise0.05", 500.0),
         _benchmark(tmp_path, "train", "sim_mujoco_model_noise0.05", 900.0),
     ]
-    statuses = pd.DataFrame({"dataset": "sim", "status": ["ok", "lost_contact"], "n_pushes": [3000, 200]})
-    checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), bench, statuses, cores=2).set_index("check")
+    statuses = pd.DataFrame({"dataset": "sim", "status": ["ok", "lost_contact"], "n_pushes": [35000, 1000]})
+    checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, cores=2)
+    checks = checks.set_index("check")
     assert "sim_mujoco" not in set(checks["dataset"])  # not simulated in this run: left out
-    # 3,200 pushes in 40 s of shard time, on 2 cores
-    assert checks.at["simulation_rate", "measured"] == pytest.approx(160.0)
+    assert checks["at_scale"].all()  # 36,000 pushes: paper scale
+    # 36,000 pushes in 40 s of shard time, on 2 cores
+    assert checks.at["simulation_rate", "measured"] == pytest.approx(1800.0)
     assert checks.at["simulation_rate", "met"]
     assert checks.at["cv_final_fit", "measured"] == pytest.approx(70.0)  # the slowest noise level
     assert not checks.at["cv_final_fit", "met"]
@@ -382,7 +384,8 @@ def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_b
     assert checks.at["whole_run", "measured"] == pytest.approx(1560 / 2 / 60)
     assert pd.isna(checks.at["whole_run", "met"])
     slow = bench + [_benchmark(tmp_path, "evaluate", "long", 1200.0)]
-    bound = report.speed_checks(pd.read_csv(SPEED_TARGETS), slow, statuses, cores=2).set_index("check")
+    bound = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(slow), statuses, cores=2)
+    bound = bound.set_index("check")
     assert bound.at["whole_run", "met"] == False  # noqa: E712 (False, not None: the bound is 23 min)
 
 
@@ -395,10 +398,11 @@ def test_the_whole_run_is_timed_from_its_first_jobs_start_when_the_files_are_one
         path = _benchmark(tmp_path, "train", name, seconds)
         os.utime(path, (start + begin + seconds, start + begin + seconds))
         bench.append(path)
-    statuses = pd.DataFrame(columns=["dataset", "status", "n_pushes"])
+    statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [36000, 3000]})
 
     def whole_run(now):
-        checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), bench, statuses, cores=2, now=now)
+        jobs = report.benchmark_jobs(bench)
+        checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), jobs, statuses, cores=2, now=now)
         return checks.set_index("check").loc["whole_run", ["measured", "met"]]
 
     # 1,800 s of jobs on 2 cores from 0 to 1,200 s, the report 60 s later: 21 min, one run's
@@ -409,6 +413,19 @@ def test_the_whole_run_is_timed_from_its_first_jobs_start_when_the_files_are_one
     # a span shorter than the 11.7 min of work (the files' times moved by a copy): the bound
     assert whole_run(start + 600).tolist() == [pytest.approx(1400 / 2 / 60), None]
     assert whole_run(None).tolist() == [pytest.approx(1400 / 2 / 60), None]
+
+
+def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_targets(tmp_path):
+    bench = [_benchmark(tmp_path, "simulate/sim", "1-of-1", 10.0), _benchmark(tmp_path, "train", "x", 5.0)]
+    for n_pushes, at_scale in ((35999, False), (36000, True)):
+        statuses = pd.DataFrame({"dataset": ["sim"], "status": ["ok"], "n_pushes": [n_pushes]})
+        checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, 2)
+        assert list(checks["check"]) == ["simulation_rate", "whole_run"]
+        assert checks["at_scale"].tolist() == [at_scale, at_scale], n_pushes
+    # the whole run counts every dataset's pushes: 30,000 simulated and 6,000 read are paper scale
+    statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [30000, 6000]})
+    checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, 2)
+    assert checks.set_index("check")["at_scale"].to_dict() == {"simulation_rate": False, "whole_run": True}
 
 
 def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_path, inputs):
@@ -428,8 +445,18 @@ def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_pa
     health = page[page.index('id="health"') :]
     assert "Speed targets against this run's benchmarks, on 2 cores" in health
     assert "simulation_rate" in health and "82.1" in health  # 1,642 / 40 s × 2
-    assert "whole_run" in health and "not known" in health
     summary = page[: page.index('id="health"')]
-    assert "Speed targets: 1 of 2 met, 1 not known from the benchmarks" in summary
+    # the fixture is far below paper scale: measured in Run health, counted nowhere
+    assert "whole_run" in health and health.count("not checked: 1,642 of 36,000 pushes") == 2
+    assert "Speed targets: none checked, this run is smaller than paper scale" in summary
+    paper_scale = tmp_path / "status_paper_scale.csv"
+    pd.DataFrame({"dataset": "sim", "status": ["ok", "lost_contact"], "n_pushes": [35400, 600]}).to_csv(
+        paper_scale, index=False
+    )
+    report.build_report(out, **{**kwargs, "status_csvs": [str(paper_scale)]})
+    page = out.read_text(encoding="utf-8")
+    summary, health = page[: page.index('id="health"')], page[page.index('id="health"') :]
+    assert "Speed targets: 1 of 2 met, 1 not known from the benchmarks" in summary  # 1,800 pushes/s
+    assert "not checked:" not in health and "not known" in health
     report.build_report(out, **{**kwargs, "cores": None})  # a cluster run: no speed checks
     assert "Speed targets" not in out.read_text(encoding="utf-8")

@@ -334,19 +334,17 @@ def _extra_section(extra_tables: dict[str, str]) -> str:
     return "\n".join(parts)
 
 
-def mcube_ingest_rate(self_check: pd.DataFrame, benchmarks: list[str]) -> tuple[int, float]:
+def mcube_ingest_rate(self_check: pd.DataFrame, jobs: pd.DataFrame) -> tuple[int, float]:
     """(files read, files per second of ingest-shard wall time) from the self-check table and the
-    mcube_ingest benchmarks; NaN rate without benchmarks."""
+    benchmarked jobs (benchmark_jobs); NaN rate without mcube_ingest benchmarks."""
     n_files = int((self_check["n_files"] + self_check["n_skipped"]).sum())
     # the M-Cube dataset's own jobs, results/benchmarks/mcube_ingest/mcube/<shard>.tsv, not the
     # simulated plates' (mcube_ingest/sim_plates/), which the same rule reads
-    ours = [p for p in benchmarks if benchmark_rule(p) == "mcube_ingest" and Path(p).parent.name == "mcube"]
-    summary = benchmark_summary(ours)
-    seconds = float(summary["wall_s"].sum())
+    seconds = rule_seconds(jobs, "mcube_ingest", "mcube")
     return n_files, (n_files / seconds if seconds > 0 else float("nan"))
 
 
-def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:
+def _mcube_section(self_check_csv: str | None, jobs: pd.DataFrame) -> str:
     """The M-Cube ingest's self-check: first-contact gap, force sign, tracker flips, rate."""
     if not self_check_csv:
         return ""
@@ -354,7 +352,7 @@ def _mcube_section(self_check_csv: str | None, benchmarks: list[str]) -> str:
     parts = ['<h2 id="mcube">M-Cube ingest self-check</h2>']
     if not len(checks):
         return parts[0] + "\n<p>No M-Cube file was found.</p>"
-    n_files, rate = mcube_ingest_rate(checks, benchmarks)
+    n_files, rate = mcube_ingest_rate(checks, jobs)
     checked = checks[checks["n_checked"] > 0]
     n_checked = int(checks["n_checked"].sum())
     sign = int(checks["n_force_sign"].sum())
@@ -451,9 +449,16 @@ def benchmark_jobs(benchmarks: list[str]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["path", "rule", "s", "cpu_time", "max_rss", "end"])
 
 
-def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
-    """Per rule: jobs (files), total wall time (s), summed cpu_time (s), max max_rss (MB)."""
-    frame = benchmark_jobs(benchmarks)
+def rule_seconds(jobs: pd.DataFrame, rule: str, folder: str) -> float:
+    """Summed wall time (s) of a rule's benchmarked jobs in one folder under the rule's
+    (results/benchmarks/<rule>/<folder>/: a dataset's simulation shards or ingest jobs)."""
+    folders = jobs["path"].map(lambda p: Path(p).parent.name)
+    return float(jobs.loc[(jobs["rule"] == rule) & (folders == folder), "s"].sum())
+
+
+def benchmark_summary(frame: pd.DataFrame) -> pd.DataFrame:
+    """Per rule of the benchmarked jobs (benchmark_jobs): jobs (files), total wall time (s),
+    summed cpu_time (s), max max_rss (MB)."""
     if not len(frame):
         return pd.DataFrame(columns=["rule", "jobs", "wall_s", "cpu_time_s", "max_rss_mb"])
     return (
@@ -470,12 +475,13 @@ def benchmark_summary(benchmarks: list[str]) -> pd.DataFrame:
 
 def speed_checks(
     targets: pd.DataFrame,
-    benchmarks: list[str],
+    jobs: pd.DataFrame,
     statuses: pd.DataFrame,
     cores: int,
     now: float | None = None,
 ) -> pd.DataFrame:
-    """Each speed target (resources/speed_targets.csv) beside what the run's benchmarks measured.
+    """Each speed target (resources/speed_targets.csv) beside what the run's benchmarked jobs
+    (benchmark_jobs) measured.
 
     simulation_rate : a simulated dataset's pushes (its status counts) over its shards' summed
         wall time, times `cores`: the rate with every core simulating.
@@ -490,22 +496,22 @@ def speed_checks(
         lower bound on a run that builds these results from scratch. `met`: True when the span
         is one run's and within the target, False when the lower bound exceeds it, else None.
     Rows whose dataset did not run are left out. `met` is measured against the target as a
-    floor (rates) or a ceiling (times).
+    floor (rates) or a ceiling (times). The targets are the issues', at paper scale: `at_scale`
+    is False where the run has fewer pushes than the target's min_pushes (its dataset's, or
+    all datasets' for a target without one), and the report then shows the row unchecked.
     """
-    jobs = benchmark_jobs(benchmarks)
     if not len(jobs):
         return pd.DataFrame()  # no benchmark measured anything
     names = jobs["path"].map(lambda p: Path(p).stem)
-    folders = jobs["path"].map(lambda p: Path(p).parent.name)
     counts = statuses.groupby("dataset")["n_pushes"].sum() if len(statuses) else pd.Series(dtype=float)
     rows = []
     for t in targets.itertuples(index=False):
         met = None
         if t.check == "simulation_rate":
-            shards = jobs.loc[(jobs["rule"] == "simulate") & (folders == t.dataset), "s"]
-            if not len(shards) or t.dataset not in counts.index:
+            seconds = rule_seconds(jobs, "simulate", t.dataset)
+            if not seconds > 0 or t.dataset not in counts.index:
                 continue
-            measured = float(counts[t.dataset]) / float(shards.sum()) * cores
+            measured = float(counts[t.dataset]) / seconds * cores
             met = measured >= t.target
         elif t.check == "cv_final_fit":
             pattern = rf"^{re.escape(str(t.dataset))}_model_noise[0-9.]+$"
@@ -522,8 +528,19 @@ def speed_checks(
             met = True if one_run and span <= t.target else (False if bound > t.target else None)
         else:
             raise ValueError(f"unknown speed check {t.check!r} in the speed targets")
-        rows.append({**t._asdict(), "measured": measured, "met": met})
-    return pd.DataFrame(rows)
+        named = isinstance(t.dataset, str) and t.dataset in counts.index
+        pushes = float(counts[t.dataset]) if named else float(counts.sum())
+        rows.append({**t._asdict(), "measured": measured, "met": met, "pushes": pushes})
+    checks = pd.DataFrame(rows)
+    if len(checks):
+        checks["at_scale"] = checks["pushes"] >= checks["min_pushes"]
+    return checks
+
+
+def _verdict(check) -> str:
+    if not check.at_scale:
+        return f"not checked: {check.pushes:,.0f} of {check.min_pushes:,.0f} pushes"
+    return {True: "yes", False: "no", None: "not known"}[None if pd.isna(check.met) else bool(check.met)]
 
 
 def _speed_section(checks: pd.DataFrame, cores: int) -> str:
@@ -532,14 +549,14 @@ def _speed_section(checks: pd.DataFrame, cores: int) -> str:
     header = ["Check", "Dataset", "Target", "Unit", "Measured", "Met", "Source"]
     body, classes = [], []
     for r in checks.itertuples():
-        met = None if pd.isna(r.met) else bool(r.met)
         dataset = r.dataset if isinstance(r.dataset, str) else ""
-        verdict = {True: "yes", False: "no", None: "not known"}[met]
-        body.append([r.check, dataset, f"{r.target:g}", r.unit, f"{r.measured:.1f}", verdict, r.source])
-        classes.append([""] * 4 + ["worse" if met is False else ""] * 2 + [""])
+        body.append([r.check, dataset, f"{r.target:g}", r.unit, f"{r.measured:.1f}", _verdict(r), r.source])
+        missed = r.at_scale and not pd.isna(r.met) and not r.met
+        classes.append([""] * 4 + ["worse" if missed else ""] * 2 + [""])
     return (
         f"<p>Speed targets against this run's benchmarks, on {cores} cores "
-        "(resources/speed_targets.csv). The whole run's row is the time from its first job's "
+        "(resources/speed_targets.csv). They hold at paper scale: a run with fewer pushes than a "
+        "target names is measured, not checked. The whole run's row is the time from its first job's "
         "start to this report's, the run's length when one run built these results; if the "
         "benchmark files' times cannot be one run's, it is the jobs' summed wall time over the "
         "cores, a lower bound that can show the target missed, not met. A resumed or "
@@ -549,9 +566,9 @@ def _speed_section(checks: pd.DataFrame, cores: int) -> str:
     )
 
 
-def _health_section(benchmarks: list[str], speed: pd.DataFrame | None = None, cores: int = 2) -> str:
+def _health_section(jobs: pd.DataFrame, speed: pd.DataFrame | None = None, cores: int = 2) -> str:
     parts = ['<h2 id="health">Run health (Snakemake benchmarks)</h2>']
-    summary = benchmark_summary(benchmarks)
+    summary = benchmark_summary(jobs)
     if not len(summary):
         return parts[0] + "\n<p>No benchmark files were given.</p>"
     if speed is not None:
@@ -697,13 +714,21 @@ def _summary_section(
             f'<p class="{"" if met == len(checks) else "warn"}">Accuracy targets: {met} of {len(checks)} met '
             '(see <a href="#targets">Accuracy targets</a>).</p>'
         )
-    if speed is not None and len(speed):
-        met = int(speed["met"].eq(True).sum())  # None (not known) is not met
-        unknown = int(speed["met"].isna().sum())
+    checked = speed[speed["at_scale"]] if speed is not None and len(speed) else pd.DataFrame()
+    if len(checked):
+        met = int(checked["met"].eq(True).sum())  # None (not known) is not met
+        unknown = int(checked["met"].isna().sum())
+        below = len(speed) - len(checked)
         parts.append(
-            f'<p class="{"" if met == len(speed) else "warn"}">Speed targets: {met} of {len(speed)} met'
+            f'<p class="{"" if met == len(checked) else "warn"}">Speed targets: {met} of {len(checked)} met'
             + (f", {unknown} not known from the benchmarks" if unknown else "")
+            + (f", {below} not checked below paper scale" if below else "")
             + ' (see <a href="#health">Run health</a>).</p>'
+        )
+    elif speed is not None and len(speed):
+        parts.append(
+            "<p>Speed targets: none checked, this run is smaller than paper scale "
+            '(see <a href="#health">Run health</a>).</p>'
         )
     parts.append(_headline(protocols, paper, level, headline_tables))
     if figure:
@@ -877,8 +902,9 @@ def build_report(
         paper_tables = [f for f in table_frames.values() if "configuration" in f]
         combined = pd.concat(paper_tables, ignore_index=True) if paper_tables else pd.DataFrame()
         checks = tables_module.target_check(pd.read_csv(targets_csv), protocols, combined, "best")
+    jobs = benchmark_jobs(list(benchmarks or []))  # read once: the speed checks, ingest, health
     speed = (
-        speed_checks(pd.read_csv(speed_targets_csv), list(benchmarks or []), statuses, cores, now)
+        speed_checks(pd.read_csv(speed_targets_csv), jobs, statuses, cores, now)
         if speed_targets_csv and cores
         else None
     )
@@ -918,10 +944,10 @@ def build_report(
     body.append("\n".join(data))
     engine = config.get("simulate", {}).get("engine", "pybullet")
     body.append(_physics_section(engine_checks, engine))
-    body.append(_mcube_section(mcube_self_check, list(benchmarks or [])))
+    body.append(_mcube_section(mcube_self_check, jobs))
     body.append('<div id="extra"></div>' + _extra_section(dict(extra_tables or {})))
     body.append('<div id="figures"></div>' + _figure_section(dict(figures or {})))
-    body.append(_health_section(list(benchmarks or []), speed, cores or 0))
+    body.append(_health_section(jobs, speed, cores or 0))
     config_yaml = yaml.safe_dump(_plain(config), sort_keys=False, allow_unicode=True)
     body.append(f'<h2 id="config">Configuration</h2>\n<pre>{esc(config_yaml)}</pre>')
     versions = software_versions()
