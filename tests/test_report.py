@@ -422,6 +422,9 @@ def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_t
         checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, 2)
         assert list(checks["check"]) == ["simulation_rate", "whole_run"]
         assert checks["at_scale"].tolist() == [at_scale, at_scale], n_pushes
+    old_form = pd.read_csv(SPEED_TARGETS).drop(columns="min_pushes")
+    with pytest.raises(ValueError, match=r"speed_targets.csv\) lack the column\(s\) \['min_pushes'\]"):
+        report.speed_checks(old_form, report.benchmark_jobs(bench), statuses, 2)
     # the whole run counts every dataset's pushes: 30,000 simulated and 6,000 read are paper scale
     statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [30000, 6000]})
     checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, 2)

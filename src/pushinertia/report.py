@@ -500,6 +500,9 @@ def speed_checks(
     is False where the run has fewer pushes than the target's min_pushes (its dataset's, or
     all datasets' for a target without one), and the report then shows the row unchecked.
     """
+    missing = sorted({"check", "dataset", "target", "unit", "min_pushes", "source"} - set(targets.columns))
+    if missing:
+        raise ValueError(f"the speed targets (resources/speed_targets.csv) lack the column(s) {missing}")
     if not len(jobs):
         return pd.DataFrame()  # no benchmark measured anything
     names = jobs["path"].map(lambda p: Path(p).stem)
