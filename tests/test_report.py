@@ -319,6 +319,15 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     # ... and every column (bias, MAE) of the comparison behind a fold-out
     details = body[body.index("<details>") : body.index("</details>")]
     assert "Bias APD (%)" in details and "MAE" in details
+    comparisons = body[body.index('id="comparisons"') :]
+    assert "Learners: the best configuration's features and targets, one fit" in comparisons
+    # the learner and ablation variants inherit the best configuration's noise draws: said so
+    config["compare"]["best"]["noise_draws"] = 3
+    report.build_report(out, **{**inputs["kwargs"], "config": config})
+    comparisons = out.read_text(encoding="utf-8").split('id="comparisons"')[1]
+    drawn = "and its 3 noise draws of each training push"
+    assert f"features and targets {drawn}, one fit" in comparisons
+    assert f"learner {drawn} on each feature set" in comparisons
 
 
 def test_a_configuration_is_described_by_the_outputs_it_fits():

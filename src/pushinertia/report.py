@@ -773,14 +773,18 @@ def _targets_section(checks: pd.DataFrame) -> str:
     return "\n".join(parts)
 
 
-def _comparisons_section(comparison_tables: dict[str, str]) -> str:
+def _comparisons_section(comparison_tables: dict[str, str], noise_draws: int = 1) -> str:
+    """noise_draws: the best configuration's (compare.best.noise_draws), which the learner and
+    ablation variants inherit; the method's MORRF and the constant guess train on one."""
     parts = ['<h2 id="comparisons">Comparisons: protocols, learners, feature ablation</h2>']
+    drawn = f" and its {noise_draws} noise draws of each training push" if noise_draws > 1 else ""
     parts.append(
         "<p>Protocols: paper (the method's split), heldout_objects (grouped folds by object), "
         "heldout_friction (one μ level / M-Cube surface left out), heldout_mass (interior mass levels held "
-        "out). Learners: the best configuration's features and targets, one fit on the paper split, fit "
-        "time of that fit. Ablation: the best configuration's learner on each feature set. Coverage: share "
-        "of tested pushes inside their 90% split-conformal interval (– where not calibrated).</p>"
+        f"out). Learners: the best configuration's features and targets{drawn}, one fit on the paper split, "
+        f"fit time of that fit. Ablation: the best configuration's learner{drawn} on each feature set. "
+        "Coverage: share of tested pushes inside their 90% split-conformal interval (– where not "
+        "calibrated).</p>"
     )
     for heading, path in comparison_tables.items():
         frame = pd.read_csv(path)
@@ -938,7 +942,8 @@ def build_report(
         _comparison_section(name, frame, paper, anchor)
         for (anchor, _), (name, frame) in zip(sections, table_frames.items(), strict=True)
     ]
-    body.append(_comparisons_section(comparison_tables))
+    draws = int(config.get("compare", {}).get("best", {}).get("noise_draws", 1))
+    body.append(_comparisons_section(comparison_tables, draws))
     body.append(_cv_section(list(cv_csvs or [])))
     data = ['<h2 id="data">Data: pushes used and excluded</h2>']
     if notes:
