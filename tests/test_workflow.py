@@ -153,6 +153,32 @@ def test_tiny_run_table_has_a_row_per_noise_level_and_parameter(tiny_run, table_
     assert {"offcentre_abs_apd_pct", "coverage_pct", "mean_width"} <= set(table.columns)
 
 
+def test_the_noise_transient_bench_reproduces_the_runs_features_and_table_i(tiny_run, tmp_path):
+    """bench/noise_transient.py's plans at one noise level throughout are the workflow's own
+    features and fit, so its first plan scores Table I's best configuration at noise 0.05."""
+    out = tmp_path / "transient.csv"
+    result = subprocess.run(
+        [sys.executable, str(ROOT / "bench/noise_transient.py"), "results", "--out", str(out)],
+        cwd=tiny_run,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert result.stdout.count("to the bit") == 2 and "differs" not in result.stdout, result.stdout
+    plans = pd.read_csv(out).set_index("plan")
+    assert len(plans) == 6
+    table = pd.read_csv(tiny_run / "results/tables/table1.csv").set_index(["configuration", "noise_level"])
+    best = table.loc[("best", 0.05)].set_index("parameter")["mean_abs_apd_pct"]
+    for parameter in ("mass", "inertia", "com_x", "com_y", "friction"):
+        assert plans.at["0.05 throughout", parameter] == pytest.approx(best[parameter], rel=1e-12)
+    best = table.loc[("best", 0.12)].set_index("parameter")["mean_abs_apd_pct"]
+    assert plans.at["0.12 throughout", "mass"] == pytest.approx(best["mass"], rel=1e-12)
+    # each mixed plan's transient has its own level: its features, and its fit, are neither level's
+    whole = set(plans["mass"].iloc[:2])
+    assert len(plans["mass"].iloc[2:].drop_duplicates()) == 4 and not whole & set(plans["mass"].iloc[2:])
+
+
 def test_tiny_run_protocol_table_has_each_protocol_with_the_constant_guess_beside(tiny_run):
     table = pd.read_csv(tiny_run / "results/tables/sim_protocols.csv")
     assert list(dict.fromkeys(table["protocol"])) == ["paper", "heldout_objects"]  # config/test.yaml
