@@ -44,8 +44,8 @@ def main(results: Path, cores: int) -> None:
     self_check = results / "mcube" / "self_check.csv"
     if self_check.exists():
         n_files, rate = mcube_ingest_rate(pd.read_csv(self_check), jobs)
-        jobs = int(table.loc[table["rule"] == "mcube_ingest", "jobs"].sum())
-        print(f"\n{n_files} M-Cube files ingested by {jobs} jobs: {rate:.1f} files/s of job wall time")
+        n_jobs = int(table.loc[table["rule"] == "mcube_ingest", "jobs"].sum())
+        print(f"\n{n_files} M-Cube files ingested by {n_jobs} jobs: {rate:.1f} files/s of job wall time")
         print("(each job's start-up included; bench/mcube_ingest.py measures the rate per file).")
 
 

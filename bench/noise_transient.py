@@ -26,9 +26,9 @@ import pandas as pd
 
 from pushinertia import card as cards
 from pushinertia import evaluation, metrics, store
-from pushinertia.features import FeatureSettings, signal_features
+from pushinertia.features import FeatureSettings, push_signals, signal_features
 from pushinertia.noise import add_noise_rows, noise_rng
-from pushinertia.signals import SIGNALS, derive_signals, stack_signals
+from pushinertia.signals import SIGNALS
 
 WRENCH = [SIGNALS.index(s) for s in ("fx", "fy", "m")]
 FX = [SIGNALS.index("fx")]
@@ -52,21 +52,22 @@ def _open(path: str) -> None:
     _STORE = store.read_store(path)
 
 
-def _features(job: tuple) -> np.ndarray:
-    """Features of some of the store's pushes under one plan (run in a worker process)."""
-    rows, settings, base, transient, signal_rows, samples = job
+def _features(job: tuple) -> list[np.ndarray]:
+    """Features of some of the store's pushes under every plan (in a worker process): each
+    push's signals are derived once for all plans."""
+    rows, settings, plan_levels, samples = job
     pushes = _STORE.pushes
-    out = []
+    out = [[] for _ in plan_levels]
     for i, recording in zip(rows, _STORE.recordings(rows), strict=True):
         push = pushes.iloc[i]
-        signals = stack_signals(
-            derive_signals(recording, push.face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
-        )
-        levels = np.full(signals.shape, base)
-        levels[np.ix_(signal_rows, range(min(samples, signals.shape[1])))] = transient
-        noisy = add_noise_rows(signals, levels, noise_rng(int(push.seed), base))
-        out.append(signal_features(noisy, recording["t_s"], settings))
-    return np.asarray(out)
+        signals = push_signals(recording, push.face_angle_rad, settings)
+        first = range(min(samples, signals.shape[1]))
+        for k, (base, level, signal_rows) in enumerate(plan_levels):
+            levels = np.full(signals.shape, base)
+            levels[np.ix_(signal_rows, first)] = level
+            noisy = add_noise_rows(signals, levels, noise_rng(int(push.seed), base))
+            out[k].append(signal_features(noisy, recording["t_s"], settings))
+    return [np.asarray(part) for part in out]
 
 
 def main(results: Path, dataset: str, low: float, high: float, samples: int, out: Path | None) -> int:
@@ -79,23 +80,25 @@ def main(results: Path, dataset: str, low: float, high: float, samples: int, out
     folds = pd.read_csv(results / dataset / "folds" / "paper.csv")
     usable = np.flatnonzero(pushes["status"].to_numpy() == "ok")
     chunks = np.array_split(usable, 16)
-    rows = []
+    named = plans(low, high)
+    levels = [(base, transient, signal_rows) for _, base, transient, signal_rows in named]
     with ProcessPoolExecutor(2, initializer=_open, initargs=(str(store_path),)) as pool:
-        for name, base, transient, signal_rows in plans(low, high):
-            jobs = [(c, settings, base, transient, signal_rows, samples) for c in chunks]
-            values = np.concatenate(list(pool.map(_features, jobs)))
-            frame = pd.DataFrame(values, columns=settings.names)
-            frame.insert(0, "push_id", pushes["push_id"].to_numpy()[usable])
-            workflow = results / "features" / dataset / f"noise{base:g}.h5"
-            if base == transient and workflow.exists():
-                same = store.read_frame(workflow).equals(frame)
-                print(f"{name}: the run's {workflow.name} {'to the bit' if same else '**differs**'}")
-            bundle, _ = evaluation.train_bundle(frame, pushes, folds, variant, 2, card["seed"], 0.9, 0)
-            test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
-            table = metrics.summarize(evaluation.predict_test(bundle, frame, pushes, test), by=[])
-            scores = table.set_index("parameter")["mean_abs_apd_pct"]
-            rows.append({"plan": name, **scores.to_dict()})
-            print(f"{name}: mass {scores['mass']:.2f} %, inertia {scores['inertia']:.2f} %", flush=True)
+        parts = list(pool.map(_features, [(c, settings, levels, samples) for c in chunks]))
+    rows = []
+    for k, (name, base, transient, _) in enumerate(named):
+        values = np.concatenate([part[k] for part in parts])
+        frame = pd.DataFrame(values, columns=settings.names)
+        frame.insert(0, "push_id", pushes["push_id"].to_numpy()[usable])
+        workflow = results / "features" / dataset / f"noise{base:g}.h5"
+        if base == transient and workflow.exists():
+            same = store.read_frame(workflow).equals(frame)
+            print(f"{name}: the run's {workflow.name} {'to the bit' if same else '**differs**'}")
+        bundle, _ = evaluation.train_bundle(frame, pushes, folds, variant, 2, card["seed"], 0.9, 0)
+        test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+        table = metrics.summarize(evaluation.predict_test(bundle, frame, pushes, test), by=[])
+        scores = table.set_index("parameter")["mean_abs_apd_pct"]
+        rows.append({"plan": name, **scores.to_dict()})
+        print(f"{name}: mass {scores['mass']:.2f} %, inertia {scores['inertia']:.2f} %", flush=True)
     summary = pd.DataFrame(rows)
     print(
         f"\nbest configuration, paper split, final fit, mean |APD| %; transient: the first {samples} samples"

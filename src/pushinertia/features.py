@@ -105,11 +105,16 @@ def push_features(
     Noise of `noise_level` is drawn from the push's seed and the draw (noise.noise_rng), as for
     training; a real recording already carries its sensors' noise, so it takes noise_level 0.
     """
-    signals = stack_signals(
-        derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
-    )
+    signals = push_signals(recording, face_angle_rad, settings)
     rows = [_features(signals, recording["t_s"], settings, noise_level, seed, draw) for draw in draws]
     return rows[0] if tuple(draws) == (0,) else np.asarray(rows)
+
+
+def push_signals(recording: dict[str, np.ndarray], face_angle_rad: float, settings: FeatureSettings):
+    """The eight signals of one recording, stacked in SIGNALS order, before any noise."""
+    return stack_signals(
+        derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
+    )
 
 
 def _features(signals, t_s, settings: FeatureSettings, noise_level: float, seed: int, draw: int):
