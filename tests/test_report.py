@@ -281,6 +281,18 @@ def _protocol_table(tmp_path, preds):
     return path
 
 
+def _comparison_tables(tmp_path, protocols_csv) -> dict[str, str]:
+    """The three comparisons of sim: the protocols, and learners and ablation tables made of its
+    paper rows (a label column in place of the configuration)."""
+    tables = {"Protocols (sim)": str(protocols_csv)}
+    paper = pd.read_csv(protocols_csv).query("protocol == 'paper' and configuration != 'baseline'")
+    for heading, column in (("Learners (sim)", "learner"), ("Feature ablation (sim)", "feature_set")):
+        path = tmp_path / f"sim_{column}.csv"
+        paper.drop(columns="protocol").rename(columns={"configuration": column}).to_csv(path, index=False)
+        tables[heading] = str(path)
+    return tables
+
+
 def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     protocols_csv = _protocol_table(tmp_path, inputs["preds"])
     out = tmp_path / "report.html"
@@ -292,7 +304,7 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
         out,
         **{
             **inputs["kwargs"],
-            "comparison_tables": {"Protocols (sim)": str(protocols_csv)},
+            "comparison_tables": _comparison_tables(tmp_path, protocols_csv),
             "headline_tables": {"sim": "table1"},
             "summary_figure": inputs["kwargs"]["figures"]["Error by surface"],
             "targets_csv": str(PAPER_CSV.parent / "accuracy_targets.csv"),
@@ -323,7 +335,8 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     assert "Learners: the best configuration's features and targets, one fit" in comparisons
     # the learner and ablation variants inherit the best configuration's noise draws: said so
     config["compare"]["best"]["noise_draws"] = 3
-    report.build_report(out, **{**inputs["kwargs"], "config": config})
+    tables = _comparison_tables(tmp_path, protocols_csv)
+    report.build_report(out, **{**inputs["kwargs"], "config": config, "comparison_tables": tables})
     comparisons = out.read_text(encoding="utf-8").split('id="comparisons"')[1]
     drawn = "and its 3 noise draws of each training push"
     assert f"features and targets {drawn}, one fit" in comparisons
@@ -438,6 +451,25 @@ def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_t
     statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [30000, 6000]})
     checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, 2)
     assert checks.set_index("check")["at_scale"].to_dict() == {"simulation_rate": False, "whole_run": True}
+
+
+def test_the_comparisons_introduction_names_what_this_run_did_not_compare(tmp_path, inputs):
+    tables = _comparison_tables(tmp_path, _protocol_table(tmp_path, inputs["preds"]))
+    config = {"model": {"learner": "random_forest", "learners": {}}, "features": {"set": "paper72"}}
+    out = tmp_path / "report.html"
+    for shown, said in (
+        (["Protocols (sim)"], "learners, feature ablation."),
+        (["Protocols (sim)", "Learners (sim)"], "feature ablation."),
+    ):
+        kept = {heading: tables[heading] for heading in shown}
+        report.build_report(out, **{**inputs["kwargs"], "config": config, "comparison_tables": kept})
+        intro = out.read_text(encoding="utf-8").split('id="comparisons"')[1].split("</p>")[0]
+        assert f"Not compared in this run (config compare: empty list): {said}" in intro
+        assert ("Learners: the best" in intro) == ("Learners (sim)" in shown)
+        assert "Ablation: the best" not in intro
+    report.build_report(out, **{**inputs["kwargs"], "config": config, "comparison_tables": tables})
+    intro = out.read_text(encoding="utf-8").split('id="comparisons"')[1].split("</p>")[0]
+    assert "Not compared" not in intro and "Ablation: the best" in intro
 
 
 def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_path, inputs):

@@ -113,6 +113,8 @@ def test_labelled_summary_puts_the_labels_first_and_the_fit_time_of_the_predicti
     # the test set is predicted by the final fit; out-of-fold predictions by the folds' fits
     assert set(table.loc[table["protocol"] == "paper", "fit_s"]) == {10.0}
     assert set(table.loc[table["protocol"] == "heldout", "fit_s"]) == {4.0}
+    with pytest.raises(ValueError, match="a comparison of no predictions: its config compare list is empty"):
+        tables.labelled_summary([], [], by=["noise_level"])
 
 
 def test_target_check_reads_the_best_configurations_measured_values():

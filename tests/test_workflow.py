@@ -124,6 +124,24 @@ def test_noise_draws_at_noise_level_0_stop_the_run_naming_the_keys(tmp_path):
     assert "noise.levels [0.0, 0.05]" in said
 
 
+def test_empty_learner_and_ablation_lists_build_no_such_table_and_no_protocols_is_refused(tmp_path):
+    """compare.learners: [] and compare.ablation: [] leave their tables (and their fits) out; the
+    protocols table stays, as the report's headline reads it, so an empty protocols list is refused."""
+    work = copy_workflow(tmp_path)
+    (work / "off.yaml").write_text("compare: {learners: [], ablation: []}\n")
+    args = ("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", "off.yaml")
+    dry = _snakemake(*args, cwd=work)
+    assert dry.returncode == 0, dry.stderr[-3000:]
+    said = dry.stdout + dry.stderr
+    tables = set(re.findall(r"wildcards: dataset=(\w+), comparison=(\w+)", said))
+    assert tables == {("sim", "protocols"), ("mcube", "protocols")}
+    assert not re.search(r"variant=(learner|features)_", said)
+    (work / "none.yaml").write_text("compare: {protocols: []}\n")
+    dry = _snakemake("-n", "--cores", "2", "--configfile", "config/test.yaml", "none.yaml", cwd=work)
+    assert dry.returncode != 0
+    assert "protocols" in dry.stdout + dry.stderr
+
+
 def test_tiny_run_produces_every_final_output(tiny_run):
     dry = _snakemake("--cores", "2", "--configfile", "config/test.yaml", "-n", cwd=tiny_run)
     assert "Nothing to be done" in dry.stdout + dry.stderr

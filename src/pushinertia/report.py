@@ -778,13 +778,22 @@ def _comparisons_section(comparison_tables: dict[str, str], noise_draws: int = 1
     ablation variants inherit; the method's MORRF and the constant guess train on one."""
     parts = ['<h2 id="comparisons">Comparisons: protocols, learners, feature ablation</h2>']
     drawn = f" and its {noise_draws} noise draws of each training push" if noise_draws > 1 else ""
+    kinds = {
+        "Learners": f"Learners: the best configuration's features and targets{drawn}, one fit on the "
+        "paper split, fit time of that fit. ",
+        "Feature ablation": f"Ablation: the best configuration's learner{drawn} on each feature set. ",
+    }
+    run = {kind for kind in kinds for heading in comparison_tables if heading.startswith(kind)}
+    skipped = ", ".join(kind.lower() for kind in kinds if kind not in run)
+    if skipped:
+        skipped = f" Not compared in this run (config compare: empty list): {skipped}."
     parts.append(
         "<p>Protocols: paper (the method's split), heldout_objects (grouped folds by object), "
         "heldout_friction (one μ level / M-Cube surface left out), heldout_mass (interior mass levels held "
-        f"out). Learners: the best configuration's features and targets{drawn}, one fit on the paper split, "
-        f"fit time of that fit. Ablation: the best configuration's learner{drawn} on each feature set. "
-        "Coverage: share of tested pushes inside their 90% split-conformal interval (– where not "
-        "calibrated).</p>"
+        "out). "
+        + "".join(text for kind, text in kinds.items() if kind in run)
+        + "Coverage: share of tested pushes inside their 90% split-conformal interval (– where not "
+        "calibrated)." + skipped + "</p>"
     )
     for heading, path in comparison_tables.items():
         frame = pd.read_csv(path)

@@ -215,6 +215,8 @@ def labelled_summary(
         the seconds of the fit behind the predictions: the final fit (fold −1) for a test set,
         the mean over folds for out-of-fold predictions.
     """
+    if not frames:
+        raise ValueError("a comparison of no predictions: its config compare list is empty")
     order = {name: i for i, name in enumerate(PARAMETERS)}
     rows = []
     for i, (frame, label) in enumerate(zip(frames, labels, strict=True)):

@@ -70,6 +70,9 @@ for _key, _draws in (
             f"of one push; drop 0 from noise.levels {config['noise']['levels']} or set it to 1"
         )
 PROTOCOLS = COMPARE["protocols"]
+# the comparison tables a run builds: the protocols always (the report's headline reads them),
+# the learners and the ablation unless config empties their list
+COMPARISONS = ["protocols"] + [c for c in ("learners", "ablation") if COMPARE[c]]
 # the protocols whose folds rule evaluate fits, read from the schema (a test checks it names
 # pushinertia.protocols.PROTOCOLS): all but the paper protocol, whose test set is predicted by
 # rule train, with the model it saves
@@ -452,7 +455,7 @@ def comparison_tables():
     return {
         f"{titles[c]} ({d})": f"results/tables/{d}_{c}.csv"
         for d in DATASETS
-        for c in ("protocols", "learners", "ablation")
+        for c in COMPARISONS
     }
 
 
@@ -488,7 +491,7 @@ def evaluation_keys():
     """(dataset, protocol, variant, noise) of every evaluation the default targets run."""
     keys = set()
     for dataset in DATASETS:
-        for comparison in ("protocols", "learners", "ablation"):
+        for comparison in COMPARISONS:
             for path, _ in comparison_entries(dataset, comparison):
                 keys.add(
                     tuple(Path(path).parts[2:5]) + (Path(path).stem[len("noise") :],)
@@ -542,7 +545,7 @@ def benchmark_files():
     files += expand(
         "results/benchmarks/comparison_table/{dataset}_{comparison}.tsv",
         dataset=DATASETS,
-        comparison=["protocols", "learners", "ablation"],
+        comparison=COMPARISONS,
     )
     for mset in MCUBE_FORMAT:
         if mcube_synthetic(mset):
@@ -582,7 +585,7 @@ def final_outputs():
         outputs += expand(
             "results/tables/{dataset}_{comparison}.{ext}",
             dataset=dataset,
-            comparison=["protocols", "learners", "ablation"],
+            comparison=COMPARISONS,
             ext=["csv", "md", "tex"],
         )
         outputs += figure_files(dataset, "png") + figure_files(dataset, "pdf")

@@ -599,8 +599,11 @@ properties:
         items: {type: number}
         default: [0.05]
       protocols:
-        description: "Evaluation protocols (pushinertia.protocols). Unit: none (names)."
+        description: >-
+          Evaluation protocols (pushinertia.protocols); at least one, as the report's headline
+          table reads them. Unit: none (names).
         type: array
+        minItems: 1
         uniqueItems: true
         items:
           type: string
@@ -646,7 +649,9 @@ properties:
             minimum: 1
             default: 1
       learners:
-        description: "Learners compared on the best configuration's features and split. Unit: none (names)."
+        description: >-
+          Learners compared on the best configuration's features and split ([]: no learners
+          table). Unit: none (names).
         type: array
         uniqueItems: true
         items:
@@ -654,7 +659,9 @@ properties:
           enum: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
         default: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
       ablation:
-        description: "Feature sets compared with the best configuration's learner. Unit: none (names)."
+        description: >-
+          Feature sets compared with the best configuration's learner ([]: no ablation
+          table). Unit: none (names).
         type: array
         uniqueItems: true
         items:
