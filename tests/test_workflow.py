@@ -124,7 +124,7 @@ def test_noise_draws_at_noise_level_0_stop_the_run_naming_the_keys(tmp_path):
     assert "noise.levels [0.0, 0.05]" in said
 
 
-def test_empty_learner_and_ablation_lists_build_no_such_table_and_no_protocols_is_refused(tmp_path):
+def test_empty_comparison_lists_build_no_table_and_bad_protocols_or_steps_are_refused(tmp_path):
     """compare.learners: [] and compare.ablation: [] leave their tables (and their fits) out; the
     protocols table stays, as the report's headline reads it, so an empty protocols list is refused."""
     work = copy_workflow(tmp_path)
@@ -136,6 +136,11 @@ def test_empty_learner_and_ablation_lists_build_no_such_table_and_no_protocols_i
     tables = set(re.findall(r"wildcards: dataset=(\w+), comparison=(\w+)", said))
     assert tables == {("sim", "protocols"), ("mcube", "protocols")}
     assert not re.search(r"variant=(learner|features)_", said)
+    # each engine's step must divide the F/T sample period: refused before any job, naming it
+    (work / "rate.yaml").write_text("simulate: {timestep_s: 0.0025, sample_rate_hz: 400}\n")
+    dry = _snakemake("-n", "--cores", "2", "--configfile", "config/test.yaml", "rate.yaml", cwd=work)
+    assert dry.returncode != 0
+    assert "config key simulate.mujoco_timestep_s: a step of 0.005 s is not 1/k" in dry.stdout + dry.stderr
     (work / "none.yaml").write_text("compare: {protocols: []}\n")
     dry = _snakemake("-n", "--cores", "2", "--configfile", "config/test.yaml", "none.yaml", cwd=work)
     assert dry.returncode != 0

@@ -18,6 +18,17 @@ if MCUBE["source"] == "path" and not MCUBE["root"]:
 if MCUBE["source"] == "path" and not Path(MCUBE["root"]).is_dir():
     raise ValueError(f"config key mcube.root: {MCUBE['root']} is not a directory")
 
+# every engine steps a whole number of times per F/T sample; rule engine_checks runs both
+# engines, so both steps must fit the rate before any job starts
+_SIMULATE = config["simulate"]
+for _key in ("timestep_s", "mujoco_timestep_s"):
+    _steps = 1.0 / (_SIMULATE["sample_rate_hz"] * _SIMULATE[_key])
+    if abs(_steps - round(_steps)) > 1e-9 or round(_steps) < 1:
+        raise ValueError(
+            f"config key simulate.{_key}: a step of {_SIMULATE[_key]} s is not 1/k of the "
+            f"sample period of simulate.sample_rate_hz {_SIMULATE['sample_rate_hz']} Hz"
+        )
+
 # The dataset sheet: one row per dataset (and per cross-test), with its table and figure
 # keys, titles and grouping columns. A new dataset is a new row there (see the README).
 SHEET_FILE = "config/datasets.tsv"
