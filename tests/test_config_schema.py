@@ -22,7 +22,9 @@ ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 CONFIGS = [ROOT / "config" / "config.yaml", ROOT / "config" / "test.yaml"]
 #: overlays a user adds with a second --configfile: Snakemake merges them over config.yaml
-OVERLAYS = [ROOT / "config" / "mcube_real.yaml", ROOT / "config" / "noise_draws.yaml"]
+OVERLAYS = [
+    ROOT / "config" / name for name in ("mcube_real.yaml", "noise_draws.yaml", "ft_study.yaml", "ft400.yaml")
+]
 
 
 def load(path: Path) -> dict:
