@@ -23,7 +23,8 @@ SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 CONFIGS = [ROOT / "config" / "config.yaml", ROOT / "config" / "test.yaml"]
 #: overlays a user adds with a second --configfile: Snakemake merges them over config.yaml
 OVERLAYS = [
-    ROOT / "config" / name for name in ("mcube_real.yaml", "noise_draws.yaml", "ft_study.yaml", "ft400.yaml")
+    ROOT / "config" / name
+    for name in ("mcube_real.yaml", "noise_draws.yaml", "ft_study.yaml", "ft200.yaml", "ft400.yaml")
 ]
 
 
