@@ -360,6 +360,20 @@ BAD = [
         "On instance['compare']['best']['noise_draws']",
     ),
     (
+        "compare-no-noise-level",
+        lambda c: with_value(c, ("compare", "noise_levels"), []),
+        "noise_levels",
+        "[] should be non-empty",
+        "On instance['compare']['noise_levels']",
+    ),
+    (
+        "compare-no-protocol",
+        lambda c: with_value(c, ("compare", "protocols"), []),
+        "protocols",
+        "[] should be non-empty",
+        "On instance['compare']['protocols']",
+    ),
+    (
         "missing-section",
         lambda c: without_key(c, ("model",)),
         "model",

@@ -124,9 +124,10 @@ def test_noise_draws_at_noise_level_0_stop_the_run_naming_the_keys(tmp_path):
     assert "noise.levels [0.0, 0.05]" in said
 
 
-def test_empty_comparison_lists_build_no_table_and_bad_protocols_or_steps_are_refused(tmp_path):
+def test_empty_comparison_lists_build_no_table_and_bad_steps_are_refused(tmp_path):
     """compare.learners: [] and compare.ablation: [] leave their tables (and their fits) out; the
-    protocols table stays, as the report's headline reads it, so an empty protocols list is refused."""
+    protocols table stays, as the report's headline reads it (an empty protocols list is refused
+    by the schema: tests/test_config_schema.py)."""
     work = copy_workflow(tmp_path)
     (work / "off.yaml").write_text("compare: {learners: [], ablation: []}\n")
     args = ("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", "off.yaml")
@@ -141,10 +142,6 @@ def test_empty_comparison_lists_build_no_table_and_bad_protocols_or_steps_are_re
     dry = _snakemake("-n", "--cores", "2", "--configfile", "config/test.yaml", "rate.yaml", cwd=work)
     assert dry.returncode != 0
     assert "config key simulate.mujoco_timestep_s: a step of 0.005 s is not 1/k" in dry.stdout + dry.stderr
-    (work / "none.yaml").write_text("compare: {protocols: []}\n")
-    dry = _snakemake("-n", "--cores", "2", "--configfile", "config/test.yaml", "none.yaml", cwd=work)
-    assert dry.returncode != 0
-    assert "protocols" in dry.stdout + dry.stderr
 
 
 def test_tiny_run_produces_every_final_output(tiny_run):

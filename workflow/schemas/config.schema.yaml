@@ -594,8 +594,10 @@ properties:
       noise_levels:
         description: >-
           Noise levels of the protocol, learner and ablation comparisons (each one of
-          noise.levels). Unit: none (fraction).
+          noise.levels; at least one, as the report's headline table reads the protocols).
+          Unit: none (fraction).
         type: array
+        minItems: 1
         items: {type: number}
         default: [0.05]
       protocols:
