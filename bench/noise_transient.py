@@ -1,7 +1,7 @@
 """Where sensor noise costs the best configuration its accuracy: the contact transient.
 
     python bench/noise_transient.py [results] [--dataset sim] [--low 0.05] [--high 0.12]
-                                    [--samples 2] [--out noise_transient.csv]
+                                    [--samples 2] [--starts K ...] [--out noise_transient.csv]
 
 At a constant pushing speed the mass shows, free of μ, only in the start impulse, which lies in
 the first samples of the wrench at 100 Hz. This refits the run's best configuration (its model
@@ -10,6 +10,11 @@ only, with the noise of each push at one level but the first `--samples` samples
 (fx, fy, m) at another, and scores its test pushes as Table I does. Each plan draws the random
 numbers of the workflow's features at its base level (noise.noise_rng); a plan at one level
 throughout is checked against the run's own features file, to the bit.
+
+--starts K adds, at both levels, a push whose transient carries the noise of K independent
+readings averaged (its level over √K): what a protocol that restarts the push K times could at
+best give a learner that averages the K impulses. It emulates only that averaging, not the
+pauses and restarts themselves, so it bounds such a protocol from above.
 
 Takes about 40 s per plan on 2 cores at paper scale.
 """
@@ -35,9 +40,9 @@ FX = [SIGNALS.index("fx")]
 _STORE: store.PushStore | None = None
 
 
-def plans(low: float, high: float) -> list[tuple[str, float, float, list[int]]]:
+def plans(low: float, high: float, starts: tuple[int, ...] = ()) -> list[tuple[str, float, float, list[int]]]:
     """(name, level of the push, level of the transient, its signal rows)."""
-    return [
+    named = [
         (f"{low:g} throughout", low, low, WRENCH),
         (f"{high:g} throughout", high, high, WRENCH),
         (f"{high:g}, the wrench's transient at {low:g}", high, low, WRENCH),
@@ -45,6 +50,11 @@ def plans(low: float, high: float) -> list[tuple[str, float, float, list[int]]]:
         (f"{high:g}, the wrench's transient noise-free", high, 0.0, WRENCH),
         (f"{high:g}, fx's transient alone at {low:g}", high, low, FX),
     ]
+    for k in starts:
+        if k < 2:
+            raise ValueError(f"--starts {k}: a restarted push has at least 2 starts")
+        named += [(f"{level:g}, {k} starts averaged", level, level / k**0.5, WRENCH) for level in (low, high)]
+    return named
 
 
 def _open(path: str) -> None:
@@ -70,7 +80,9 @@ def _features(job: tuple) -> list[np.ndarray]:
     return [np.asarray(part) for part in out]
 
 
-def main(results: Path, dataset: str, low: float, high: float, samples: int, out: Path | None) -> int:
+def main(
+    results: Path, dataset: str, low: float, high: float, samples: int, out: Path | None, starts=()
+) -> int:
     model_path = results / "models" / dataset / "best" / f"noise{low:g}.joblib"
     card = cards.read_card(cards.card_path(model_path))
     settings: FeatureSettings = cards.feature_settings(card, model_path)
@@ -80,7 +92,7 @@ def main(results: Path, dataset: str, low: float, high: float, samples: int, out
     folds = pd.read_csv(results / dataset / "folds" / "paper.csv")
     usable = np.flatnonzero(pushes["status"].to_numpy() == "ok")
     chunks = np.array_split(usable, 16)
-    named = plans(low, high)
+    named = plans(low, high, tuple(starts))
     levels = [(base, transient, signal_rows) for _, base, transient, signal_rows in named]
     with ProcessPoolExecutor(2, initializer=_open, initargs=(str(store_path),)) as pool:
         parts = list(pool.map(_features, [(c, settings, levels, samples) for c in chunks]))
@@ -120,6 +132,9 @@ if __name__ == "__main__":
     parser.add_argument("--low", type=float, default=0.05)
     parser.add_argument("--high", type=float, default=0.12)
     parser.add_argument("--samples", type=int, default=2, help="samples of the transient (default 2)")
+    parser.add_argument("--starts", type=int, nargs="+", default=[], help="restarted pushes' starts")
     parser.add_argument("--out", type=Path, help="also write the table as CSV")
     args = parser.parse_args()
-    raise SystemExit(main(args.results, args.dataset, args.low, args.high, args.samples, args.out))
+    raise SystemExit(
+        main(args.results, args.dataset, args.low, args.high, args.samples, args.out, args.starts)
+    )

@@ -178,7 +178,15 @@ def test_the_noise_transient_bench_reproduces_the_runs_features_and_table_i(tiny
     features and fit, so its first plan scores Table I's best configuration at noise 0.05."""
     out = tmp_path / "transient.csv"
     result = subprocess.run(
-        [sys.executable, str(ROOT / "bench/noise_transient.py"), "results", "--out", str(out)],
+        [
+            sys.executable,
+            str(ROOT / "bench/noise_transient.py"),
+            "results",
+            "--starts",
+            "4",
+            "--out",
+            str(out),
+        ],
         cwd=tiny_run,
         capture_output=True,
         text=True,
@@ -187,7 +195,7 @@ def test_the_noise_transient_bench_reproduces_the_runs_features_and_table_i(tiny
     assert result.returncode == 0, result.stderr[-3000:]
     assert result.stdout.count("to the bit") == 2 and "differs" not in result.stdout, result.stdout
     plans = pd.read_csv(out).set_index("plan")
-    assert len(plans) == 6
+    assert len(plans) == 8
     table = pd.read_csv(tiny_run / "results/tables/table1.csv").set_index(["configuration", "noise_level"])
     best = table.loc[("best", 0.05)].set_index("parameter")["mean_abs_apd_pct"]
     for parameter in ("mass", "inertia", "com_x", "com_y", "friction"):
@@ -196,7 +204,10 @@ def test_the_noise_transient_bench_reproduces_the_runs_features_and_table_i(tiny
     assert plans.at["0.12 throughout", "mass"] == pytest.approx(best["mass"], rel=1e-12)
     # each mixed plan's transient has its own level: its features, and its fit, are neither level's
     whole = set(plans["mass"].iloc[:2])
-    assert len(plans["mass"].iloc[2:].drop_duplicates()) == 4 and not whole & set(plans["mass"].iloc[2:])
+    assert len(plans["mass"].iloc[2:6].drop_duplicates()) == 4 and not whole & set(plans["mass"].iloc[2:6])
+    # four starts averaged: the transient at half of each level, so neither level's fit
+    started = plans.loc[["0.05, 4 starts averaged", "0.12, 4 starts averaged"], "mass"]
+    assert started.nunique() == 2 and not set(started) & set(plans["mass"].iloc[:6])
 
 
 def test_tiny_run_protocol_table_has_each_protocol_with_the_constant_guess_beside(tiny_run):
