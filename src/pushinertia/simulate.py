@@ -18,7 +18,6 @@ import pandas as pd
 import pybullet as pb
 
 from .grid import insert_inertia
-from .sampling import steps_per_sample
 from .signals import contact_fraction, rotate
 from .store import SAMPLE_COLUMNS
 
@@ -76,7 +75,14 @@ class SimParams:
 
     @property
     def steps_per_sample(self) -> int:
-        return steps_per_sample(self.sample_rate_hz, getattr(self, self.step_key), self.step_key)
+        step = getattr(self, self.step_key)
+        steps = 1.0 / (self.sample_rate_hz * step)
+        if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
+            raise ValueError(
+                f"simulate.sample_rate_hz × simulate.{self.step_key} must be 1/k for a whole k "
+                f"(got rate {self.sample_rate_hz} Hz, step {step} s)"
+            )
+        return int(round(steps))
 
 
 def reset_world(

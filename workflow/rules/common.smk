@@ -3,13 +3,12 @@
 from pathlib import Path
 
 import pandas as pd
+import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from pushinertia.protocols import PROTOCOLS as ALL_PROTOCOLS
-from pushinertia.sampling import steps_per_sample
-
-validate(config, schema="../schemas/config.schema.yaml")
+SCHEMA_FILE = Path(workflow.current_basedir).parent / "schemas" / "config.schema.yaml"
+validate(config, schema=str(SCHEMA_FILE))
 
 MCUBE = config["mcube"]
 if MCUBE["source"] == "path" and not MCUBE["root"]:
@@ -20,11 +19,17 @@ if MCUBE["source"] == "path" and not Path(MCUBE["root"]).is_dir():
     raise ValueError(f"config key mcube.root: {MCUBE['root']} is not a directory")
 
 # every engine steps a whole number of times per F/T sample; rule engine_checks runs both
-# engines, so both steps must fit the rate before any job starts
+# engines, so both steps must fit the rate before any job starts. This restates
+# simulate.SimParams.steps_per_sample because the workflow is parsed without the package
+# (with --sdm conda only the jobs' environment has it)
+_SIMULATE = config["simulate"]
 for _key in ("timestep_s", "mujoco_timestep_s"):
-    steps_per_sample(
-        config["simulate"]["sample_rate_hz"], config["simulate"][_key], _key
-    )
+    _steps = 1.0 / (_SIMULATE["sample_rate_hz"] * _SIMULATE[_key])
+    if abs(_steps - round(_steps)) > 1e-9 or round(_steps) < 1:
+        raise ValueError(
+            f"config key simulate.{_key}: a step of {_SIMULATE[_key]} s is not 1/k of the "
+            f"sample period of simulate.sample_rate_hz {_SIMULATE['sample_rate_hz']} Hz"
+        )
 
 # The dataset sheet: one row per dataset (and per cross-test), with its table and figure
 # keys, titles and grouping columns. A new dataset is a new row there (see the README).
@@ -81,9 +86,17 @@ PROTOCOLS = COMPARE["protocols"]
 # the comparison tables a run builds: the protocols always (the report's headline reads them),
 # the learners and the ablation unless config empties their list
 COMPARISONS = ["protocols"] + [c for c in ("learners", "ablation") if COMPARE[c]]
-# the protocols whose folds rule evaluate fits, as the schema's enum names them (a test ties
-# the two), but the paper protocol, whose test set is predicted by rule train with its model
-HELDOUT_PROTOCOLS = [p for p in ALL_PROTOCOLS if p != "paper"]
+# the protocols whose folds rule evaluate fits, read from the schema (a test checks it names
+# pushinertia.protocols.PROTOCOLS): all but the paper protocol, whose test set is predicted by
+# rule train, with the model it saves
+_SCHEMA = yaml.safe_load(SCHEMA_FILE.read_text())
+HELDOUT_PROTOCOLS = [
+    p
+    for p in _SCHEMA["properties"]["compare"]["properties"]["protocols"]["items"][
+        "enum"
+    ]
+    if p != "paper"
+]
 # the report's headline configurations, and the baseline computed the same way
 CONFIGURATIONS = ["model", "best"]
 HEADLINE = CONFIGURATIONS + ["baseline"]
