@@ -34,12 +34,13 @@ def synthetic_predictions(seed: int = 2) -> pd.DataFrame:
                 "start_m": rng.choice([-0.05, 0.0, 0.05], n),
             }
         )
-        spread = {"mass": 0.01, "inertia": 0.1, "com_x": 0.1, "com_y": 0.6}
+        spread = {"mass": 0.01, "inertia": 0.1, "com_x": 0.1, "com_y": 0.6, "friction": 0.05}
         truth = {
             "mass": mass,
             "inertia": mass * 0.01 / 6,
             "com_x": rng.uniform(0.01, 0.03, n),
             "com_y": rng.uniform(0.01, 0.03, n),
+            "friction": np.full(n, 0.2),  # μ: the one output without a unit
         }
         for name, values in truth.items():
             frame[f"gt_{name}"] = values
@@ -146,6 +147,10 @@ def test_parameters_and_numbers_from_inputs(page, inputs):
         assert tables.fixed2(row.bias_apd_pct) in page
     inertia_mae = table.loc[table["parameter"] == "inertia", "mae"].iloc[0]
     assert f"{inertia_mae:.3g} kg·m²" in page
+    # μ has no unit: the CSV's empty cell reads back as NaN, which must not reach the page
+    friction_mae = table.loc[table["parameter"] == "friction", "mae"].iloc[0]
+    assert f'<td class="num">{friction_mae:.3g}</td>' in page
+    assert "nan<" not in page
     assert "7.59 ± 11.04" in page  # paper's mass, from the paper CSV
 
 

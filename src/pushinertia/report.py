@@ -251,7 +251,8 @@ def _paper_table(by_dataset: pd.DataFrame) -> tuple[str, int]:
             row += [
                 f"{r['mean_abs_apd_pct']:.2f} ± {r['std_abs_apd_pct']:.2f}",
                 fixed2(r["bias_apd_pct"]),
-                f"{format_value('mae', r['mae'])} {r['mae_unit']}".strip(),
+                # μ's unit is empty, which a CSV reads back as NaN
+                f"{format_value('mae', r['mae'])} {'' if pd.isna(r['mae_unit']) else r['mae_unit']}".strip(),
                 "" if pd.isna(r["difference_pp"]) else f"{r['difference_pp']:+.2f}",
                 "" if pd.isna(coverage) else f"{coverage:.1f}",
             ]
