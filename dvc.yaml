@@ -53,7 +53,7 @@ stages:
       - config/config.yaml:
           - seed
           - mcube
-          - signals.savgol_window
+          - signals.savgol_window_s
           - signals.contact_force_n
     deps:
       - Snakefile

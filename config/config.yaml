@@ -36,7 +36,7 @@ simulate:
   mujoco_support_grid: 3
 
 signals:
-  savgol_window: 11
+  savgol_window_s: 0.1
   savgol_polyorder: 2
   contact_force_n: 0.05
 

@@ -1,5 +1,4 @@
-# The F/T sensor (and tracker) at 200 Hz, each engine stepping once per sample, the velocities'
-# Savitzky-Golay window the same 0.1 s as 11 samples at 100 Hz; as config/ft400.yaml, use it
-# after config/ft_study.yaml (sim datasets only).
+# The F/T sensor (and tracker) at 200 Hz, each engine stepping once per sample (the velocities'
+# Savitzky-Golay window spans signals.savgol_window_s, 0.1 s at every rate). As config/ft400.yaml,
+# use it after config/ft_study.yaml (sim datasets only).
 simulate: {timestep_s: 0.005, mujoco_timestep_s: 0.005, sample_rate_hz: 200}
-signals: {savgol_window: 21}

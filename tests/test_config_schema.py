@@ -18,6 +18,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+from pushinertia.signals import savgol_samples
+
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 CONFIGS = [ROOT / "config" / "config.yaml", ROOT / "config" / "test.yaml"]
@@ -166,8 +168,9 @@ def test_relations_the_schema_cannot_express(path):
         assert spec["min"] <= spec["max"]
         assert spec["n"] > 1 or spec["min"] == spec["max"]
     signals = config["signals"]
-    assert signals["savgol_window"] % 2 == 1
-    assert signals["savgol_polyorder"] < signals["savgol_window"]
+    rates = [config["simulate"]["sample_rate_hz"], config["mcube"]["rate_hz"]]
+    for rate in rates:  # the window holds more samples than the polynomial order at every rate
+        assert savgol_samples(signals["savgol_window_s"], 1.0 / rate) > signals["savgol_polyorder"]
     profiles = config["push_profiles"]
     fractions = [abs(e - s) for s in profiles["start_fraction"] for e in profiles["end_fraction"]]
     assert max(fractions) * config["cube_grid"]["edge_m"]["max"] / 2 < profiles["length_m"]

@@ -522,7 +522,7 @@ def test_a_push_too_short_to_resample_is_kept_with_status_too_short(tmp_path):
     root = tmp_path / "root"
     write_push(root, push_name(s=0.5), streams(Motion(duration_s=0.3)))
     write_push(root, push_name(s=0.6), named_streams(push_name(s=0.6), duration_s=0.07))  # 1.4 mm, ~7 samples
-    pushes, result = read(root, min_samples=11)
+    pushes, result = read(root, savgol_window_s=0.1)  # 11 samples at 100 Hz
     frame = pushes.pushes
     assert frame.loc[np.isclose(frame["start_m"], 0.0), "status"].tolist() == ["ok"]
     short = frame.loc[np.isclose(frame["start_m"], (0.5 - 0.6) * 0.09)].iloc[0]

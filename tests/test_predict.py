@@ -30,7 +30,7 @@ NOISE = 0.05
 SETTINGS = {
     "windows": 3,
     "statistics": ["mean", "std", "rms"],
-    "savgol_window": 11,
+    "savgol_window_s": 0.1,
     "savgol_polyorder": 2,
     "start_windows": 4,
     "start_s": 0.4,
@@ -283,6 +283,21 @@ def test_a_card_this_code_cannot_reproduce_is_refused(trained, tmp_path, capsys,
         Estimator.load(model)
     assert cli.main(["predict", str(trained["store"]), "--model", str(model)]) == 2
     assert phrase in capsys.readouterr().err
+
+
+def test_a_card_that_counts_its_window_in_samples_predicts_as_before(trained, tmp_path):
+    """Cards written before signals.savgol_window_s held the window in samples at their rate."""
+    model = tmp_path / "model.joblib"
+    shutil.copy(trained["model"], model)
+    card = json.loads(card_path(trained["model"]).read_text())
+    settings = card["features"]["settings"]
+    settings["savgol_window"] = round(settings.pop("savgol_window_s") * 100) + 1
+    card_path(model).write_text(json.dumps(card))
+    old = Estimator.load(model)
+    assert old.settings_ == Estimator.load(trained["model"]).settings_
+    assert old.min_samples == 11
+    new = Estimator.load(trained["model"])
+    pd.testing.assert_frame_equal(old.predict(trained["store"]), new.predict(trained["store"]))
 
 
 def test_a_model_without_its_card_is_refused(trained, tmp_path):

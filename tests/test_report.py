@@ -509,3 +509,13 @@ def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_pa
     assert "not checked:" not in health and "not known" in health
     report.build_report(out, **{**kwargs, "cores": None})  # a cluster run: no speed checks
     assert "Speed targets" not in out.read_text(encoding="utf-8")
+
+
+def test_a_missed_noise_target_points_to_the_measurement_of_its_cause():
+    row = {"dataset": "sim", "protocol": "paper", "noise_level": 0.12, "parameter": "mass"}
+    checks = pd.DataFrame([{**row, "metric": "increase_pp", "target": 1.0, "measured": 2.6, "met": False}])
+    assert "bench/noise_transient.py" in report._targets_section(checks)
+    met = checks.assign(measured=0.5, met=True)
+    missed_elsewhere = checks.assign(metric="mean_abs_apd_pct", noise_level=0.05)
+    for section in (report._targets_section(met), report._targets_section(missed_elsewhere)):
+        assert "noise_transient" not in section and "<td>Mass</td>" in section

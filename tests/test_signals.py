@@ -157,10 +157,45 @@ def test_savgol_window_is_largest_odd_window_that_fits_the_recording(n, window, 
     assert signals._window(n, window, 2) == expected
 
 
+@pytest.mark.parametrize(
+    ("window_s", "rate_hz", "expected"),
+    [(0.1, 100.0, 11), (0.1, 200.0, 21), (0.1, 400.0, 41), (0.1, 250.0, 27), (0.02, 100.0, 3)],
+)
+def test_savgol_samples_spans_the_window_in_seconds_at_any_rate(window_s, rate_hz, expected):
+    assert signals.savgol_samples(window_s, 1.0 / rate_hz) == expected
+
+
+def test_a_window_too_short_for_the_fit_names_the_config_key():
+    with pytest.raises(ValueError, match=r"signals.savgol_window_s 0.004 s spans 1 sample\(s\) at 100 Hz"):
+        signals.savgol_samples(0.004, 0.01, polyorder=2)
+
+
+def test_the_velocities_are_smoothed_alike_at_every_sample_rate():
+    """A cubic motion: a quadratic fit's slope is off by a term in the window's span squared,
+    so the same span in seconds misses alike at 100 and 400 Hz (to 12 %: the sums over the
+    window's samples are not yet their integrals at 11 samples); a window counted in samples
+    would span a quarter of the time at 400 Hz and miss a sixteenth as much."""
+
+    def motion(t):
+        return 0.02 * t + 0.5 * (t - 0.25) ** 3
+
+    slow = recording(50, object_x_m=motion)
+    t = np.arange(200) / 400.0
+    fast = {k: np.interp(t, slow["t_s"], v) for k, v in slow.items()}
+    fast["t_s"], fast["object_x_m"] = t, motion(t)
+    u_slow = signals.derive_signals(slow, 0.0)["ux"]
+    u_fast = signals.derive_signals(fast, 0.0)["ux"][::4]
+    inner = slice(6, 44)  # away from the edges, where both fit one end's window
+    exact = 0.02 + 1.5 * (slow["t_s"] - 0.25) ** 2
+    miss = np.abs(u_slow[inner] - exact[inner]).max()
+    assert miss > 5e-4  # the smoothing shows
+    assert np.abs(u_fast[inner] - u_slow[inner]).max() < 0.15 * miss
+
+
 @pytest.mark.parametrize("n", [3, 4, 6])
 def test_short_recording_uses_a_clipped_window(n):
     rec = recording(n, object_x_m=lambda t: 0.04 * t, tip_x_m=lambda t: 0.04 * t)
-    out = signals.derive_signals(rec, face_angle_rad=0.0, savgol_window=11)
+    out = signals.derive_signals(rec, face_angle_rad=0.0, savgol_window_s=0.1)
     np.testing.assert_allclose(out["ux"], 0.04, atol=1e-12)
     np.testing.assert_allclose(out["upx"], 0.04, atol=1e-12)
 
@@ -195,7 +230,7 @@ def test_derive_signals_uses_only_the_stores_sample_columns():
     np.testing.assert_allclose(out["fx"], 1.5 * np.cos(0.1), rtol=1e-6)
     # and nothing else can be asked for: only the recording and the protocol's face angle
     params = set(inspect.signature(signals.derive_signals).parameters)
-    assert params == {"recording", "face_angle_rad", "savgol_window", "savgol_polyorder"}
+    assert params == {"recording", "face_angle_rad", "savgol_window_s", "savgol_polyorder"}
 
 
 def test_derive_signals_ignores_columns_it_does_not_need():

@@ -116,7 +116,7 @@ def _feature_args(config: dict) -> dict:
         "settings": {
             "windows": config["features"]["windows"],
             "statistics": config["features"]["statistics"],
-            "savgol_window": config["signals"]["savgol_window"],
+            "savgol_window_s": config["signals"]["savgol_window_s"],
             "savgol_polyorder": config["signals"]["savgol_polyorder"],
             **physics,
         }
@@ -227,7 +227,7 @@ def test_mcube_stages_ingest_shards_and_merge_them_with_their_self_check(tmp_pat
     root = tmp_path / "copy"
     for shape, side in (("rect1", 0), ("rect1", 2), ("hex", 3)):
         write_motion(root, Motion(shape=shape, side=side, s=0.4))
-    settings = {"rate_hz": 100.0, "constant_speed_only": True, "min_samples": 11}
+    settings = {"rate_hz": 100.0, "constant_speed_only": True, "savgol_window_s": 0.1}
     shards = {"stores": [], "checks": [], "skipped": [], "groups": []}
     for k in range(2):
         paths = {kind: str(tmp_path / f"{k}_{kind}.{'h5' if kind == 'stores' else 'csv'}") for kind in shards}

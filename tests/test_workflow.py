@@ -144,6 +144,32 @@ def test_empty_comparison_lists_build_no_table_and_bad_steps_are_refused(tmp_pat
     assert "config key simulate.mujoco_timestep_s: a step of 0.005 s is not 1/k" in dry.stdout + dry.stderr
 
 
+def test_a_cross_test_across_sample_rates_or_a_window_too_short_stop_the_run_naming_the_keys(tmp_path):
+    work = copy_workflow(tmp_path)
+    fast = "simulate: {timestep_s: 0.0025, mujoco_timestep_s: 0.0025, sample_rate_hz: 400}\n"
+    (work / "fast.yaml").write_text(fast)
+    (work / "fast_sim.yaml").write_text(fast + "datasets: [sim]\n")
+    (work / "short.yaml").write_text("signals: {savgol_window_s: 0.004}\n")
+    (work / "old.yaml").write_text("signals: {savgol_window: 11}\n")
+    said = {}
+    for overlay in ("fast", "fast_sim", "short", "old"):
+        dry = _snakemake(
+            "-n", "--cores", "2", "--configfile", "config/test.yaml", f"{overlay}.yaml", cwd=work
+        )
+        said[overlay] = (dry.returncode, dry.stdout + dry.stderr)
+    rc, text = said["fast"]
+    assert rc != 0
+    assert (
+        "cross-test sim_to_mcube: trains at simulate.sample_rate_hz 400 Hz, tests at mcube.rate_hz 100"
+        in text
+    )
+    assert said["fast_sim"][0] == 0, said["fast_sim"][1][-3000:]  # the same rate without M-Cube runs
+    rc, text = said["short"]
+    assert rc != 0 and "config key signals.savgol_window_s: 0.004 s spans 1 sample(s)" in text
+    rc, text = said["old"]
+    assert rc != 0 and "signals.savgol_window (samples) is now signals.savgol_window_s" in text
+
+
 def test_tiny_run_produces_every_final_output(tiny_run):
     dry = _snakemake("--cores", "2", "--configfile", "config/test.yaml", "-n", cwd=tiny_run)
     assert "Nothing to be done" in dry.stdout + dry.stderr

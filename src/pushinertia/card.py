@@ -169,9 +169,21 @@ def read_card(path: str | Path) -> dict:
     return card
 
 
+def sample_rate_hz(card: dict) -> float:
+    """The rate the card's training pushes were sampled at, to the hertz (the domain holds the
+    measured range, which float32 time stamps blur in the last digits)."""
+    lo, hi = card.get("domain", {}).get("sample_rate_hz", [100.0, 100.0])
+    return float(round((lo + hi) / 2))
+
+
 def feature_settings(card: dict, path: str | Path = "<card>") -> FeatureSettings:
+    raw = dict(card.get("features", {}).get("settings", {}))
+    if "savgol_window" in raw:  # a card from before the window was set in seconds: samples at its rate
+        samples = int(raw.pop("savgol_window"))
+        samples -= 1 - samples % 2  # an even count fitted one sample fewer
+        raw["savgol_window_s"] = (samples - 1) / sample_rate_hz(card)
     try:
-        settings = FeatureSettings.from_dict(card.get("features", {}).get("settings", {}))
+        settings = FeatureSettings.from_dict(raw)
     except (TypeError, ValueError) as err:
         raise CardError(f"{path}: feature settings this code cannot reproduce: {err}") from None
     return settings

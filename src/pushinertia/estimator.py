@@ -23,6 +23,7 @@ from . import card as cards
 from .features import push_features
 from .inputs import Failure, InputError, Push, check_recording, read_pushes
 from .metrics import PARAMETERS
+from .signals import savgol_samples
 
 log = logging.getLogger(__name__)
 
@@ -58,12 +59,12 @@ class Estimator:
     @property
     def min_samples(self) -> int:
         s = self.settings_
-        return max(s.savgol_window, 2 * s.windows, 2 * (s.start_windows or 0), 11)
+        window = savgol_samples(s.savgol_window_s, 1.0 / self.sample_rate_hz, s.savgol_polyorder)
+        return max(window, 2 * s.windows, 2 * (s.start_windows or 0), 11)
 
     @property
     def sample_rate_hz(self) -> float:
-        lo, hi = self.card_.get("domain", {}).get("sample_rate_hz", [100.0, 100.0])
-        return float(round((lo + hi) / 2))
+        return cards.sample_rate_hz(self.card_)
 
     def _features(self, push: Push, noise_level: float | None) -> np.ndarray:
         recording = check_recording(push.recording, push.source, self.min_samples)

@@ -65,7 +65,7 @@ class FeatureSettings:
 
     windows: int = 3
     statistics: tuple[str, ...] = ("mean", "std", "rms")
-    savgol_window: int = 11
+    savgol_window_s: float = 0.1
     savgol_polyorder: int = 2
     start_windows: int | None = 4
     start_s: float = 0.4
@@ -113,7 +113,7 @@ def push_features(
 def push_signals(recording: dict[str, np.ndarray], face_angle_rad: float, settings: FeatureSettings):
     """The eight signals of one recording, stacked in SIGNALS order, before any noise."""
     return stack_signals(
-        derive_signals(recording, face_angle_rad, settings.savgol_window, settings.savgol_polyorder)
+        derive_signals(recording, face_angle_rad, settings.savgol_window_s, settings.savgol_polyorder)
     )
 
 

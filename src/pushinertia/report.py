@@ -771,6 +771,13 @@ def _targets_section(checks: pd.DataFrame) -> str:
         )
         classes.append([""] * 6 + ["" if r.met else "worse"] * 2)
     parts.append(_table(header, body, numeric=[False] * 5 + [True, True, False], cell_classes=classes))
+    if ((checks["metric"] == "increase_pp") & ~checks["met"].astype(bool)).any():
+        parts.append(
+            "<p>Where a noise target is missed, <code>python bench/noise_transient.py</code> "
+            "measures on this run's push store how much of the increase the noise on the first "
+            "samples of the wrench (the start's impulse) accounts for; the README's section "
+            '"Noise" gives its reading and what a faster F/T rate changes.</p>'
+        )
     return "\n".join(parts)
 
 

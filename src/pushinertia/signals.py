@@ -62,6 +62,23 @@ def contact_fraction(recording: dict[str, np.ndarray], contact_force_n: float) -
     return float(np.mean(force > contact_force_n)) if len(force) else 0.0
 
 
+def savgol_samples(window_s: float, dt: float, polyorder: int = 0) -> int:
+    """The odd number of samples whose span (n - 1)·dt is nearest window_s (a tie takes the
+    longer): 0.1 s is 11 samples at 100 Hz, 27 at 250 Hz, 41 at 400 Hz, so one setting smooths
+    alike at every sample rate (datasets and F/T rates differ; a count of samples would not).
+
+    Raises ValueError naming signals.savgol_window_s if that leaves no more samples than the
+    fit's polynomial order.
+    """
+    n = 2 * int(np.floor(window_s / (2.0 * dt) + 0.5)) + 1
+    if n <= polyorder:
+        raise ValueError(
+            f"signals.savgol_window_s {window_s:g} s spans {n} sample(s) at {1.0 / dt:g} Hz: a "
+            f"Savitzky–Golay fit of order {polyorder} needs more than {polyorder}"
+        )
+    return n
+
+
 def _window(n: int, window: int, polyorder: int) -> int:
     """Largest odd Savitzky–Golay window <= min(window, n); raises if none fits polyorder."""
     w = min(window, n)
@@ -107,7 +124,7 @@ def savgol_derivative(values: np.ndarray, window: int, polyorder: int, dt: float
 def derive_signals(
     recording: dict[str, np.ndarray],
     face_angle_rad: float,
-    savgol_window: int = 11,
+    savgol_window_s: float = 0.1,
     savgol_polyorder: int = 2,
 ) -> dict[str, np.ndarray]:
     """The eight signals of one push.
@@ -118,7 +135,8 @@ def derive_signals(
         object_x_m, object_y_m, object_yaw_rad (world frame), fx_n, fy_n (N, world frame),
         mz_nm (N·m, about the sensor axis).
     face_angle_rad : direction of the pushed face's inward normal in the tracked object frame.
-    savgol_window, savgol_polyorder : the smoothing differentiator, in samples.
+    savgol_window_s, savgol_polyorder : the smoothing differentiator: its window's span in
+        seconds (savgol_samples) and its polynomial order.
 
     Returns
     -------
@@ -135,7 +153,8 @@ def derive_signals(
         [recording["object_x_m"], recording["object_y_m"], yaw, recording["tip_x_m"], recording["tip_y_m"]]
     )
     # one call for all five pose channels: the differentiator runs once per push
-    vx, vy, omega, vpx, vpy = savgol_derivative(poses, savgol_window, savgol_polyorder, dt)
+    window = savgol_samples(savgol_window_s, dt, savgol_polyorder)
+    vx, vy, omega, vpx, vpy = savgol_derivative(poses, window, savgol_polyorder, dt)
     to_face = -(yaw + face_angle_rad)
     # the three vectors in one call: the angle's cos and sin are taken once per push
     (fx, ux, upx), (fy, uy, upy) = rotate(

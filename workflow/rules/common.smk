@@ -8,6 +8,11 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 SCHEMA_FILE = Path(workflow.current_basedir).parent / "schemas" / "config.schema.yaml"
+if "savgol_window" in (config.get("signals") or {}):
+    raise ValueError(
+        "config key signals.savgol_window (samples) is now signals.savgol_window_s, the "
+        "window's span in seconds, the same at every sample rate: 11 samples at 100 Hz is 0.1"
+    )
 validate(config, schema=str(SCHEMA_FILE))
 
 MCUBE = config["mcube"]
@@ -59,6 +64,41 @@ CROSS = [d for d in PREDICTED if d not in DATASETS]
 SIMULATED = [d for d in DATASETS if SHEET.at[d, "engine"]]
 # the datasets in the M-Cube format, read by the M-Cube reader (mcube; sim_plates)
 MCUBE_FORMAT = [d for d in DATASETS if SHEET.at[d, "reader"] == "mcube"]
+
+
+def rate_key(dataset):
+    """The config key of the rate a dataset's pushes are sampled at: the M-Cube reader
+    resamples its files to mcube.rate_hz; the engines record at simulate.sample_rate_hz.
+    """
+    if SHEET.at[dataset, "reader"] == "mcube":
+        return "mcube.rate_hz"
+    return "simulate.sample_rate_hz"
+
+
+_RATES = {
+    "mcube.rate_hz": MCUBE["rate_hz"],
+    "simulate.sample_rate_hz": _SIMULATE["sample_rate_hz"],
+}
+# a push's features depend on its rate (the start's impulse spans fewer samples at a higher
+# one), so a model cannot be tested on pushes sampled at another rate than it trained on
+for _cross in CROSS:
+    _keys = [rate_key(SHEET.at[_cross, c]) for c in ("trains_on", "tests_on")]
+    if _RATES[_keys[0]] != _RATES[_keys[1]]:
+        raise ValueError(
+            f"cross-test {_cross}: trains at {_keys[0]} {_RATES[_keys[0]]} Hz, tests at "
+            f"{_keys[1]} {_RATES[_keys[1]]} Hz; set them equal or drop one of its datasets"
+        )
+# the velocities' Savitzky-Golay window must hold more samples than its polynomial order at
+# every rate in use: signals.savgol_samples, restated for the reason given above
+_SIGNALS = config["signals"]
+for _key in sorted({rate_key(d) for d in DATASETS}):
+    _samples = 2 * int(_SIGNALS["savgol_window_s"] * _RATES[_key] / 2 + 0.5) + 1
+    if _samples <= _SIGNALS["savgol_polyorder"]:
+        raise ValueError(
+            f"config key signals.savgol_window_s: {_SIGNALS['savgol_window_s']} s spans "
+            f"{_samples} sample(s) at {_key} {_RATES[_key]} Hz, not more than "
+            f"signals.savgol_polyorder {_SIGNALS['savgol_polyorder']}"
+        )
 NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
 
 MODEL = config["model"]
@@ -199,7 +239,7 @@ def feature_settings():
     return {
         "windows": config["features"]["windows"],
         "statistics": list(config["features"]["statistics"]),
-        "savgol_window": config["signals"]["savgol_window"],
+        "savgol_window_s": config["signals"]["savgol_window_s"],
         "savgol_polyorder": config["signals"]["savgol_polyorder"],
         "start_windows": physics["start_windows"],
         "start_s": physics["start_s"],
@@ -275,7 +315,7 @@ def mcube_ingest_settings():
     return {
         "rate_hz": MCUBE["rate_hz"],
         "constant_speed_only": MCUBE["constant_speed_only"],
-        "min_samples": config["signals"]["savgol_window"],
+        "savgol_window_s": config["signals"]["savgol_window_s"],
         "contact_force_n": config["signals"]["contact_force_n"],
         "max_contact_loss_fraction": MCUBE["max_contact_loss_fraction"],
         "max_contact_gap_m": MCUBE["max_contact_gap_m"],

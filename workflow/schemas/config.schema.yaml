@@ -8,8 +8,8 @@ description: >-
   and jsonschema evaluates keywords in the order they appear, so putting `required`
   first makes a missing key an error instead of being silently filled with the
   paper-scale default. The `default` values below document config/config.yaml.
-  Relations between keys (grid min <= max, savgol_polyorder < savgol_window,
-  savgol_window odd, length_m > lateral travel) cannot be expressed here and are
+  Relations between keys (grid min <= max, savgol_polyorder below the window's samples,
+  length_m > lateral travel) cannot be expressed here and are
   checked by the code that uses them.
 $defs:
   per_output:
@@ -366,18 +366,20 @@ properties:
     description: "Signal processing of the recorded pushes."
     type: object
     additionalProperties: false
-    required: [savgol_window, savgol_polyorder, contact_force_n]
+    required: [savgol_window_s, savgol_polyorder, contact_force_n]
     properties:
-      savgol_window:
+      savgol_window_s:
         description: >-
-          Savitzky-Golay window length of the velocity/acceleration differentiator; must
-          be odd and > savgol_polyorder (checked by the code). Unit: samples.
-        type: integer
-        minimum: 3
-        default: 11
+          Span of the Savitzky-Golay window of the velocity differentiator, the same at every
+          sample rate: the odd number of samples n nearest to (n - 1) / rate = savgol_window_s
+          (0.1 s: 11 samples at 100 Hz, 41 at 400 Hz); n must exceed savgol_polyorder at
+          every dataset's rate (checked when the workflow is parsed). Unit: s.
+        type: number
+        exclusiveMinimum: 0
+        default: 0.1
       savgol_polyorder:
         description: >-
-          Savitzky-Golay polynomial order; must be < savgol_window. Unit: none (order).
+          Savitzky-Golay polynomial order; must be below the window's samples. Unit: none (order).
         type: integer
         minimum: 1
         default: 2

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..signals import rotate
+from ..signals import rotate, savgol_samples
 from ..store import PUSH_COLUMNS, SAMPLE_COLUMNS, PushStore, from_recordings, merge_stores
 from . import geometry as geo
 from .files import PushFile, deduplicate, find_push_files, read_push_file
@@ -82,8 +82,8 @@ class IngestSettings:
 
     rate_hz : common uniform sample rate of the resampled streams, Hz.
     constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
-    min_samples : a push phase shorter than this gets status "too_short"; 11 fits the default
-        Savitzky–Golay window.
+    savgol_window_s : signals.savgol_window_s; a push phase of fewer samples than that window
+        holds at rate_hz (min_samples) gets status "too_short".
     contact_force_n, max_contact_loss_fraction : a push whose force stays below contact_force_n
         (N) in more than this share of its push-phase samples gets status "lost_contact".
     max_contact_gap_m : a push whose first-contact gap exceeds this gets status "contact_gap";
@@ -93,11 +93,15 @@ class IngestSettings:
 
     rate_hz: float = 100.0
     constant_speed_only: bool = True
-    min_samples: int = 11
+    savgol_window_s: float = 0.1
     contact_force_n: float = 0.05
     max_contact_loss_fraction: float = 0.05
     max_contact_gap_m: float = 0.005
     rod_radius_m: float = ROD_RADIUS_M
+
+    @property
+    def min_samples(self) -> int:
+        return savgol_samples(self.savgol_window_s, 1.0 / self.rate_hz)
 
 
 def load_surfaces(path: str | Path = DEFAULT_SURFACES_CSV) -> dict[str, tuple[float, float]]:
