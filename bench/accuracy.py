@@ -3,7 +3,8 @@
     python bench/accuracy.py [results]
 
 Reads resources/accuracy_targets.csv and the run's protocol tables and Tables I / II, and prints
-each target beside what the best configuration measured (the report's "Accuracy targets").
+each target beside what the best configuration measured (the report's "Accuracy targets"),
+the intervals' coverage per output and protocol among them.
 """
 
 from __future__ import annotations
@@ -27,9 +28,10 @@ def main(results: Path) -> int:
     print("|---|---|---:|---|---|---:|---:|---|")
     for r in checks.itertuples():
         met = "yes" if r.met else "**no**"
+        target = f"{r.target:g}" if pd.isna(r.target_min) else f"{r.target_min:g}–{r.target:g}"
         print(
             f"| {r.dataset} | {r.protocol} | {r.noise_level:g} | {r.parameter} | {r.metric} | "
-            f"{r.target:g} | {r.measured:.2f} | {met} |"
+            f"{target} | {r.measured:.2f} | {met} |"
         )
     return 0
 

@@ -331,6 +331,18 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
     # the targets that apply to what ran: the paper protocol's and held-out cubes' at noise 0.05
     assert "Accuracy targets:" in summary and "(see" in summary
     assert body.count("<td>heldout_friction</td>") == 0
+    # the intervals' coverage, 88-92 % for each output the best configuration has intervals for
+    table = pd.read_csv(protocols_csv).query("configuration == 'best' and coverage_pct.notna()")
+    inside = table["coverage_pct"].between(88, 92)
+    assert f"Interval coverage targets: {inside.sum()} of {len(table)} met" in summary
+    targets = body[body.index('id="targets"') : body.index('id="table-0"')]
+    for protocol, part in table.groupby("protocol"):
+        cells = [
+            f'<td class="num{" worse" if not 88 <= c <= 92 else ""}">{c:.1f}</td>'
+            for c in part["coverage_pct"]
+        ]
+        assert f'<td>{protocol}</td><td class="num">{part["n_test"].iloc[0]}</td>' + "".join(cells) in targets
+    assert "points over 80 pushes" in targets
     # the intervals of each protocol and configuration: coverage and width per parameter
     assert "Mass coverage (%)" in body and "CoM y mean width (mm)" in body
     # ... and every column (bias, MAE) of the comparison behind a fold-out

@@ -163,5 +163,39 @@ def test_shipped_accuracy_targets_name_known_protocols_parameters_and_metrics():
 
     targets = pd.read_csv(PAPER_CSV.parent / "accuracy_targets.csv")
     assert set(targets["protocol"]) <= set(PROTOCOLS)
-    assert set(targets["parameter"]) <= set(metrics.PARAMETERS)
-    assert set(targets["metric"]) <= {"mean_abs_apd_pct", "mae", "increase_pp"}
+    assert set(targets["parameter"]) <= {*metrics.PARAMETERS, "*"}
+    assert set(targets["metric"]) <= {"mean_abs_apd_pct", "mae", "increase_pp", "coverage_pct"}
+    band = targets.dropna(subset=["target_min"])
+    assert set(band["metric"]) == {"coverage_pct"} and (band["target_min"] < band["target"]).all()
+
+
+def test_a_coverage_target_is_a_band_checked_for_every_output_of_the_protocol_table():
+    targets = pd.DataFrame(
+        {
+            "dataset": "sim",
+            "protocol": ["paper", "heldout_mass"],
+            "noise_level": 0.05,
+            "parameter": "*",
+            "metric": "coverage_pct",
+            "target": 92.0,
+            "target_min": 88.0,
+            "source": "test",
+        }
+    )
+    protocols = pd.DataFrame(
+        {
+            "dataset": "sim",
+            "protocol": "paper",
+            "configuration": ["best"] * 3 + ["model"],
+            "noise_level": 0.05,
+            "parameter": ["mass", "inertia", "friction", "com_x"],
+            "coverage_pct": [90.0, 87.9, 92.5, 50.0],
+            "n_test": 400,
+        }
+    )
+    checks = tables.target_check(targets, protocols, pd.DataFrame(), "best").set_index("parameter")
+    # the outputs the table holds (com_x only for another configuration: not measured for best);
+    # heldout_mass did not run
+    assert list(checks.index) == ["mass", "inertia", "friction"]
+    assert checks["met"].to_dict() == {"mass": True, "inertia": False, "friction": False}
+    assert (checks["n_test"] == 400).all() and (checks["protocol"] == "paper").all()

@@ -712,10 +712,10 @@ def _summary_section(
         "training mean and shows what the estimators add beyond it."
     )
     parts.append(f"<p>{esc(text)}</p>")
-    if len(checks):
-        met = int(checks["met"].sum())
+    for label, part in _target_kinds(checks):
+        met = int(part["met"].sum())
         parts.append(
-            f'<p class="{"" if met == len(checks) else "warn"}">Accuracy targets: {met} of {len(checks)} met '
+            f'<p class="{"" if met == len(part) else "warn"}">{label}: {met} of {len(part)} met '
             '(see <a href="#targets">Accuracy targets</a>).</p>'
         )
     checked = speed[speed["at_scale"]] if speed is not None and len(speed) else pd.DataFrame()
@@ -745,10 +745,52 @@ def _summary_section(
     return "\n".join(parts)
 
 
+def _target_kinds(checks: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
+    """The accuracy targets and the intervals' coverage targets, each where any applies."""
+    if not len(checks):
+        return []
+    coverage = checks["metric"] == "coverage_pct"
+    kinds = [("Accuracy targets", checks[~coverage]), ("Interval coverage targets", checks[coverage])]
+    return [(label, part) for label, part in kinds if len(part)]
+
+
+def _coverage_targets(checks: pd.DataFrame) -> str:
+    """The coverage targets as one row per dataset and protocol, red where outside the band."""
+    band = f"{checks['target_min'].iloc[0]:g}–{checks['target'].iloc[0]:g}"
+    parameters = [p for p in PARAMETERS if p in set(checks["parameter"])]
+    header = ["Dataset", "Protocol", "Test pushes"] + [f"{LABELS[p]} (%)" for p in parameters]
+    body, classes = [], []
+    for (dataset, protocol), part in checks.groupby(["dataset", "protocol"], sort=False):
+        by = part.set_index("parameter")
+        n = part["n_test"].max()
+        row, cls = [dataset, protocol, "" if pd.isna(n) else f"{int(n)}"], ["", "", ""]
+        for p in parameters:
+            row.append(f"{by.at[p, 'measured']:.1f}" if p in by.index else "")
+            cls.append("" if p not in by.index or by.at[p, "met"] else "worse")
+        body.append(row)
+        classes.append(cls)
+    n = checks["n_test"].dropna()
+    chance = (
+        f" By chance alone a share of n pushes inside a 90% interval scatters by √(0.09 / n): "
+        f"{100 * (0.09 / n.max()) ** 0.5:.1f} points over {int(n.max())} pushes, "
+        f"{100 * (0.09 / n.min()) ** 0.5:.1f} over {int(n.min())}."
+        if len(n)
+        else ""
+    )
+    return (
+        f"<p>Coverage of the best configuration's 90% intervals on the pushes each protocol tests, "
+        f"noise ±{float(checks['noise_level'].iloc[0]):.0%}; the target is {band}% for every output "
+        f"(red: outside it).{chance}</p>"
+        + _table(header, body, numeric=[False, False] + [True] * (1 + len(parameters)), cell_classes=classes)
+    )
+
+
 def _targets_section(checks: pd.DataFrame) -> str:
     parts = ['<h2 id="targets">Accuracy targets</h2>']
     if not len(checks):
         return parts[0] + "\n<p>No target applies to the datasets and noise levels of this run.</p>"
+    coverage = checks[checks["metric"] == "coverage_pct"]
+    checks = checks[checks["metric"] != "coverage_pct"]
     parts.append(
         "<p>Targets of the estimator issue, read from this run's own tables "
         "(resources/accuracy_targets.csv); increase_pp is the mean |APD| at this noise level "
@@ -770,7 +812,10 @@ def _targets_section(checks: pd.DataFrame) -> str:
             ]
         )
         classes.append([""] * 6 + ["" if r.met else "worse"] * 2)
-    parts.append(_table(header, body, numeric=[False] * 5 + [True, True, False], cell_classes=classes))
+    if len(body):
+        parts.append(_table(header, body, numeric=[False] * 5 + [True, True, False], cell_classes=classes))
+    if len(coverage):
+        parts.append(_coverage_targets(coverage))
     if ((checks["metric"] == "increase_pp") & ~checks["met"].astype(bool)).any():
         parts.append(
             "<p>Where a noise target is missed, <code>python bench/noise_transient.py</code> "

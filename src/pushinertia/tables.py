@@ -242,11 +242,26 @@ def target_check(
     """Each accuracy target beside what the run measured for `configuration`.
 
     targets : resources/accuracy_targets.csv (dataset, protocol, noise_level, parameter, metric,
-        target). metric is a column of the summaries (mean_abs_apd_pct, mae) or increase_pp: the
-        mean |APD| at this noise level minus the one at the lowest level (Table I / II).
+        target, optional target_min). metric is a column of the summaries (mean_abs_apd_pct,
+        mae, coverage_pct) or increase_pp: the mean |APD| at this noise level minus the one at
+        the lowest level (Table I / II). A target is a ceiling, or with target_min a band (the
+        intervals' coverage); parameter "*" stands for every output the protocol table holds.
     protocols : the datasets' protocol tables; table : the datasets' Tables I / II.
-    Rows whose dataset, protocol or noise level did not run are left out.
+    Rows whose dataset, protocol or noise level did not run, or whose value was not measured,
+    are left out.
     """
+    targets = targets.copy()
+    if "target_min" not in targets:
+        targets["target_min"] = math.nan
+    every = targets["parameter"] == "*"
+    outputs = [p for p in PARAMETERS if p in set(protocols.get("parameter", []))]
+    targets = pd.concat(
+        [
+            targets[~every],
+            targets[every].drop(columns="parameter").merge(pd.Series(outputs, name="parameter"), how="cross"),
+        ],
+        ignore_index=True,
+    )[list(targets.columns)]
     rows = []
     for t in targets.itertuples(index=False):
         if t.metric == "increase_pp":
@@ -259,6 +274,7 @@ def target_check(
             if not len(low) or not len(here):
                 continue
             measured = float(here["mean_abs_apd_pct"].iloc[0] - low["mean_abs_apd_pct"].iloc[0])
+            n_test = math.nan
         else:
             part = protocols[
                 (protocols["dataset"] == t.dataset)
@@ -270,7 +286,17 @@ def target_check(
             if not len(part):
                 continue
             measured = float(part[t.metric].iloc[0])
+            if math.isnan(measured):  # no intervals (an uncalibrated variant): nothing to check
+                continue
+            n_test = float(part["n_test"].iloc[0]) if "n_test" in part else math.nan
+        met = measured <= t.target and (pd.isna(t.target_min) or measured >= t.target_min)
         rows.append(
-            {**t._asdict(), "configuration": configuration, "measured": measured, "met": measured <= t.target}
+            {
+                **t._asdict(),
+                "configuration": configuration,
+                "measured": measured,
+                "met": bool(met),
+                "n_test": n_test,
+            }
         )
     return pd.DataFrame(rows)
