@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -126,3 +128,52 @@ def test_heldout_predicts_every_push_once_with_intervals_from_the_other_folds(sp
     for k, w in widths.items():
         expected = protocols.half_widths(res[preds["fold"] != k].to_numpy()[:, None], 0.9)[0]
         assert w[0] == pytest.approx(expected)
+
+
+def _heteroscedastic(n: int = 6000, seed: int = 4) -> pd.DataFrame:
+    """Out-of-fold predictions in 5 folds whose error is 4 times larger at the slow speed."""
+    rng = np.random.default_rng(seed)
+    speed = rng.choice([0.01, 0.06], n)
+    truth = rng.uniform(0.5, 5.0, n)
+    pred = truth * np.exp(rng.normal(0, np.where(speed == 0.01, 0.2, 0.05)))
+    folds = rng.integers(0, 5, n)
+    return pd.DataFrame({"fold": folds, "speed_mps": speed, "gt_mass": truth, "pred_mass": pred})
+
+
+def test_fold_intervals_by_group_cover_each_group_where_one_width_covers_only_all_together():
+    frame = _heteroscedastic()
+    names, truth, pred = ["mass"], frame[["gt_mass"]].to_numpy(), frame[["pred_mass"]].to_numpy()
+    res, fold, speed = protocols.residuals(names, truth, pred), frame["fold"].to_numpy(), frame["speed_mps"]
+    for groups, expected in ((None, {0.01: 0.80, 0.06: 1.0}), (speed.to_numpy(), {0.01: 0.9, 0.06: 0.9})):
+        lo, hi = protocols.fold_intervals(names, pred, res, fold, 0.9, groups)
+        covered = pd.Series(((lo <= truth) & (truth <= hi))[:, 0]).groupby(speed).mean()
+        assert covered.mean() == pytest.approx(0.9, abs=0.015)
+        assert covered.to_dict() == pytest.approx(expected, abs=0.03)
+        # each fold's widths come from the other folds alone (of its own group, when grouped)
+        k, slow = fold == 0, (speed == 0.01).to_numpy()
+        mine = slow if groups is not None else np.ones(len(fold), bool)
+        width = protocols.half_widths(res[~k & mine], 0.9)[0]
+        np.testing.assert_allclose(np.log(hi[k & slow, 0] / pred[k & slow, 0]), width)
+
+
+def test_the_interval_groups_bench_recomputes_the_runs_intervals_and_widths_per_speed(tmp_path):
+    import subprocess
+    import sys
+
+    frame = _heteroscedastic(2000)
+    res = protocols.residuals(["mass"], frame[["gt_mass"]].to_numpy(), frame[["pred_mass"]].to_numpy())
+    lo, hi = protocols.fold_intervals(["mass"], frame[["pred_mass"]].to_numpy(), res, frame["fold"], 0.9)
+    frame["lo_mass"], frame["hi_mass"] = lo[:, 0], hi[:, 0]
+    path = tmp_path / "results" / "evaluations" / "sim" / "heldout_objects" / "best" / "noise0.05.csv"
+    path.parent.mkdir(parents=True)
+    frame.to_csv(path, index=False)
+    bench = Path(__file__).resolve().parents[1] / "bench" / "interval_groups.py"
+    out = tmp_path / "groups.csv"
+    run = [sys.executable, str(bench), str(tmp_path / "results"), "--out", str(out)]
+    assert subprocess.run(run, capture_output=True, text=True, check=True).stdout.count("| sim |") == 2
+    table = pd.read_csv(out).set_index(["mode", "speed_mps"])["coverage_pct"]
+    assert table[("pooled", "0.01")] < 85 < 95 < table[("pooled", "0.06")]
+    assert table[("by_speed", "0.01")] == pytest.approx(90, abs=3) == table[("by_speed", "0.06")]
+    frame.assign(lo_mass=frame["lo_mass"] * 0.9).to_csv(path, index=False)  # not this code's intervals
+    failed = subprocess.run(run, capture_output=True, text=True)
+    assert failed.returncode != 0 and "differ from the evaluation file's" in failed.stderr

@@ -15,7 +15,7 @@ import pandas as pd
 from . import feature_sets
 from .metrics import PARAMETERS, summarize
 from .model import Regressor, Variant
-from .protocols import half_widths, intervals, residuals
+from .protocols import fold_intervals, half_widths, intervals, residuals
 
 log = logging.getLogger(__name__)
 
@@ -213,15 +213,9 @@ def heldout(
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     cv_folds = np.unique(fold[role == "cv"])
     oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed, _copies(copies, ids, columns))
-    res = residuals(variant.parameters, Y, np.where(np.isnan(oof), 1.0, oof))
-    lo, hi = np.full(Y.shape, np.nan), np.full(Y.shape, np.nan)
-    for k in cv_folds:
-        held = (role == "cv") & (fold == k)
-        others = (role == "cv") & (fold != k)
-        lo[held], hi[held] = intervals(variant.parameters, oof[held], half_widths(res[others], coverage))
     tested = role == "cv"
-    out = prediction_frame(
-        ids[tested], variant.parameters, Y[tested], oof[tested], lo[tested], hi[tested], pushes
-    )
+    res = residuals(variant.parameters, Y[tested], oof[tested])
+    lo, hi = fold_intervals(variant.parameters, oof[tested], res, fold[tested], coverage)
+    out = prediction_frame(ids[tested], variant.parameters, Y[tested], oof[tested], lo, hi, pushes)
     out.insert(1, "fold", fold[tested])
     return out, fits

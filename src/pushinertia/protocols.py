@@ -113,6 +113,35 @@ def half_widths(res: np.ndarray, coverage: float) -> np.ndarray:
     return np.sort(res, axis=0)[k - 1]
 
 
+def fold_intervals(
+    parameters: list[str],
+    pred: np.ndarray,
+    res: np.ndarray,
+    fold: np.ndarray,
+    coverage: float,
+    groups: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) of every push predicted out of fold: each fold's widths from the other folds'
+    residuals (held-out protocols).
+
+    groups : optional label per push (e.g. the pusher's speed level, which a robot knows);
+        then each push's widths come from the other folds' pushes of its own group only
+        (Mondrian split-conformal), which covers each group at the nominal level, not only all
+        pushes together.
+    """
+    pred, res, fold = np.asarray(pred, dtype=float), np.asarray(res, dtype=float), np.asarray(fold)
+    groups = np.zeros(len(fold)) if groups is None else np.asarray(groups)
+    lo, hi = np.full(pred.shape, np.nan), np.full(pred.shape, np.nan)
+    for k in np.unique(fold):
+        for g in np.unique(groups):
+            mine = groups == g
+            held = (fold == k) & mine
+            lo[held], hi[held] = intervals(
+                parameters, pred[held], half_widths(res[(fold != k) & mine], coverage)
+            )
+    return lo, hi
+
+
 def intervals(parameters: list[str], pred: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi) of each prediction: relative for the positive parameters, absolute otherwise."""
     pred = np.asarray(pred, dtype=float)

@@ -1,0 +1,110 @@
+"""How evenly the 90% intervals cover across pusher speeds, and what widths per speed would give.
+
+    python bench/interval_groups.py [results] [--variant best] [--noise 0.05] [--out FILE.csv]
+
+The workflow's split-conformal intervals have one width per output, from all the other folds'
+residuals, so they cover all pushes together at the nominal level but slow and fast pushes
+unevenly. For each held-out protocol's predictions of a run (results/evaluations/<dataset>/
+<protocol>/<variant>/noise<level>.csv) this prints the coverage per commanded pusher speed (a
+value the robot knows) with the run's intervals ("pooled") and with widths from the other
+folds' pushes of the same speed ("by_speed", Mondrian split-conformal:
+protocols.fold_intervals with groups), and the mean interval width of each relative to the
+pooled one. The pooled rows recompute the run's own intervals and must equal them. A speed
+with too few pushes in the other folds for a 90% width gets an unbounded interval (width
+ratio inf), one with none there no interval (not covered; ratio nan): M-Cube's fastest pushes
+are that rare, so widths per speed need small speed groups merged first.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from pushinertia.metrics import LABELS
+from pushinertia.protocols import PROTOCOLS, fold_intervals, residuals
+
+
+def regroup(frame: pd.DataFrame, coverage: float = 0.9) -> pd.DataFrame:
+    """Coverage (%) and relative mean width per output and speed, pooled and by speed, of one
+    evaluation file's predictions; raises ValueError if the pooled intervals are not the file's."""
+    parameters = [c[3:] for c in frame.columns if c.startswith("gt_")]
+    truth = frame[[f"gt_{p}" for p in parameters]].to_numpy(float)
+    pred = frame[[f"pred_{p}" for p in parameters]].to_numpy(float)
+    res, fold, speed = (
+        residuals(parameters, truth, pred),
+        frame["fold"].to_numpy(),
+        frame["speed_mps"].to_numpy(),
+    )
+    pooled = fold_intervals(parameters, pred, res, fold, coverage)
+    if not np.allclose(pooled[0], frame[[f"lo_{p}" for p in parameters]].to_numpy(float), equal_nan=True):
+        raise ValueError("the pooled intervals differ from the evaluation file's: not this code's run")
+    rows = []
+    widths = {}
+    for mode, (lo, hi) in (
+        ("pooled", pooled),
+        ("by_speed", fold_intervals(parameters, pred, res, fold, coverage, speed)),
+    ):
+        covered = (lo - 1e-9 * np.abs(truth) <= truth) & (truth <= hi + 1e-9 * np.abs(truth))
+        widths[mode] = hi - lo
+        for j, name in enumerate(parameters):
+            for level in [*np.unique(speed), "all"]:
+                mine = np.ones(len(speed), bool) if level == "all" else speed == level
+                rows.append(
+                    {
+                        "mode": mode,
+                        "parameter": name,
+                        "speed_mps": level,
+                        "n": int(mine.sum()),
+                        "coverage_pct": 100 * float(covered[mine, j].mean()),
+                        "width_vs_pooled": float(
+                            widths[mode][mine, j].mean() / widths["pooled"][mine, j].mean()
+                        ),
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def main(results: Path, variant: str, noise: str, out: Path | None) -> int:
+    parts = []
+    for path in sorted(results.glob(f"evaluations/*/*/{variant}/noise{noise}.csv")):
+        protocol = path.parents[1].name
+        if protocol not in PROTOCOLS or protocol == "paper":  # the paper's test set has no folds
+            continue
+        table = regroup(pd.read_csv(path))
+        table.insert(0, "protocol", protocol)
+        table.insert(0, "dataset", path.parents[2].name)
+        parts.append(table)
+    if not parts:
+        raise SystemExit(f"no held-out predictions of {variant} at noise {noise} under {results}/evaluations")
+    table = pd.concat(parts, ignore_index=True)
+    if out:
+        table.to_csv(out, index=False)
+    speeds = sorted(float(s) for s in table["speed_mps"].unique() if s != "all")
+    columns = " | ".join(f"{s} m/s" for s in speeds)
+    print(f"| dataset | protocol | output | mode | {columns} | all | width vs pooled |")
+    print("|---|---|---|---|" + "---:|" * (len(speeds) + 2))
+    for (dataset, protocol, name, mode), part in table.groupby(
+        ["dataset", "protocol", "parameter", "mode"], sort=False
+    ):
+        by = part.set_index(part["speed_mps"].astype(str))
+        cells = [f"{by.at[str(s), 'coverage_pct']:.1f}" if str(s) in by.index else "" for s in speeds]
+        print(
+            f"| {dataset} | {protocol} | {LABELS[name]} | {mode} | {' | '.join(cells)} | "
+            f"{by.at['all', 'coverage_pct']:.1f} | {by.at['all', 'width_vs_pooled']:.2f} |"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("results", nargs="?", type=Path, default=Path("results"))
+    parser.add_argument("--variant", default="best")
+    parser.add_argument("--noise", default="0.05")
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args()
+    raise SystemExit(main(args.results, args.variant, args.noise, args.out))
