@@ -531,3 +531,20 @@ def test_a_missed_noise_target_points_to_the_measurement_of_its_cause():
     missed_elsewhere = checks.assign(metric="mean_abs_apd_pct", noise_level=0.05)
     for section in (report._targets_section(met), report._targets_section(missed_elsewhere)):
         assert "noise_transient" not in section and "<td>Mass</td>" in section
+
+
+def test_the_coverage_per_speed_names_its_extremes_over_speeds_with_enough_pushes(tmp_path):
+    rows = [
+        ("paper", "best", 0.01, "mass", 500, 76.5),
+        ("paper", "best", 0.06, "mass", 500, 95.7),
+        ("paper", "best", 0.2, "mass", 3, 33.3),  # too few pushes to be named
+        ("paper", "model", 0.01, "mass", 500, 10.0),  # not the best configuration
+    ]
+    columns = ["protocol", "configuration", "speed_mps", "parameter", "n_test", "coverage_pct"]
+    frame = pd.DataFrame(rows, columns=columns).assign(dataset="sim", noise_level=0.05, mean_width=1.0)
+    path = tmp_path / "sim_coverage_by_speed.csv"
+    frame.to_csv(path, index=False)
+    section = report._speed_coverage({"sim": str(path)})
+    assert "from 76.5% (sim, paper, Mass at 0.01 m/s) to 95.7% (sim, paper, Mass at 0.06 m/s)" in section
+    assert '<td class="num">33.3 (3)</td>' in section and "10.0" not in section
+    assert report._speed_coverage({}) == ""

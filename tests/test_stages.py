@@ -277,3 +277,18 @@ def test_mcube_merge_of_nothing_usable_names_the_root(tmp_path):
         shards[kind].append(str(tmp_path / name))
     with pytest.raises(Exception, match="no usable M-Cube push under /data/copy"):
         mcube_stages.mcube_merge("/data/copy", shards, *(str(tmp_path / f"out{k}") for k in range(5)))
+
+
+def test_coverage_by_speed_counts_each_speeds_pushes_inside_their_intervals(tmp_path):
+    frame = pd.read_csv(_prediction_csv(tmp_path / "p.csv", 0.05, [0.0] * 6, [0.0] * 6))
+    frame["speed_mps"] = [0.01, 0.01, 0.01, 0.01, 0.06, 0.06]
+    # mass is predicted 1.1 for a truth of 1.0: three slow pushes' intervals miss it
+    frame["lo_mass"], frame["hi_mass"] = [1.05, 1.05, 1.05, 0.9, 0.9, 0.9], 1.2
+    path = tmp_path / "best.csv"
+    frame.to_csv(path, index=False)
+    out = tmp_path / "coverage.csv"
+    results_stages.coverage_by_speed([str(path)], [{"protocol": "paper", "configuration": "best"}], str(out))
+    table = pd.read_csv(out).query("parameter == 'mass'").set_index("speed_mps")
+    assert table["coverage_pct"].to_dict() == {0.01: 25.0, 0.06: 100.0}
+    assert table["n_test"].to_dict() == {0.01: 4, 0.06: 2}
+    assert set(table["protocol"]) == {"paper"} and set(table["configuration"]) == {"best"}

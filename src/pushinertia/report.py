@@ -785,6 +785,58 @@ def _coverage_targets(checks: pd.DataFrame) -> str:
     )
 
 
+#: the fewest tested pushes a speed's coverage must rest on to be named in the summary sentence
+MIN_SPEED_PUSHES = 100
+
+
+def _speed_coverage(paths: dict[str, str]) -> str:
+    """The best configuration's interval coverage per commanded pusher speed (a table per
+    dataset: one row per protocol and output), with the sentence naming its extremes."""
+    frames = [pd.read_csv(p) for p in paths.values()]
+    frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if not len(frame):
+        return ""
+    frame = frame[(frame["configuration"] == "best") & frame["coverage_pct"].notna()]
+    frame = frame[frame["noise_level"] == frame["noise_level"].min()]
+    if not len(frame):
+        return ""
+    blocks = []
+    for dataset, of_dataset in frame.groupby("dataset", sort=False):
+        speeds = sorted(of_dataset["speed_mps"].unique())
+        body = []
+        for (protocol, parameter), part in of_dataset.groupby(["protocol", "parameter"], sort=False):
+            by = part.set_index("speed_mps")
+            cells = [
+                f"{by.at[s, 'coverage_pct']:.1f} ({int(by.at[s, 'n_test'])})" if s in by.index else ""
+                for s in speeds
+            ]
+            body.append([protocol, LABELS[parameter], *cells])
+        header = ["Protocol", "Output"] + [f"{s:g} m/s" for s in speeds]
+        blocks.append(
+            f"<details><summary>Coverage (%) per speed, {esc(dataset)}, best configuration "
+            "(tested pushes)</summary>"
+            + _table(header, body, numeric=[False] * 2 + [True] * len(speeds))
+            + "</details>"
+        )
+    named = frame[frame["n_test"] >= MIN_SPEED_PUSHES]
+    sentence = ""
+    if len(named):
+        lo, hi = named.loc[named["coverage_pct"].idxmin()], named.loc[named["coverage_pct"].idxmax()]
+
+        def where(r):
+            return f"{r['dataset']}, {r['protocol']}, {LABELS[r['parameter']]} at {r['speed_mps']:g} m/s"
+
+        sentence = (
+            f" Over the speeds with at least {MIN_SPEED_PUSHES} tested pushes it ranges from "
+            f"{lo['coverage_pct']:.1f}% ({where(lo)}) to {hi['coverage_pct']:.1f}% ({where(hi)})."
+        )
+    return (
+        "<p>Per commanded pusher speed the same intervals cover unevenly: their one width per "
+        "output is set by all pushes together." + sentence + " <code>python bench/interval_groups.py"
+        "</code> measures what widths per speed would give.</p>" + "".join(blocks)
+    )
+
+
 def _targets_section(checks: pd.DataFrame) -> str:
     parts = ['<h2 id="targets">Accuracy targets</h2>']
     if not len(checks):
@@ -914,6 +966,7 @@ def build_report(
     cv_csvs: list[str] | None = None,
     extra_tables: dict[str, str] | None = None,
     comparison_tables: dict[str, str] | None = None,
+    coverage_by_speed: dict[str, str] | None = None,
     summary_figure: str | None = None,
     targets_csv: str | None = None,
     benchmarks: list[str] | None = None,
@@ -942,6 +995,8 @@ def build_report(
     extra_tables : heading -> CSV shown as is (numbers formatted).
     comparison_tables : heading -> comparison CSV (protocols, learners, ablation); the
         headings containing "Protocols" feed the summary.
+    coverage_by_speed : dataset -> its protocols' coverage per commanded pusher speed
+        (stages.results.coverage_by_speed), shown under the coverage targets.
     summary_figure : the opening figure (PNG).
     targets_csv : resources/accuracy_targets.csv, checked against the best configuration.
     benchmarks : Snakemake benchmark TSVs under results/benchmarks/<rule>/.
@@ -999,7 +1054,7 @@ def build_report(
     absent = {"mcube"} if not mcube_self_check else set()
     absent |= {"physics"} if not engine_checks else set()
     body.append(_toc([a for a in anchors if a[0] not in absent]))
-    body.append(_targets_section(checks))
+    body.append(_targets_section(checks) + _speed_coverage(coverage_by_speed or {}))
     body += [
         _comparison_section(name, frame, paper, anchor)
         for (anchor, _), (name, frame) in zip(sections, table_frames.items(), strict=True)

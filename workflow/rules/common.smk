@@ -457,6 +457,19 @@ def comparison_labels(wildcards):
     return [l for _, l in comparison_entries(wildcards.dataset, wildcards.comparison)]
 
 
+def protocol_predictions(wildcards):
+    return [p for p, _ in comparison_entries(wildcards.dataset, "protocols")]
+
+
+def protocol_labels(wildcards):
+    return [l for _, l in comparison_entries(wildcards.dataset, "protocols")]
+
+
+def coverage_by_speed_tables():
+    """Dataset -> its protocols' interval coverage per commanded pusher speed, for the report."""
+    return {d: f"results/tables/{d}_coverage_by_speed.csv" for d in DATASETS}
+
+
 def model_predictions_of_dataset(wildcards):
     return [predictions(wildcards.dataset, "model", n) for n in NOISE]
 
@@ -614,6 +627,9 @@ def benchmark_files():
         noise=NOISE,
     )
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
+    files += expand(
+        "results/benchmarks/coverage_by_speed/{dataset}.tsv", dataset=DATASETS
+    )
     for dataset in DATASETS:
         files += expand(
             "results/benchmarks/figure_{panel}/{figure}_noise{noise}.tsv",
@@ -635,6 +651,7 @@ def final_outputs():
         )
     for dataset in DATASETS:
         outputs += [f"results/tables/{dataset}_com_y_by_start.csv"]
+        outputs += [f"results/tables/{dataset}_coverage_by_speed.csv"]
         outputs += expand(
             "results/tables/{dataset}_{comparison}.{ext}",
             dataset=dataset,
@@ -769,3 +786,7 @@ def extra_table_files(wildcards):
 
 def comparison_table_files(wildcards):
     return list(comparison_tables().values())
+
+
+def coverage_by_speed_files(wildcards):
+    return list(coverage_by_speed_tables().values())

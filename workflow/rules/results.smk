@@ -58,6 +58,27 @@ rule comparison_table:
         "../scripts/comparison_table.py"
 
 
+rule coverage_by_speed:
+    input:
+        predictions=protocol_predictions,
+    output:
+        "results/tables/{dataset}_coverage_by_speed.csv",
+    log:
+        "results/logs/coverage_by_speed/{dataset}.log",
+    benchmark:
+        "results/benchmarks/coverage_by_speed/{dataset}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        labels=protocol_labels,
+    script:
+        "../scripts/coverage_by_speed.py"
+
+
 rule figure_summary:
     input:
         protocol_tables(),
@@ -171,6 +192,7 @@ rule report:
         status=status_files(),
         cv=cv_files(),
         comparisons=comparison_table_files,
+        coverage_by_speed=coverage_by_speed_files,
         summary_figure="results/figures/summary.png",
         targets="resources/accuracy_targets.csv",
         speed_targets="resources/speed_targets.csv",
@@ -202,6 +224,7 @@ rule report:
         figures=report_figures(),
         extra=extra_tables(),
         comparisons=comparison_tables(),
+        coverage_by_speed=coverage_by_speed_tables(),
         config=config,
         notes=report_notes(),
         # the run's cores: the speed targets' rates and the whole run's bound are per core

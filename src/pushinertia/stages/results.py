@@ -40,6 +40,25 @@ def comparison_table(
     tables.write_table(table, out_csv, out_md, out_tex)
 
 
+def coverage_by_speed(prediction_csvs: list[str], labels: list[dict], out_csv: str) -> None:
+    """The protocols' interval coverage (%), mean width and n_test per commanded pusher speed:
+    one width per output covers slow and fast pushes unevenly (bench/interval_groups.py)."""
+    frames = [_predictions([p]) for p in prediction_csvs]
+    table = tables.labelled_summary(frames, labels, by=["dataset", "noise_level", "speed_mps"])
+    keys = [k for k in ("protocol", "configuration") if k in table]
+    columns = [
+        *keys,
+        "dataset",
+        "noise_level",
+        "speed_mps",
+        "parameter",
+        "n_test",
+        "coverage_pct",
+        "mean_width",
+    ]
+    table[columns].to_csv(out_csv, index=False)
+
+
 def figure_summary(protocol_csvs: list[str], out_png: str, out_pdf: str) -> None:
     from .. import figures  # on use: matplotlib and seaborn cost seconds per job
 
