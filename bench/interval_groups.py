@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pushinertia.metrics import LABELS
+from pushinertia.metrics import LABELS, within
 from pushinertia.protocols import PROTOCOLS, fold_intervals, residuals
 
 
@@ -47,7 +47,7 @@ def regroup(frame: pd.DataFrame, coverage: float = 0.9) -> pd.DataFrame:
         ("pooled", pooled),
         ("by_speed", fold_intervals(parameters, pred, res, fold, coverage, speed)),
     ):
-        covered = (lo - 1e-9 * np.abs(truth) <= truth) & (truth <= hi + 1e-9 * np.abs(truth))
+        covered = within(lo, truth, hi)
         widths[mode] = hi - lo
         for j, name in enumerate(parameters):
             for level in [*np.unique(speed), "all"]:

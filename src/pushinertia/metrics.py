@@ -55,6 +55,14 @@ def apd(truth, pred) -> np.ndarray:
 TIE_TOLERANCE = 1e-9
 
 
+def within(lo, truth, hi):
+    """Whether each truth lies in its closed interval [lo, hi], a tie within TIE_TOLERANCE
+    (relative) counted inside: with discrete targets (μ levels) a bound often equals the truth
+    up to rounding. A NaN bound is not inside."""
+    tie = TIE_TOLERANCE * np.maximum(np.abs(truth), 1e-12)
+    return (lo - tie <= truth) & (truth <= hi + tie)
+
+
 def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
     """Long frame, one row per push and parameter: apd_pct, abs_apd_pct, abs_error (display unit)."""
     rows = []
@@ -69,12 +77,8 @@ def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
         part["unit"] = unit
         if f"lo_{name}" in predictions and f"hi_{name}" in predictions:
             lo, hi, gt = (predictions[f"{k}_{name}"] for k in ("lo", "hi", "gt"))
-            # the interval is closed, and with discrete targets (μ levels) a bound often equals
-            # the truth up to rounding: TIE_TOLERANCE counts those ties as the theory does.
             # No interval (an uncalibrated variant: NaN bounds) is no coverage, not 0 % coverage
-            tie = TIE_TOLERANCE * np.maximum(gt.abs(), 1e-12)
-            covered = (lo - tie <= gt) & (gt <= hi + tie)
-            part["covered"] = covered.astype(float).where(lo.notna() & hi.notna())
+            part["covered"] = within(lo, gt, hi).astype(float).where(lo.notna() & hi.notna())
             part["width"] = (hi - lo) * factor
         else:
             part["covered"] = part["width"] = np.nan

@@ -745,12 +745,17 @@ def _summary_section(
     return "\n".join(parts)
 
 
+def _split_coverage(checks: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(the accuracy targets, the intervals' coverage targets) of the checks."""
+    coverage = checks["metric"] == "coverage_pct"
+    return checks[~coverage], checks[coverage]
+
+
 def _target_kinds(checks: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     """The accuracy targets and the intervals' coverage targets, each where any applies."""
     if not len(checks):
         return []
-    coverage = checks["metric"] == "coverage_pct"
-    kinds = [("Accuracy targets", checks[~coverage]), ("Interval coverage targets", checks[coverage])]
+    kinds = zip(("Accuracy targets", "Interval coverage targets"), _split_coverage(checks), strict=True)
     return [(label, part) for label, part in kinds if len(part)]
 
 
@@ -841,8 +846,7 @@ def _targets_section(checks: pd.DataFrame) -> str:
     parts = ['<h2 id="targets">Accuracy targets</h2>']
     if not len(checks):
         return parts[0] + "\n<p>No target applies to the datasets and noise levels of this run.</p>"
-    coverage = checks[checks["metric"] == "coverage_pct"]
-    checks = checks[checks["metric"] != "coverage_pct"]
+    checks, coverage = _split_coverage(checks)
     parts.append(
         "<p>Targets of the estimator issue, read from this run's own tables "
         "(resources/accuracy_targets.csv); increase_pp is the mean |APD| at this noise level "
