@@ -1,18 +1,19 @@
-"""How evenly the 90% intervals cover across pusher speeds, and what widths per speed would give.
+"""How evenly the 90% intervals cover across pusher speeds: one width, the run's, and ideal.
 
     python bench/interval_groups.py [results] [--variant best] [--noise 0.05] [--out FILE.csv]
 
-The workflow's split-conformal intervals have one width per output, from all the other folds'
-residuals, so they cover all pushes together at the nominal level but slow and fast pushes
-unevenly. For each held-out protocol's predictions of a run (results/evaluations/<dataset>/
-<protocol>/<variant>/noise<level>.csv) this prints the coverage per commanded pusher speed (a
-value the robot knows) with the run's intervals ("pooled") and with widths from the other
-folds' pushes of the same speed ("by_speed", Mondrian split-conformal:
-protocols.fold_intervals with groups), and the mean interval width of each relative to the
-pooled one. The pooled rows recompute the run's own intervals and must equal them. A speed
-with too few pushes in the other folds for a 90% width gets an unbounded interval (width
-ratio inf), one with none there no interval (not covered; ratio nan): M-Cube's fastest pushes
-are that rare, so widths per speed need small speed groups merged first.
+The workflow's split-conformal widths are set per group of the pusher's measured speed
+(model.interval_groups; the group of each push is the evaluation file's interval_group
+column), because one width per output covers slow and fast pushes unevenly. For each held-out
+protocol's predictions of a run (results/evaluations/<dataset>/<protocol>/<variant>/
+noise<level>.csv) this prints the coverage per commanded pusher speed with three sets of
+widths from the other folds' residuals (protocols.fold_intervals): one per output ("pooled"),
+the run's own per measured-speed group ("run", recomputed from the file's groups: they must
+equal the file's intervals), and per commanded speed ("by_commanded", as if every new push's
+command were known), with the mean interval width of each relative to the pooled one. A
+commanded speed with too few pushes in the other folds for a 90% width gets an unbounded
+interval (width ratio inf), one with none there no interval (not covered; ratio nan): M-Cube's
+fastest pushes are that rare, which is why the run's groups are equal-count bins.
 """
 
 from __future__ import annotations
@@ -28,8 +29,9 @@ from pushinertia.protocols import PROTOCOLS, fold_intervals, residuals
 
 
 def regroup(frame: pd.DataFrame, coverage: float = 0.9) -> pd.DataFrame:
-    """Coverage (%) and relative mean width per output and speed, pooled and by speed, of one
-    evaluation file's predictions; raises ValueError if the pooled intervals are not the file's."""
+    """Coverage (%) and relative mean width per output and commanded speed of one evaluation
+    file's predictions, pooled, the run's and by commanded speed; raises ValueError if the
+    run's intervals recomputed are not the file's."""
     parameters = [c[3:] for c in frame.columns if c.startswith("gt_")]
     truth = frame[[f"gt_{p}" for p in parameters]].to_numpy(float)
     pred = frame[[f"pred_{p}" for p in parameters]].to_numpy(float)
@@ -38,14 +40,16 @@ def regroup(frame: pd.DataFrame, coverage: float = 0.9) -> pd.DataFrame:
         frame["fold"].to_numpy(),
         frame["speed_mps"].to_numpy(),
     )
-    pooled = fold_intervals(parameters, pred, res, fold, coverage)
-    if not np.allclose(pooled[0], frame[[f"lo_{p}" for p in parameters]].to_numpy(float), equal_nan=True):
-        raise ValueError("the pooled intervals differ from the evaluation file's: not this code's run")
+    groups = frame["interval_group"].to_numpy() if "interval_group" in frame else None
+    run = fold_intervals(parameters, pred, res, fold, coverage, groups)
+    if not np.allclose(run[0], frame[[f"lo_{p}" for p in parameters]].to_numpy(float), equal_nan=True):
+        raise ValueError("the recomputed intervals differ from the evaluation file's: not this code's run")
     rows = []
     widths = {}
     for mode, (lo, hi) in (
-        ("pooled", pooled),
-        ("by_speed", fold_intervals(parameters, pred, res, fold, coverage, speed)),
+        ("pooled", fold_intervals(parameters, pred, res, fold, coverage)),
+        ("run", run),
+        ("by_commanded", fold_intervals(parameters, pred, res, fold, coverage, speed)),
     ):
         covered = within(lo, truth, hi)
         widths[mode] = hi - lo

@@ -63,6 +63,7 @@ model:
   log_targets: false
   friction_output: true
   interval_coverage: 0.9
+  interval_groups: 4
   calibration_folds: null
   noise_draws: 1
   learners:

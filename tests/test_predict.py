@@ -20,8 +20,11 @@ from _mcube_files import file_bytes, named_streams, push_name, write_push
 from _workflow import copy_package
 
 from pushinertia import Estimator, cli, evaluation, store
+from pushinertia import card as cards
 from pushinertia.card import CardError, card_path
+from pushinertia.features import FeatureSettings
 from pushinertia.inputs import CSV_COLUMNS, InputError
+from pushinertia.metrics import PARAMETERS
 from pushinertia.stages import features as features_stages
 from pushinertia.stages import model as model_stages
 
@@ -351,3 +354,41 @@ def test_a_plain_install_in_a_fresh_venv_gives_a_working_command(trained, tmp_pa
     got = pd.DataFrame(json.loads(run.stdout))
     want = Estimator.load(trained["model"]).predict(trained["store"])
     np.testing.assert_allclose(got["mass_kg"], want["mass_kg"], rtol=1e-12)
+
+
+def test_a_new_push_takes_the_widths_of_its_own_measured_speeds_group(trained, tmp_path):
+    bundle = joblib.load(trained["model"])
+    one = np.atleast_2d(bundle.widths)[0]
+    bundle.edges, bundle.widths = (0.03,), np.vstack([one, 2 * one])  # slower than 0.03 m/s: group 0
+    model = tmp_path / "grouped.joblib"
+    joblib.dump(bundle, model)
+    card_path(model).write_text(card_path(trained["model"]).read_text())
+    est = Estimator.load(model)
+    mass = PARAMETERS["mass"][0]
+    for speed, group in ((0.02, 0), (0.05, 1)):
+        row = est.predict(constant_velocity_recording(150, speed), face_angle_rad=0.0).iloc[0]
+        assert row["interval_group"] == group
+        np.testing.assert_allclose(np.log(row[f"{mass}_hi"] / row[mass]), (1 + group) * one[0])
+
+
+def test_the_model_card_holds_the_widths_of_every_speed_group_and_their_edges(trained):
+    card = json.loads(card_path(trained["model"]).read_text())["intervals"]
+    assert card["group_feature"] == "phys_speed_mps" and card["group_edges"] == []  # 40 pushes: one group
+    assert len(card["half_widths"]) == 1 and len(card["half_widths"][0]) == len(PARAMETERS)
+    grouped = cards.model_card(
+        dataset="sim",
+        store_path=trained["store"],
+        protocol="paper",
+        noise_level=NOISE,
+        settings=FeatureSettings.from_dict(SETTINGS),
+        variant=VARIANT,
+        columns=[],
+        coverage=0.9,
+        widths=np.ones((3, 5)),
+        cv=pd.DataFrame(),
+        domain={},
+        n_train=0,
+        seed=0,
+        edges=(0.015, 0.03),
+    )["intervals"]
+    assert grouped["group_edges"] == [0.015, 0.03] and np.shape(grouped["half_widths"]) == (3, 5)

@@ -135,7 +135,7 @@ def _heteroscedastic(n: int = 6000, seed: int = 4) -> pd.DataFrame:
     rng = np.random.default_rng(seed)
     speed = rng.choice([0.01, 0.06], n)
     truth = rng.uniform(0.5, 5.0, n)
-    pred = truth * np.exp(rng.normal(0, np.where(speed == 0.01, 0.2, 0.05)))
+    pred = truth * np.exp(rng.normal(0, np.where(speed == 0.01, 0.3, 0.03)))
     folds = rng.integers(0, 5, n)
     return pd.DataFrame({"fold": folds, "speed_mps": speed, "gt_mass": truth, "pred_mass": pred})
 
@@ -162,7 +162,12 @@ def test_the_interval_groups_bench_recomputes_the_runs_intervals_and_widths_per_
 
     frame = _heteroscedastic(2000)
     res = protocols.residuals(["mass"], frame[["gt_mass"]].to_numpy(), frame[["pred_mass"]].to_numpy())
-    lo, hi = protocols.fold_intervals(["mass"], frame[["pred_mass"]].to_numpy(), res, frame["fold"], 0.9)
+    # the run's groups: a measured speed a little below the commanded one
+    measured = frame["speed_mps"] * np.random.default_rng(5).uniform(0.7, 1.0, len(frame))
+    frame["interval_group"] = protocols.assign_groups(measured, protocols.group_edges(measured, 4))
+    lo, hi = protocols.fold_intervals(
+        ["mass"], frame[["pred_mass"]].to_numpy(), res, frame["fold"], 0.9, frame["interval_group"]
+    )
     frame["lo_mass"], frame["hi_mass"] = lo[:, 0], hi[:, 0]
     path = tmp_path / "results" / "evaluations" / "sim" / "heldout_objects" / "best" / "noise0.05.csv"
     path.parent.mkdir(parents=True)
@@ -170,10 +175,93 @@ def test_the_interval_groups_bench_recomputes_the_runs_intervals_and_widths_per_
     bench = Path(__file__).resolve().parents[1] / "bench" / "interval_groups.py"
     out = tmp_path / "groups.csv"
     run = [sys.executable, str(bench), str(tmp_path / "results"), "--out", str(out)]
-    assert subprocess.run(run, capture_output=True, text=True, check=True).stdout.count("| sim |") == 2
+    assert subprocess.run(run, capture_output=True, text=True, check=True).stdout.count("| sim |") == 3
     table = pd.read_csv(out).set_index(["mode", "speed_mps"])["coverage_pct"]
     assert table[("pooled", "0.01")] < 85 < 95 < table[("pooled", "0.06")]
-    assert table[("by_speed", "0.01")] == pytest.approx(90, abs=3) == table[("by_speed", "0.06")]
+    for mode in ("run", "by_commanded"):
+        assert table[(mode, "0.01")] == pytest.approx(90, abs=3) == table[(mode, "0.06")]
     frame.assign(lo_mass=frame["lo_mass"] * 0.9).to_csv(path, index=False)  # not this code's intervals
     failed = subprocess.run(run, capture_output=True, text=True)
     assert failed.returncode != 0 and "differ from the evaluation file's" in failed.stderr
+
+
+def test_group_edges_fall_between_speed_clusters_and_keep_every_group_full():
+    rng = np.random.default_rng(6)
+    commanded = rng.choice([0.01, 0.02, 0.04, 0.06], 4000)
+    measured = commanded * rng.uniform(0.7, 1.0, 4000)  # a push is measured a little slow
+    edges = protocols.group_edges(measured, 4)
+    assert len(edges) == 3
+    groups = protocols.assign_groups(measured, edges)
+    # every cluster of one commanded speed lies in one group: the edges sit in the gaps
+    assert pd.Series(groups).groupby(commanded).nunique().eq(1).all()
+    assert pd.Series(commanded).groupby(groups).nunique().eq(1).all()
+    # fewer groups when a group would hold under min_pushes; one when too few for two
+    assert len(protocols.group_edges(measured[:120], 4)) == 1
+    assert len(protocols.group_edges(measured[:99], 4)) == 0
+    assert protocols.assign_groups([0.0, edges[0], 1.0], edges).tolist() == [0, 1, 3]
+
+
+def _speed_problem(n: int = 4000, seed: int = 7):
+    """Features of n pushes whose mass reads 10 times worse at 0.01 than at 0.06 m/s, with
+    folds: 5 cross-validation folds and a 20% test set."""
+    rng = np.random.default_rng(seed)
+    pushes = push_rows(range(n), masses=rng.uniform(0.5, 5.0, n))
+    speed = rng.choice([0.01, 0.06], n)
+    pushes["speed_mps"] = speed
+    feats = pd.DataFrame(
+        {
+            "push_id": pushes["push_id"],
+            "f_mass": pushes["mass_kg"] * np.exp(rng.normal(0, np.where(speed == 0.01, 0.3, 0.03))),
+            "f_izz": pushes["izz_kgm2"],
+            protocols.GROUP_FEATURE: speed * rng.uniform(0.7, 1.0, n),
+        }
+    )
+    test = rng.random(n) < 0.2
+    folds = pd.DataFrame(
+        {
+            "push_id": pushes["push_id"],
+            "role": np.where(test, "test", "cv"),
+            "fold": np.where(test, -1, rng.integers(0, 5, n)),
+        }
+    )
+    return feats, pushes, folds
+
+
+def test_a_bundle_sets_its_widths_per_speed_group_and_a_new_push_takes_its_groups():
+    feats, pushes, folds = _speed_problem()
+    variant = Variant("random_forest", {"n_estimators": 20}, friction_output=False)
+    test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
+    speed = pushes.set_index("push_id").loc[test, "speed_mps"].to_numpy()
+    covered = {}
+    for groups in (1, 4):
+        bundle, _ = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, None, None, groups)
+        assert np.asarray(bundle.widths).shape == (len(bundle.edges) + 1, len(variant.parameters))
+        preds = evaluation.predict_test(bundle, feats, pushes, test)
+        hit = (preds["lo_mass"] <= preds["gt_mass"]) & (preds["gt_mass"] <= preds["hi_mass"])
+        covered[groups] = hit.groupby(speed).mean()
+        # each push's interval is its group's width around its prediction
+        rows = evaluation.feature_rows(feats, test)
+        np.testing.assert_array_equal(preds["interval_group"], bundle.groups(rows))
+        width = np.atleast_2d(bundle.widths)[bundle.groups(rows), 0]
+        np.testing.assert_allclose(np.log(preds["hi_mass"] / preds["pred_mass"]), width)
+    assert len(bundle.edges) == 3
+    assert covered[1][0.01] < 0.86 and covered[1][0.06] > 0.96  # one width: uneven
+    assert covered[4].to_numpy() == pytest.approx([0.9, 0.9], abs=0.04)
+    with pytest.raises(ValueError, match=protocols.GROUP_FEATURE):
+        bundle.predict(feats.drop(columns=[protocols.GROUP_FEATURE]))
+    # a bundle of one width (saved before the groups) still predicts
+    old = evaluation.Bundle(bundle.estimator, variant, bundle.columns, 0.9, np.asarray(bundle.widths)[0])
+    assert np.isfinite(old.predict(feats.drop(columns=[protocols.GROUP_FEATURE]))[2]).all()
+
+
+def test_heldout_sets_each_folds_widths_per_speed_group():
+    feats, pushes, folds = _speed_problem()
+    variant = Variant("random_forest", {"n_estimators": 20}, friction_output=False)
+    preds, _ = evaluation.heldout(feats, pushes, folds, variant, 1, 0, 0.9, None, 4)
+    hit = (preds["lo_mass"] <= preds["gt_mass"]) & (preds["gt_mass"] <= preds["hi_mass"])
+    by_speed = hit.groupby(preds["speed_mps"]).mean()
+    assert by_speed.to_numpy() == pytest.approx([0.9, 0.9], abs=0.03)
+    assert preds["interval_group"].nunique() == 4
+    without = feats.drop(columns=[protocols.GROUP_FEATURE])
+    with pytest.raises(ValueError, match=protocols.GROUP_FEATURE):
+        evaluation.heldout(without, pushes, folds, variant, 1, 0, 0.9, None, 4)

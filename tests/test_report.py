@@ -548,3 +548,31 @@ def test_the_coverage_per_speed_names_its_extremes_over_speeds_with_enough_pushe
     assert "from 76.5% (sim, paper, Mass at 0.01 m/s) to 95.7% (sim, paper, Mass at 0.06 m/s)" in section
     assert '<td class="num">33.3 (3)</td>' in section and "10.0" not in section
     assert report._speed_coverage({}) == ""
+
+
+def test_the_report_states_the_configured_nominal_coverage_and_how_the_widths_were_set(tmp_path, inputs):
+    protocols_csv = _protocol_table(tmp_path, inputs["preds"])
+    speed_csv = tmp_path / "sim_coverage_by_speed.csv"
+    pd.DataFrame(
+        [("paper", "best", 0.01, "mass", 500, 79.0)],
+        columns=["protocol", "configuration", "speed_mps", "parameter", "n_test", "coverage_pct"],
+    ).assign(dataset="sim", noise_level=0.05, mean_width=1.0).to_csv(speed_csv, index=False)
+    kwargs = {
+        **inputs["kwargs"],
+        "comparison_tables": _comparison_tables(tmp_path, protocols_csv),
+        "targets_csv": str(PAPER_CSV.parent / "accuracy_targets.csv"),
+        "coverage_by_speed": {"sim": str(speed_csv)},
+    }
+    pages = {}
+    for nominal, groups in ((0.8, 4), (0.9, 1)):
+        out = tmp_path / f"report{groups}.html"
+        model = {"learner": "random_forest", "learners": {}, "interval_coverage": nominal}
+        config = {"model": {**model, "interval_groups": groups}, "features": {"set": "paper72"}}
+        report.build_report(out, **{**kwargs, "config": config})
+        pages[groups] = out.read_text(encoding="utf-8")
+    grouped, pooled = pages[4], pages[1]
+    assert "80% interval" in grouped and "nominal 80%" in grouped and "√(0.16 / n)" in grouped
+    assert "90% interval" not in grouped and "nominal 90%" not in grouped
+    assert "per group of the pusher's measured speed (up to 4 equal-count groups" in grouped
+    assert "90% interval" in pooled and "√(0.09 / n)" in pooled
+    assert "one width per output is set by all pushes together" in pooled

@@ -19,6 +19,7 @@ import pandas as pd
 
 from . import __version__
 from .features import FEATURES_VERSION, FeatureSettings
+from .protocols import GROUP_FEATURE
 
 CARD_VERSION = 1
 
@@ -114,8 +115,13 @@ def model_card(
     domain: dict,
     n_train: int,
     seed: int,
+    edges=(),
 ) -> dict:
-    """The card of a bundle trained on `dataset` under `protocol` at `noise_level`."""
+    """The card of a bundle trained on `dataset` under `protocol` at `noise_level`.
+
+    widths, edges : the bundle's half-widths, one row per group of the pusher's measured speed
+        (protocols.GROUP_FEATURE), and the groups' edges on it.
+    """
     scores = {}
     if len(cv) and "parameter" in cv:
         scores = cv.groupby("parameter", sort=False)["mean_abs_apd_pct"].mean().round(3).to_dict()
@@ -129,7 +135,12 @@ def model_card(
         "variant": variant,
         "n_train": int(n_train),
         "seed": int(seed),
-        "intervals": {"coverage": float(coverage), "half_widths": [float(w) for w in np.asarray(widths)]},
+        "intervals": {
+            "coverage": float(coverage),
+            "group_feature": GROUP_FEATURE,
+            "group_edges": [float(e) for e in edges],
+            "half_widths": np.atleast_2d(np.asarray(widths, dtype=float)).tolist(),
+        },
         "cv_mean_abs_apd_pct": scores,
         "domain": domain,
         "versions": versions(),

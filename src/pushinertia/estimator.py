@@ -85,8 +85,9 @@ class Estimator:
             for pushes from a push store (as the workflow does), 0 for raw recordings (real
             sensors carry their own noise).
 
-        Returns a frame with source, push, speed_mps (measured), <target> and <target>_lo /
-        _hi (the card's conformal interval) per parameter in SI units (mass_kg, izz_kgm2,
+        Returns a frame with source, push, speed_mps (measured), interval_group (the group of
+        that speed whose widths the intervals take), <target> and <target>_lo / _hi (the
+        card's conformal interval) per parameter in SI units (mass_kg, izz_kgm2,
         rx_m, ry_m, friction), gt_<target> where the truth is known, and warnings (outside
         the training domain, ';'-separated).
         """
@@ -103,6 +104,7 @@ class Estimator:
         frame = pd.DataFrame(np.asarray(rows).reshape(len(rows), len(names)), columns=names)
         out = pd.DataFrame({"source": [p.source for p in kept], "push": [p.name for p in kept]})
         out["speed_mps"] = frame["phys_speed_mps"].to_numpy()  # measured: the domain's first check
+        out["interval_group"] = self.bundle_.groups(frame)
         if len(kept):
             pred, lo, hi = self.bundle_.predict(frame)
         else:

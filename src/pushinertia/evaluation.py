@@ -15,7 +15,15 @@ import pandas as pd
 from . import feature_sets
 from .metrics import PARAMETERS, summarize
 from .model import Regressor, Variant
-from .protocols import fold_intervals, half_widths, intervals, residuals
+from .protocols import (
+    GROUP_FEATURE,
+    assign_groups,
+    fold_intervals,
+    group_edges,
+    group_widths,
+    intervals,
+    residuals,
+)
 
 log = logging.getLogger(__name__)
 
@@ -27,8 +35,11 @@ META_COLUMNS = ("dataset", "object", "surface", "friction", "mass_kg", "speed_mp
 class Bundle:
     """A fitted configuration: the estimator, the feature columns it reads, and its intervals.
 
-    widths : conformal half-width per parameter (log ratio for M, Izz, μ; m for the CoM), from
-        the out-of-fold residuals of the paper's cross-validation; NaN if not calibrated.
+    widths : (groups, parameters) conformal half-widths (log ratio for M, Izz, μ; m for the
+        CoM), from the out-of-fold residuals of the paper's cross-validation, one row per group
+        of the pusher's measured speed; NaN if not calibrated. A bundle saved before the
+        groups holds one row's worth (parameters,).
+    edges : the groups' edges on protocols.GROUP_FEATURE (empty: one group).
     """
 
     estimator: Regressor
@@ -38,18 +49,28 @@ class Bundle:
     widths: np.ndarray
     n_calibration: int = 0
     fits: list[dict] = field(default_factory=list)
+    edges: tuple[float, ...] = ()
 
     @property
     def parameters(self) -> list[str]:
         return self.variant.parameters
 
+    def groups(self, features: pd.DataFrame) -> np.ndarray:
+        """The interval group of each row of a feature frame."""
+        if not self.edges:
+            return np.zeros(len(features), dtype=int)
+        if GROUP_FEATURE not in features:
+            raise ValueError(f"features lack {GROUP_FEATURE}, which sets the intervals' group")
+        return assign_groups(features[GROUP_FEATURE].to_numpy(dtype=float), self.edges)
+
     def predict(self, features: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(prediction, lo, hi) for each row of a feature frame holding this bundle's columns."""
+        """(prediction, lo, hi) for each row of a feature frame holding this bundle's columns
+        (and the group feature, for grouped intervals)."""
         missing = [c for c in self.columns if c not in features]
         if missing:
             raise ValueError(f"features lack {len(missing)} column(s) the model needs: {missing[:5]}")
         pred = self.estimator.predict(features[self.columns].to_numpy(dtype=float))
-        lo, hi = intervals(self.parameters, pred, self.widths)
+        lo, hi = intervals(self.parameters, pred, np.atleast_2d(self.widths)[self.groups(features)])
         return pred, lo, hi
 
 
@@ -59,21 +80,37 @@ def targets(pushes: pd.DataFrame, ids, parameters: list[str]) -> np.ndarray:
     return meta[[PARAMETERS[p][0] for p in parameters]].to_numpy(dtype=float)
 
 
-def design(features: pd.DataFrame, ids, columns: list[str]) -> np.ndarray:
+def feature_rows(features: pd.DataFrame, ids) -> pd.DataFrame:
+    """The feature rows of the pushes `ids`, in that order; ValueError naming any without."""
     feats = features.set_index("push_id")
     missing = pd.Index(ids).difference(feats.index)
     if len(missing):
         raise ValueError(f"no features for push ids {missing.tolist()[:20]}")
-    return feats.loc[ids, columns].to_numpy(dtype=float)
+    return feats.loc[ids]
 
 
-def prediction_frame(ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame) -> pd.DataFrame:
+def design(features: pd.DataFrame, ids, columns: list[str]) -> np.ndarray:
+    return feature_rows(features, ids)[columns].to_numpy(dtype=float)
+
+
+def _speeds(features: pd.DataFrame, ids, n_groups: int) -> np.ndarray | None:
+    """The group feature of the pushes `ids`, or None when one group is asked for."""
+    if n_groups <= 1:
+        return None
+    if GROUP_FEATURE not in features:
+        raise ValueError(f"interval groups {n_groups} need the feature {GROUP_FEATURE}; the features lack it")
+    return design(features, ids, [GROUP_FEATURE])[:, 0]
+
+
+def prediction_frame(ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame, groups=None) -> pd.DataFrame:
     """One row per push: push id, grouping metadata, gt_/pred_/lo_/hi_<parameter> (SI units);
-    without lo_/hi_ if lo is None."""
+    without lo_/hi_ if lo is None; with the interval group of each push if groups is given."""
     meta = pushes.set_index("push_id").loc[ids]
     out = pd.DataFrame({"push_id": np.asarray(ids)})
     for column in META_COLUMNS:
         out[column] = meta[column].to_numpy()
+    if groups is not None:
+        out["interval_group"] = np.asarray(groups, dtype=int)
     for j, name in enumerate(parameters):
         out[f"gt_{name}"] = truth[:, j]
         out[f"pred_{name}"] = pred[:, j]
@@ -149,11 +186,14 @@ def train_bundle(
     coverage: float,
     calibration_folds: int | None = None,
     copies: pd.DataFrame | None = None,
+    interval_groups: int = 1,
 ) -> tuple[Bundle, pd.DataFrame]:
     """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
 
     calibration_folds : how many of the folds to cross-validate (None: all, as the method;
         0: none, so no intervals). Their out-of-fold residuals set the intervals.
+    interval_groups : how many groups of the pusher's measured speed the intervals' widths
+        are set per (protocols.group_edges: fewer if the residuals are too few).
     copies : extra noise draws of the pushes (store_features with draws other than 0, a
         `draw` column), added to every fit beside their push; pushes are validated and
         tested with their own draw only.
@@ -167,7 +207,11 @@ def train_bundle(
     use = cv_folds if calibration_folds is None else cv_folds[: max(int(calibration_folds), 0)]
     oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed, extra)
     done = ~np.isnan(oof).any(axis=1)
-    widths = half_widths(residuals(variant.parameters, Y[done], oof[done]), coverage)
+    res = residuals(variant.parameters, Y[done], oof[done])
+    speeds = _speeds(features, ids, interval_groups)
+    edges = np.zeros(0) if speeds is None else group_edges(speeds[done], interval_groups)
+    groups = np.zeros(int(done.sum()), int) if speeds is None else assign_groups(speeds[done], edges)
+    widths = group_widths(res, groups, len(edges) + 1, coverage)
     rows = []
     for record in fits:
         held = (role == "cv") & (fold == record["fold"])
@@ -182,19 +226,18 @@ def train_bundle(
     final = Regressor(variant, n_jobs, seed).fit(fit_rows, fit_targets)
     fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
     log.info("final fit on %d pushes (%d rows) in %.1f s", trainable.sum(), len(fit_rows), final.fit_seconds_)
-    bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits)
+    edges = tuple(map(float, edges))
+    bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits, edges)
     table = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
     return bundle, table
 
 
 def predict_test(bundle: Bundle, features: pd.DataFrame, pushes: pd.DataFrame, ids) -> pd.DataFrame:
     """The bundle's predictions and intervals for the pushes `ids`, with their ground truth."""
-    X = design(features, ids, bundle.columns)
-    pred = bundle.estimator.predict(X)
-    lo, hi = intervals(bundle.parameters, pred, bundle.widths)
-    return prediction_frame(
-        ids, bundle.parameters, targets(pushes, ids, bundle.parameters), pred, lo, hi, pushes
-    )
+    rows = feature_rows(features, ids)
+    pred, lo, hi = bundle.predict(rows)
+    truth = targets(pushes, ids, bundle.parameters)
+    return prediction_frame(ids, bundle.parameters, truth, pred, lo, hi, pushes, bundle.groups(rows))
 
 
 def heldout(
@@ -206,16 +249,29 @@ def heldout(
     seed: int,
     coverage: float,
     copies: pd.DataFrame | None = None,
+    interval_groups: int = 1,
 ) -> tuple[pd.DataFrame, list[dict]]:
     """Every "cv" push predicted by a model that did not see its fold; intervals from the other
-    folds' residuals. Returns the prediction frame (with a fold column) and the fit records.
-    copies: as for train_bundle."""
+    folds' residuals of the push's own speed group (the groups binned over all the predicted
+    pushes). Returns the prediction frame (with a fold column) and the fit records.
+    copies, interval_groups: as for train_bundle."""
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     cv_folds = np.unique(fold[role == "cv"])
     oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed, _copies(copies, ids, columns))
     tested = role == "cv"
     res = residuals(variant.parameters, Y[tested], oof[tested])
-    lo, hi = fold_intervals(variant.parameters, oof[tested], res, fold[tested], coverage)
-    out = prediction_frame(ids[tested], variant.parameters, Y[tested], oof[tested], lo, hi, pushes)
+    speeds = _speeds(features, ids[tested], interval_groups)
+    groups = None if speeds is None else assign_groups(speeds, group_edges(speeds, interval_groups))
+    lo, hi = fold_intervals(variant.parameters, oof[tested], res, fold[tested], coverage, groups)
+    out = prediction_frame(
+        ids[tested],
+        variant.parameters,
+        Y[tested],
+        oof[tested],
+        lo,
+        hi,
+        pushes,
+        np.zeros(int(tested.sum()), int) if groups is None else groups,
+    )
     out.insert(1, "fold", fold[tested])
     return out, fits

@@ -19,6 +19,14 @@ push with probability ≥ 1 − α for any learner (quantile forests would tie t
 learner). Residuals are log(truth/prediction) for the positive parameters (M, Izz, μ), so
 their intervals are relative, like APD; and truth − prediction (m) for the CoM. Under a
 held-out protocol a fold's interval comes from the other folds' residuals only.
+
+One width per output covers all pushes together at the nominal level, but a slow push (a
+small start impulse against the same sensor noise) is read worse than a fast one: with one
+width the sim's 0.01 m/s pushes were covered 71–84 % and its 0.04–0.06 m/s pushes 93–99 %.
+So the widths are per group of the pusher's measured speed (Mondrian split-conformal: each
+push's width from the residuals of its own group only), the groups equal-count bins of the
+speed over the pushes that set the widths. The speed is measured from the pusher's motion,
+which a robot has for every push, new ones too: no ground truth enters.
 """
 
 from __future__ import annotations
@@ -33,6 +41,12 @@ from .metrics import LOG_SCALE
 log = logging.getLogger(__name__)
 
 PROTOCOLS = ("paper", "heldout_objects", "heldout_friction", "heldout_mass")
+
+#: the feature the interval groups bin: the pusher's measured speed (feature_sets)
+GROUP_FEATURE = "phys_speed_mps"
+#: fewest pushes a group's widths may come from; fewer make fewer groups (50 pushes: the 90%
+#: width is their 46th smallest residual, itself within about ±4 points of coverage)
+MIN_GROUP_PUSHES = 50
 
 
 def _group_folds(groups: pd.Series, n_folds: int, seed: int) -> np.ndarray:
@@ -111,6 +125,39 @@ def half_widths(res: np.ndarray, coverage: float) -> np.ndarray:
     if k > n:
         return np.full(res.shape[1], np.inf)
     return np.sort(res, axis=0)[k - 1]
+
+
+def group_edges(values, n_groups: int, min_pushes: int = MIN_GROUP_PUSHES) -> np.ndarray:
+    """Edges (ascending; empty: one group) of up to `n_groups` near-equal-count groups of
+    `values`, as many as leave every group at least `min_pushes` values.
+
+    Each edge sits in the widest gap of log(value) within a quarter of a group's count of its
+    equal-count quantile: commanded speeds make clusters of measured speed, and a plain
+    quantile would cut through one (a 0.04 m/s push measured at 0.0401 in the next group).
+    """
+    values = np.sort(np.asarray(values, dtype=float)[np.isfinite(values)])
+    logs = np.log(np.maximum(values, 1e-9))
+    for n in range(min(int(n_groups), len(values) // max(int(min_pushes), 1)), 1, -1):
+        edges = []
+        for i in range(1, n):
+            lo, hi = int(len(values) * (i - 0.25) / n), int(len(values) * (i + 0.25) / n)
+            j = lo + int(np.argmax(np.diff(logs[lo : hi + 1])))
+            edges.append(float(np.exp((logs[j] + logs[j + 1]) / 2)))
+        edges = np.unique(edges)
+        if np.bincount(assign_groups(values, edges), minlength=len(edges) + 1).min() >= min_pushes:
+            return edges
+    return np.zeros(0)
+
+
+def assign_groups(values, edges) -> np.ndarray:
+    """Group of each value: how many edges lie at or below it (0 .. len(edges))."""
+    return np.searchsorted(np.asarray(edges, dtype=float), np.asarray(values, dtype=float), side="right")
+
+
+def group_widths(res: np.ndarray, groups: np.ndarray, n_groups: int, coverage: float) -> np.ndarray:
+    """(n_groups, parameters) split-conformal half-widths, each from its group's residuals."""
+    res, groups = np.asarray(res, dtype=float), np.asarray(groups)
+    return np.stack([half_widths(res[groups == g], coverage) for g in range(n_groups)])
 
 
 def fold_intervals(

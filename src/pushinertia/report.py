@@ -192,7 +192,9 @@ def _test_sizes(dataset, tables: dict[str, pd.DataFrame], n_ok: int | None) -> s
     return _table(header, body, numeric=[False, True, True, True])
 
 
-def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame, anchor: str) -> str:
+def _comparison_section(
+    name: str, table: pd.DataFrame, paper: pd.DataFrame, anchor: str, coverage: float = 0.9
+) -> str:
     """Measured |APD|, bias and MAE per configuration and noise level beside the paper's numbers."""
     paper_name = paper_table_name(name, paper["table"].unique())
     compared = comparison_with_paper(table, paper, paper_name or "")
@@ -207,7 +209,7 @@ def _comparison_section(name: str, table: pd.DataFrame, paper: pd.DataFrame, anc
         "<p>|APD|: absolute average percent difference per test push, mean ± std (ddof 0) "
         "over the test pushes. Bias: mean signed APD (positive = under-estimation). "
         "Δ: measured − paper mean |APD| in percentage points; red cells are worse than "
-        "the paper. Coverage: share of test pushes inside their 90% interval.</p>"
+        f"the paper. Coverage: share of test pushes inside their {coverage:.0%} interval.</p>"
     )
     n_worse = 0
     configurations = compared["configuration"].unique() if "configuration" in compared else [None]
@@ -759,8 +761,9 @@ def _target_kinds(checks: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     return [(label, part) for label, part in kinds if len(part)]
 
 
-def _coverage_targets(checks: pd.DataFrame) -> str:
-    """The coverage targets as one row per dataset and protocol, red where outside the band."""
+def _coverage_targets(checks: pd.DataFrame, coverage: float = 0.9) -> str:
+    """The coverage targets as one row per dataset and protocol, red where outside the band;
+    coverage: the intervals' nominal coverage (model.interval_coverage)."""
     band = f"{checks['target_min'].iloc[0]:g}–{checks['target'].iloc[0]:g}"
     parameters = [p for p in PARAMETERS if p in set(checks["parameter"])]
     header = ["Dataset", "Protocol", "Test pushes"] + [f"{LABELS[p]} (%)" for p in parameters]
@@ -775,15 +778,17 @@ def _coverage_targets(checks: pd.DataFrame) -> str:
         body.append(row)
         classes.append(cls)
     n = checks["n_test"].dropna()
+    var = coverage * (1 - coverage)
     chance = (
-        f" By chance alone a share of n pushes inside a 90% interval scatters by √(0.09 / n): "
-        f"{100 * (0.09 / n.max()) ** 0.5:.1f} points over {int(n.max())} pushes, "
-        f"{100 * (0.09 / n.min()) ** 0.5:.1f} over {int(n.min())}."
+        f" By chance alone a share of n pushes inside a {coverage:.0%} interval scatters by "
+        f"√({var:.2g} / n): {100 * (var / n.max()) ** 0.5:.1f} points over {int(n.max())} pushes, "
+        f"{100 * (var / n.min()) ** 0.5:.1f} over {int(n.min())}."
         if len(n)
         else ""
     )
     return (
-        f"<p>Coverage of the best configuration's 90% intervals on the pushes each protocol tests, "
+        f"<p>Coverage of the best configuration's {coverage:.0%} intervals on the pushes each "
+        "protocol tests, "
         f"noise ±{float(checks['noise_level'].iloc[0]):.0%}; the target is {band}% for every output "
         f"(red: outside it).{chance}</p>"
         + _table(header, body, numeric=[False, False] + [True] * (1 + len(parameters)), cell_classes=classes)
@@ -794,9 +799,10 @@ def _coverage_targets(checks: pd.DataFrame) -> str:
 MIN_SPEED_PUSHES = 100
 
 
-def _speed_coverage(paths: dict[str, str]) -> str:
+def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
     """The best configuration's interval coverage per commanded pusher speed (a table per
-    dataset: one row per protocol and output), with the sentence naming its extremes."""
+    dataset: one row per protocol and output), with the sentence naming its extremes;
+    groups: model.interval_groups, how the widths were set."""
     frames = [pd.read_csv(p) for p in paths.values()]
     frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
     if not len(frame):
@@ -835,18 +841,26 @@ def _speed_coverage(paths: dict[str, str]) -> str:
             f" Over the speeds with at least {MIN_SPEED_PUSHES} tested pushes it ranges from "
             f"{lo['coverage_pct']:.1f}% ({where(lo)}) to {hi['coverage_pct']:.1f}% ({where(hi)})."
         )
+    how = (
+        f"Their widths are set per group of the pusher's measured speed (up to {groups} "
+        "equal-count groups, <code>model.interval_groups</code>): a slow push is read worse "
+        "than a fast one, and one width per output would cover slow pushes too rarely and fast "
+        "ones too often."
+        if groups > 1
+        else "Their one width per output is set by all pushes together (model.interval_groups 1)."
+    )
     return (
-        "<p>Per commanded pusher speed the same intervals cover unevenly: their one width per "
-        "output is set by all pushes together." + sentence + " <code>python bench/interval_groups.py"
-        "</code> measures what widths per speed would give.</p>" + "".join(blocks)
+        f"<p>Coverage per commanded pusher speed. {how}{sentence} <code>python "
+        "bench/interval_groups.py</code> sets the run's intervals beside one width per output "
+        "and widths per commanded speed.</p>" + "".join(blocks)
     )
 
 
-def _targets_section(checks: pd.DataFrame) -> str:
+def _targets_section(checks: pd.DataFrame, coverage: float = 0.9) -> str:
     parts = ['<h2 id="targets">Accuracy targets</h2>']
     if not len(checks):
         return parts[0] + "\n<p>No target applies to the datasets and noise levels of this run.</p>"
-    checks, coverage = _split_coverage(checks)
+    checks, bands = _split_coverage(checks)
     parts.append(
         "<p>Targets of the estimator issue, read from this run's own tables "
         "(resources/accuracy_targets.csv); increase_pp is the mean |APD| at this noise level "
@@ -870,8 +884,8 @@ def _targets_section(checks: pd.DataFrame) -> str:
         classes.append([""] * 6 + ["" if r.met else "worse"] * 2)
     if len(body):
         parts.append(_table(header, body, numeric=[False] * 5 + [True, True, False], cell_classes=classes))
-    if len(coverage):
-        parts.append(_coverage_targets(coverage))
+    if len(bands):
+        parts.append(_coverage_targets(bands, coverage))
     if ((checks["metric"] == "increase_pp") & ~checks["met"].astype(bool)).any():
         parts.append(
             "<p>Where a noise target is missed, <code>python bench/noise_transient.py</code> "
@@ -882,9 +896,12 @@ def _targets_section(checks: pd.DataFrame) -> str:
     return "\n".join(parts)
 
 
-def _comparisons_section(comparison_tables: dict[str, str], noise_draws: int = 1) -> str:
+def _comparisons_section(
+    comparison_tables: dict[str, str], noise_draws: int = 1, coverage: float = 0.9
+) -> str:
     """noise_draws: the best configuration's (compare.best.noise_draws), which the learner and
-    ablation variants inherit; the method's MORRF and the constant guess train on one."""
+    ablation variants inherit; the method's MORRF and the constant guess train on one.
+    coverage: the intervals' nominal coverage (model.interval_coverage)."""
     parts = ['<h2 id="comparisons">Comparisons: protocols, learners, feature ablation</h2>']
     drawn = f" and its {noise_draws} noise draws of each training push" if noise_draws > 1 else ""
     kinds = {
@@ -901,8 +918,8 @@ def _comparisons_section(comparison_tables: dict[str, str], noise_draws: int = 1
         "heldout_friction (one μ level / M-Cube surface left out), heldout_mass (interior mass levels held "
         "out). "
         + "".join(text for kind, text in kinds.items() if kind in run)
-        + "Coverage: share of tested pushes inside their 90% split-conformal interval (– where not "
-        "calibrated)." + skipped + "</p>"
+        + f"Coverage: share of tested pushes inside their {coverage:.0%} split-conformal interval "
+        "(– where not calibrated)." + skipped + "</p>"
     )
     for heading, path in comparison_tables.items():
         frame = pd.read_csv(path)
@@ -915,7 +932,7 @@ def _comparisons_section(comparison_tables: dict[str, str], noise_draws: int = 1
                 _table(header, body, numeric=[False] * len(keys) + [True] * (len(header) - len(keys)))
             )
             if "protocol" in keys:
-                parts.append(_intervals_table(sub, keys))
+                parts.append(_intervals_table(sub, keys, coverage))
             detail = [*keys, "parameter", "n_test", "mean_abs_apd_pct", "std_abs_apd_pct", "bias_apd_pct"]
             detail += ["mae", "mae_unit", "offcentre_abs_apd_pct", "coverage_pct", "mean_width"]
             detail += ["fit_s"] if "fit_s" in sub else []
@@ -927,7 +944,7 @@ def _comparisons_section(comparison_tables: dict[str, str], noise_draws: int = 1
     return "\n".join(parts)
 
 
-def _intervals_table(frame: pd.DataFrame, keys: list[str]) -> str:
+def _intervals_table(frame: pd.DataFrame, keys: list[str], coverage: float = 0.9) -> str:
     """Coverage (%) and mean width of the intervals per parameter, one row per label."""
     parameters = [p for p in PARAMETERS if p in set(frame["parameter"])]
     header = [HEADERS.get(k, k) for k in keys]
@@ -943,7 +960,7 @@ def _intervals_table(frame: pd.DataFrame, keys: list[str]) -> str:
             row += ["–" if pd.isna(cover) else f"{cover:.1f}", "–" if pd.isna(width) else f"{width:.3g}"]
         body.append(row)
     caption = (
-        "<p>Prediction intervals: the share of tested pushes inside their interval (nominal 90%) "
+        f"<p>Prediction intervals: the share of tested pushes inside their interval (nominal {coverage:.0%}) "
         "and its mean width.</p>"
     )
     numeric = [False] * len(keys) + [True] * (len(header) - len(keys))
@@ -1058,13 +1075,16 @@ def build_report(
     absent = {"mcube"} if not mcube_self_check else set()
     absent |= {"physics"} if not engine_checks else set()
     body.append(_toc([a for a in anchors if a[0] not in absent]))
-    body.append(_targets_section(checks) + _speed_coverage(coverage_by_speed or {}))
+    model = config.get("model", {})
+    nominal = float(model.get("interval_coverage", 0.9))
+    groups = int(model.get("interval_groups", 1))
+    body.append(_targets_section(checks, nominal) + _speed_coverage(coverage_by_speed or {}, groups))
     body += [
-        _comparison_section(name, frame, paper, anchor)
+        _comparison_section(name, frame, paper, anchor, nominal)
         for (anchor, _), (name, frame) in zip(sections, table_frames.items(), strict=True)
     ]
     draws = int(config.get("compare", {}).get("best", {}).get("noise_draws", 1))
-    body.append(_comparisons_section(comparison_tables, draws))
+    body.append(_comparisons_section(comparison_tables, draws, nominal))
     body.append(_cv_section(list(cv_csvs or [])))
     data = ['<h2 id="data">Data: pushes used and excluded</h2>']
     if notes:

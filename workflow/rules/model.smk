@@ -49,6 +49,7 @@ rule train:
         variant=variant_params,
         settings=feature_settings(),
         coverage=MODEL["interval_coverage"],
+        interval_groups=MODEL["interval_groups"],
         seed=config["seed"],
         noise_level=noise_level,
     script:
@@ -91,6 +92,7 @@ rule evaluate:
     params:
         variant=variant_params,
         coverage=MODEL["interval_coverage"],
+        interval_groups=MODEL["interval_groups"],
         seed=config["seed"],
         noise_level=noise_level,
     script:

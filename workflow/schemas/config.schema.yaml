@@ -519,6 +519,16 @@ properties:
         exclusiveMinimum: 0
         exclusiveMaximum: 1
         default: 0.9
+      interval_groups:
+        description: >-
+          Groups of the pusher's measured speed (feature phys_speed_mps, equal-count bins) the
+          intervals' widths are set per: a slow push is read worse than a fast one, so one
+          width covers slow pushes too rarely and fast ones too often. Fewer groups are made
+          when a group would hold under 50 calibration pushes; 1: one width per output.
+          Unit: none (count).
+        type: integer
+        minimum: 1
+        default: 4
       calibration_folds:
         description: >-
           Cross-validation folds run before the final fit (their out-of-fold residuals set the

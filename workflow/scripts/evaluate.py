@@ -16,6 +16,7 @@ if __name__ == "__main__":
         threads=snakemake.threads,
         seed=snakemake.params.seed,
         coverage=snakemake.params.coverage,
+        interval_groups=snakemake.params.interval_groups,
         noise_level=snakemake.params.noise_level,
         name=snakemake.wildcards.variant,
         copies_h5=snakemake.input.get("copies") or None,

@@ -68,6 +68,7 @@ def train(
     noise_level: float,
     name: str,
     copies_h5: str | None = None,
+    interval_groups: int = 1,
 ) -> None:
     """Cross-validate one variant on the paper protocol, fit it on the training set, save it
     with its model card, and predict the protocol's test pushes (with their intervals).
@@ -92,6 +93,7 @@ def train(
         coverage,
         calibration_folds,
         _read_copies(copies_h5, noise_draws, frame),
+        interval_groups,
     )
     bundle.estimator.single_threaded()
     joblib.dump(bundle, out_model, compress=3)
@@ -125,13 +127,20 @@ def train(
         columns=bundle.columns,
         coverage=coverage,
         widths=bundle.widths,
+        edges=bundle.edges,
         cv=cv,
         domain=cards.training_domain(values),
         n_train=len(trained),
         seed=seed,
     )
     cards.write_card(out_card, card)
-    log.info("%s: %d calibration residuals, half-widths %s", name, bundle.n_calibration, bundle.widths)
+    log.info(
+        "%s: %d calibration residuals, speed-group edges %s, half-widths %s",
+        name,
+        bundle.n_calibration,
+        bundle.edges,
+        bundle.widths,
+    )
 
 
 def evaluate(
@@ -148,13 +157,17 @@ def evaluate(
     noise_level: float,
     name: str,
     copies_h5: str | None = None,
+    interval_groups: int = 1,
 ) -> None:
     """Predictions with intervals for every held-out fold of a protocol, each by a model fitted
-    without it (the paper protocol's test predictions come from train); copies_h5 as for train."""
+    without it (the paper protocol's test predictions come from train); copies_h5 and
+    interval_groups as for train."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
     spec, _, noise_draws = _variant(variant)
     copies = _read_copies(copies_h5, noise_draws, frame)
-    preds, fits = evaluation.heldout(frame, pushes, folds, spec, threads, seed, coverage, copies)
+    preds, fits = evaluation.heldout(
+        frame, pushes, folds, spec, threads, seed, coverage, copies, interval_groups
+    )
     _write_predictions(
         preds, fits, out_csv, out_fits_csv, protocol=protocol, variant=name, noise_level=noise_level
     )
