@@ -263,5 +263,7 @@ def test_heldout_sets_each_folds_widths_per_speed_group():
     assert by_speed.to_numpy() == pytest.approx([0.9, 0.9], abs=0.03)
     assert preds["interval_group"].nunique() == 4
     without = feats.drop(columns=[protocols.GROUP_FEATURE])
-    with pytest.raises(ValueError, match=protocols.GROUP_FEATURE):
+    with pytest.raises(
+        ValueError, match=f"model.interval_groups 4 needs the feature {protocols.GROUP_FEATURE}"
+    ):
         evaluation.heldout(without, pushes, folds, variant, 1, 0, 0.9, None, 4)

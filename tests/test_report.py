@@ -419,39 +419,44 @@ def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_b
     assert checks.at["simulation_rate", "met"]
     assert checks.at["cv_final_fit", "measured"] == pytest.approx(70.0)  # the slowest noise level
     assert not checks.at["cv_final_fit", "met"]
-    # 1,560 s of jobs over 2 cores: at least 13 min, so the benchmarks cannot say whether 20 is met
-    assert checks.at["whole_run", "measured"] == pytest.approx(1560 / 2 / 60)
-    assert pd.isna(checks.at["whole_run", "met"])
+    # the files written together: the longest job's 900 s span them, and 1,560 s of jobs fit
+    # in 15 min on 2 cores, so one run could have made them
+    assert checks.at["whole_run", "measured"] == pytest.approx(900 / 60)
+    assert checks.at["whole_run", "met"] == True  # noqa: E712
     slow = bench + [_benchmark(tmp_path, "evaluate", "long", 1200.0)]
     bound = report.speed_checks(pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(slow), statuses, cores=2)
     bound = bound.set_index("check")
+    # 2,760 s of jobs cannot fit in their 20-min span on 2 cores: the bound, 23 min, is shown
+    assert bound.at["whole_run", "measured"] == pytest.approx(2760 / 2 / 60)
     assert bound.at["whole_run", "met"] == False  # noqa: E712 (False, not None: the bound is 23 min)
 
 
-def test_the_whole_run_is_timed_from_its_first_jobs_start_when_the_files_are_one_runs(tmp_path):
-    """The span from the first job's start (file time less wall time) to the report is the
-    run's length; a span shorter than the work over the cores cannot be one run's."""
+def test_the_whole_run_is_timed_from_its_first_jobs_start_to_its_last_jobs_end(tmp_path):
+    """The span from the first job's start (file time less wall time) to the last job's end is
+    the run's length, whenever the report is built; a span shorter than the work over the cores
+    cannot be one run's."""
     start = 1.8e9
-    bench = []
-    for name, begin, seconds in [("a", 0, 600.0), ("b", 0, 300.0), ("c", 300, 500.0), ("d", 800, 400.0)]:
-        path = _benchmark(tmp_path, "train", name, seconds)
-        os.utime(path, (start + begin + seconds, start + begin + seconds))
-        bench.append(path)
-    statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [36000, 3000]})
+    layout = [("a", 0, 600.0), ("b", 0, 300.0), ("c", 300, 500.0), ("d", 800, 460.0)]
 
-    def whole_run(now):
-        jobs = report.benchmark_jobs(bench)
-        checks = report.speed_checks(pd.read_csv(SPEED_TARGETS), jobs, statuses, cores=2, now=now)
+    def whole_run(layout, moved=None):
+        bench = []
+        for name, begin, seconds in layout:
+            path = _benchmark(tmp_path, "train", name, seconds)
+            end = start + (begin + seconds if moved is None else moved)
+            os.utime(path, (end, end))
+            bench.append(path)
+        statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [36000, 3000]})
+        checks = report.speed_checks(
+            pd.read_csv(SPEED_TARGETS), report.benchmark_jobs(bench), statuses, cores=2
+        )
         return checks.set_index("check").loc["whole_run", ["measured", "met"]]
 
-    # 1,800 s of jobs on 2 cores from 0 to 1,200 s, the report 60 s later: 21 min, one run's
-    assert whole_run(start + 1260).tolist() == [pytest.approx(21.0), None]  # over 20: resumed?
-    bench.pop()  # without job d the jobs end at 800 s: 14.3 min
-    assert whole_run(start + 860)["measured"] == pytest.approx(860 / 60)
-    assert whole_run(start + 860)["met"] == True  # noqa: E712
-    # a span shorter than the 11.7 min of work (the files' times moved by a copy): the bound
-    assert whole_run(start + 600).tolist() == [pytest.approx(1400 / 2 / 60), None]
-    assert whole_run(None).tolist() == [pytest.approx(1400 / 2 / 60), None]
+    # 1,860 s of jobs on 2 cores from 0 to 1,260 s: 21 min, one run's, over 20 (resumed?)
+    assert whole_run(layout).tolist() == [pytest.approx(21.0), None]
+    # without job d the jobs end at 800 s: 13.3 min, met
+    assert whole_run(layout[:3]).tolist() == [pytest.approx(800 / 60), True]
+    # every file written at once (copied): a span shorter than the 11.7 min of work, the bound
+    assert whole_run(layout[:3], moved=600).tolist() == [pytest.approx(1400 / 2 / 60), None]
 
 
 def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_targets(tmp_path):
@@ -517,8 +522,9 @@ def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_pa
     report.build_report(out, **{**kwargs, "status_csvs": [str(paper_scale)]})
     page = out.read_text(encoding="utf-8")
     summary, health = page[: page.index('id="health"')], page[page.index('id="health"') :]
-    assert "Speed targets: 1 of 2 met, 1 not known from the benchmarks" in summary  # 1,800 pushes/s
-    assert "not checked:" not in health and "not known" in health
+    # 1,800 pushes/s; the two 20-s shards' files span one 20-s run
+    assert "Speed targets: 2 of 2 met" in summary
+    assert "not checked:" not in health
     report.build_report(out, **{**kwargs, "cores": None})  # a cluster run: no speed checks
     assert "Speed targets" not in out.read_text(encoding="utf-8")
 

@@ -98,7 +98,9 @@ def _speeds(features: pd.DataFrame, ids, n_groups: int) -> np.ndarray | None:
     if n_groups <= 1:
         return None
     if GROUP_FEATURE not in features:
-        raise ValueError(f"interval groups {n_groups} need the feature {GROUP_FEATURE}; the features lack it")
+        raise ValueError(
+            f"model.interval_groups {n_groups} needs the feature {GROUP_FEATURE}, which the features lack"
+        )
     return design(features, ids, [GROUP_FEATURE])[:, 0]
 
 

@@ -481,7 +481,6 @@ def speed_checks(
     jobs: pd.DataFrame,
     statuses: pd.DataFrame,
     cores: int,
-    now: float | None = None,
 ) -> pd.DataFrame:
     """Each speed target (resources/speed_targets.csv) beside what the run's benchmarked jobs
     (benchmark_jobs) measured.
@@ -491,13 +490,15 @@ def speed_checks(
     cv_final_fit : the slowest noise level's train job of the configured model (its benchmark:
         the paper protocol's cross-validation and final fit, with reading and writing).
     whole_run : the span from the first job's start (its benchmark file's time less its wall
-        time) to `now` (the report's job), in minutes: every job of these results ran within
-        it. It is the run's length only if one run built them all; jobs of an earlier run, or
-        benchmark files copied or `dvc pull`ed, move the first start (longer: the gap counts)
-        or the file times (shorter). A span shorter than the jobs' summed wall time over
-        `cores` cannot be one run's, so then (and without `now`) that sum is shown instead, a
-        lower bound on a run that builds these results from scratch. `met`: True when the span
-        is one run's and within the target, False when the lower bound exceeds it, else None.
+        time) to the last job's end (its file's time), in minutes: every job of these results
+        ran within it (the report's own seconds and Snakemake's DAG build are not counted, and
+        a report rebuilt later reads the same span). It is the run's length only if one run
+        built them all; jobs of an earlier run, or benchmark files copied or `dvc pull`ed, move
+        the first start (longer: the gap counts) or the file times (shorter). A span shorter
+        than the jobs' summed wall time over `cores` cannot be one run's, so then that sum is
+        shown instead, a lower bound on a run that builds these results from scratch. `met`:
+        True when the span is one run's and within the target, False when the lower bound
+        exceeds it, else None.
     Rows whose dataset did not run are left out. `met` is measured against the target as a
     floor (rates) or a ceiling (times). The targets are the issues', at paper scale: `at_scale`
     is False where the run has fewer pushes than the target's min_pushes (its dataset's, or
@@ -528,8 +529,8 @@ def speed_checks(
             met = measured <= t.target
         elif t.check == "whole_run":
             bound = float(jobs["s"].sum()) / cores / 60
-            span = (now - float((jobs["end"] - jobs["s"]).min())) / 60 if now is not None else None
-            one_run = span is not None and span >= bound
+            span = float(jobs["end"].max() - (jobs["end"] - jobs["s"]).min()) / 60
+            one_run = span >= bound
             measured = span if one_run else bound
             met = True if one_run and span <= t.target else (False if bound > t.target else None)
         else:
@@ -563,7 +564,7 @@ def _speed_section(checks: pd.DataFrame, cores: int) -> str:
         f"<p>Speed targets against this run's benchmarks, on {cores} cores "
         "(resources/speed_targets.csv). They hold at paper scale: a run with fewer pushes than a "
         "target names is measured, not checked. The whole run's row is the time from its first job's "
-        "start to this report's, the run's length when one run built these results; if the "
+        "start to its last job's end, the run's length when one run built these results; if the "
         "benchmark files' times cannot be one run's, it is the jobs' summed wall time over the "
         "cores, a lower bound that can show the target missed, not met. A resumed or "
         "DVC-pulled build counts its earlier jobs. On a shared machine these times vary with "
@@ -997,7 +998,6 @@ def build_report(
     engine_checks: str | None = None,
     speed_targets_csv: str | None = None,
     cores: int | None = None,
-    now: float | None = None,
 ) -> None:
     """Write one self-contained HTML report: a one-screen summary, contents, then the detail.
 
@@ -1028,8 +1028,6 @@ def build_report(
     speed_targets_csv : resources/speed_targets.csv, checked against the benchmarks.
     cores : the run's cores (Snakemake's --cores), for the rates and the whole run's bound;
         None (a cluster run) checks no speed target.
-    now : the time the report is built (s since the epoch), the end of the whole run's span
-        (speed_checks); None: only its lower bound.
     """
     paper = pd.read_csv(paper_csv)
     table_frames = {name: pd.read_csv(path) for name, path in tables.items()}
@@ -1049,7 +1047,7 @@ def build_report(
         checks = tables_module.target_check(pd.read_csv(targets_csv), protocols, combined, "best")
     jobs = benchmark_jobs(list(benchmarks or []))  # read once: the speed checks, ingest, health
     speed = (
-        speed_checks(pd.read_csv(speed_targets_csv), jobs, statuses, cores, now)
+        speed_checks(pd.read_csv(speed_targets_csv), jobs, statuses, cores)
         if speed_targets_csv and cores
         else None
     )

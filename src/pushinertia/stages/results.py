@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pandas as pd
 
 from .. import tables
@@ -118,7 +116,4 @@ def build_report(out_html: str, config: dict, notes: list[str], **inputs) -> Non
         "read (columns, offsets, sample counts); finite features for every push that reaches "
         "the model (a NaN or inf stops the run and names the push ids)."
     )
-    # now: the end of the whole run's span in the speed checks (report.speed_checks)
-    report.build_report(
-        out_html, title="pushinertia report", config=config, notes=notes, now=time.time(), **inputs
-    )
+    report.build_report(out_html, title="pushinertia report", config=config, notes=notes, **inputs)
