@@ -65,6 +65,7 @@ model:
   interval_coverage: 0.9
   interval_groups: 4
   calibration_folds: null
+  min_calibration_pushes: 1000
   noise_draws: 1
   learners:
     random_forest: {n_estimators: 10, max_features: 0.33, min_samples_leaf: 1, max_depth: null}

@@ -267,3 +267,28 @@ def test_heldout_sets_each_folds_widths_per_speed_group():
         ValueError, match=f"model.interval_groups 4 needs the feature {protocols.GROUP_FEATURE}"
     ):
         evaluation.heldout(without, pushes, folds, variant, 1, 0, 0.9, None, 4)
+
+
+def test_a_small_calibration_runs_the_next_folds_until_it_holds_min_calibration_pushes():
+    feats, pushes, folds = _speed_problem()
+    variant = Variant("random_forest", {"n_estimators": 5}, friction_output=False)
+    per_fold = folds.loc[folds["role"] == "cv"].groupby("fold").size()  # about 640 each
+    for minimum, validated in (
+        (0, 1),
+        (per_fold.iloc[0], 1),
+        (per_fold.iloc[0] + 1, 2),
+        (1500, 3),
+        (10**6, 5),
+    ):
+        bundle, cv = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, 1, None, 1, minimum)
+        assert sorted(cv["fold"].unique()) == list(range(validated))
+        assert bundle.n_calibration == per_fold.iloc[:validated].sum()
+    # no calibration asked: none run, whatever the minimum
+    bundle, cv = evaluation.train_bundle(feats, pushes, folds, variant, 1, 0, 0.9, 0, None, 1, 1500)
+    assert not len(cv) and bundle.n_calibration == 0
+
+
+def test_group_edges_of_one_repeated_speed_or_a_handful_make_one_group():
+    assert len(protocols.group_edges(np.full(500, 0.02), 4)) == 0  # no gap to cut: one group
+    assert len(protocols.group_edges([0.01, 0.02, 0.04], 4, min_pushes=1)) == 2
+    assert len(protocols.group_edges([np.nan, 0.01, np.inf], 4, min_pushes=1)) == 0

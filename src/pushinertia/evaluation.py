@@ -189,6 +189,7 @@ def train_bundle(
     calibration_folds: int | None = None,
     copies: pd.DataFrame | None = None,
     interval_groups: int = 1,
+    min_calibration: int = 0,
 ) -> tuple[Bundle, pd.DataFrame]:
     """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
 
@@ -196,6 +197,9 @@ def train_bundle(
         0: none, so no intervals). Their out-of-fold residuals set the intervals.
     interval_groups : how many groups of the pusher's measured speed the intervals' widths
         are set per (protocols.group_edges: fewer if the residuals are too few).
+    min_calibration : the fewest residuals the intervals are set from: where the
+        calibration_folds validate fewer pushes, the next folds are cross-validated too (up
+        to all); 0 keeps calibration_folds as given.
     copies : extra noise draws of the pushes (store_features with draws other than 0, a
         `draw` column), added to every fit beside their push; pushes are validated and
         tested with their own draw only.
@@ -207,6 +211,10 @@ def train_bundle(
     extra = _copies(copies, ids, columns)
     cv_folds = np.unique(fold[role == "cv"])
     use = cv_folds if calibration_folds is None else cv_folds[: max(int(calibration_folds), 0)]
+    if len(use):  # calibrated: enough residuals for a stable quantile per speed group
+        validated = np.cumsum([((role == "cv") & (fold == k)).sum() for k in cv_folds])
+        enough = int(np.searchsorted(validated, min_calibration)) + 1
+        use = cv_folds[: max(len(use), min(enough, len(cv_folds)))]
     oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed, extra)
     done = ~np.isnan(oof).any(axis=1)
     res = residuals(variant.parameters, Y[done], oof[done])

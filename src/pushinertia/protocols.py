@@ -140,7 +140,8 @@ def group_edges(values, n_groups: int, min_pushes: int = MIN_GROUP_PUSHES) -> np
     for n in range(min(int(n_groups), len(values) // max(int(min_pushes), 1)), 1, -1):
         edges = []
         for i in range(1, n):
-            lo, hi = int(len(values) * (i - 0.25) / n), int(len(values) * (i + 0.25) / n)
+            lo = int(len(values) * (i - 0.25) / n)
+            hi = max(int(len(values) * (i + 0.25) / n), lo + 1)
             j = lo + int(np.argmax(np.diff(logs[lo : hi + 1])))
             edges.append(float(np.exp((logs[j] + logs[j + 1]) / 2)))
         edges = np.unique(edges)

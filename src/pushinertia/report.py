@@ -298,7 +298,8 @@ def _cv_section(cv_csvs: list[str]) -> str:
         "<p>k-fold cross-validation on the training pushes: for each fold the mean |APD| over "
         "its validation pushes; shown is the mean and the standard deviation (ddof 1) of that "
         "value over the folds. n validation: validation pushes summed over folds. A configuration "
-        "with compare.best.calibration_folds runs only that many folds (for its intervals).</p>"
+        "with compare.best.calibration_folds runs only that many folds (for its intervals), or "
+        "more where they validate fewer than model.min_calibration_pushes pushes.</p>"
     )
     header = [
         "Dataset",

@@ -536,6 +536,15 @@ properties:
         type: [integer, "null"]
         minimum: 1
         default: null
+      min_calibration_pushes:
+        description: >-
+          The fewest out-of-fold residuals a configuration's intervals are set from: where its
+          calibration_folds hold fewer (M-Cube's two folds: about 200 pushes, 50 per speed
+          group, whose 90% quantile scatters by about ±4 points of coverage), the next folds
+          are cross-validated too, up to every fold. Unit: none (count of pushes).
+        type: integer
+        minimum: 0
+        default: 1000
       noise_draws:
         description: >-
           Sensor-noise draws of each training push: every fit learns from this many noisy

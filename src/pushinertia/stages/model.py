@@ -69,6 +69,7 @@ def train(
     name: str,
     copies_h5: str | None = None,
     interval_groups: int = 1,
+    min_calibration: int = 0,
 ) -> None:
     """Cross-validate one variant on the paper protocol, fit it on the training set, save it
     with its model card, and predict the protocol's test pushes (with their intervals).
@@ -94,6 +95,7 @@ def train(
         calibration_folds,
         _read_copies(copies_h5, noise_draws, frame),
         interval_groups,
+        min_calibration,
     )
     bundle.estimator.single_threaded()
     joblib.dump(bundle, out_model, compress=3)
