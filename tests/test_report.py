@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import re
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -567,7 +568,7 @@ def test_the_report_states_the_configured_nominal_coverage_and_how_the_widths_we
         **inputs["kwargs"],
         "comparison_tables": _comparison_tables(tmp_path, protocols_csv),
         "targets_csv": str(PAPER_CSV.parent / "accuracy_targets.csv"),
-        "coverage_by_speed": {"sim": str(speed_csv)},
+        "coverage_by": {"speed": {"sim": str(speed_csv)}},
     }
     pages = {}
     for nominal, groups in ((0.8, 4), (0.9, 1)):
@@ -582,3 +583,25 @@ def test_the_report_states_the_configured_nominal_coverage_and_how_the_widths_we
     assert "per group of the pusher's measured speed (up to 4 equal-count groups" in grouped
     assert "90% interval" in pooled and "√(0.09 / n)" in pooled
     assert "one width per output is set by all pushes together" in pooled
+
+
+def test_the_coverage_per_held_out_level_names_its_extremes():
+    rows = [
+        ("heldout_friction", "best", 0.2, "mass", 6000, 53.6),
+        ("heldout_friction", "best", 0.36, "mass", 6000, 97.3),
+        ("heldout_mass", "best", 1.5, "friction", 4000, 88.0),
+        ("heldout_friction", "model", 0.2, "mass", 6000, 10.0),  # not the best configuration
+    ]
+    columns = ["protocol", "configuration", "held_out", "parameter", "n_test", "coverage_pct"]
+    frame = pd.DataFrame(rows, columns=columns).assign(dataset="sim", noise_level=0.05, mean_width=1.0)
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "sim_coverage_by_level.csv"
+        frame.to_csv(path, index=False)
+        section = report._level_coverage({"sim": str(path)})
+    assert (
+        "from 53.6% (sim, heldout_friction, Mass at μ 0.2) to 97.3% (sim, heldout_friction, Mass at μ 0.36)"
+        in section
+    )
+    assert "<th>mass 1.5 kg</th>" in section and '<td class="num">88.0 (4000)</td>' in section
+    assert "10.0" not in section
+    assert report._level_coverage({}) == ""

@@ -287,8 +287,31 @@ def test_coverage_by_speed_counts_each_speeds_pushes_inside_their_intervals(tmp_
     path = tmp_path / "best.csv"
     frame.to_csv(path, index=False)
     out = tmp_path / "coverage.csv"
-    results_stages.coverage_by_speed([str(path)], [{"protocol": "paper", "configuration": "best"}], str(out))
+    results_stages.coverage_by(
+        [str(path)], [{"protocol": "paper", "configuration": "best"}], str(out), "speed"
+    )
     table = pd.read_csv(out).query("parameter == 'mass'").set_index("speed_mps")
     assert table["coverage_pct"].to_dict() == {0.01: 25.0, 0.06: 100.0}
     assert table["n_test"].to_dict() == {0.01: 4, 0.06: 2}
     assert set(table["protocol"]) == {"paper"} and set(table["configuration"]) == {"best"}
+
+
+def test_coverage_by_level_counts_each_held_out_levels_pushes_and_leaves_the_others_out(tmp_path):
+    frame = pd.read_csv(_prediction_csv(tmp_path / "p.csv", 0.05, [0.0] * 6, [0.0] * 6))
+    frame["friction"] = [0.2, 0.2, 0.2, 0.4, 0.4, 0.6]
+    frame["lo_mass"], frame["hi_mass"] = [1.05, 1.05, 0.9, 0.9, 0.9, 0.9], 1.2  # truth 1.0
+    path = tmp_path / "best.csv"
+    frame.to_csv(path, index=False)
+    out = tmp_path / "coverage.csv"
+    labels = [
+        {"protocol": p, "configuration": "best"} for p in ("heldout_friction", "paper", "heldout_objects")
+    ]
+    results_stages.coverage_by([str(path)] * 3, labels, str(out), "level")
+    table = pd.read_csv(out).query("parameter == 'mass'").set_index("held_out")
+    assert set(table["protocol"]) == {"heldout_friction"}  # the paper split and cubes have no level
+    assert table["coverage_pct"].round(1).to_dict() == {0.2: 33.3, 0.4: 100.0, 0.6: 100.0}
+    assert table["n_test"].to_dict() == {0.2: 3, 0.4: 2, 0.6: 1}
+    results_stages.coverage_by([str(path)], labels[1:2], str(out), "level")
+    assert not len(pd.read_csv(out))  # no held-out level in the run: an empty table
+    with pytest.raises(ValueError, match="coverage by 'surface'"):
+        results_stages.coverage_by([str(path)], labels[:1], str(out), "surface")

@@ -858,6 +858,57 @@ def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
     )
 
 
+#: what a held-out protocol's level is, by protocol (stages.results.HELD_OUT_LEVEL)
+LEVEL_NAMES = {"heldout_friction": ("μ", ""), "heldout_mass": ("mass", " kg")}
+
+
+def _level_coverage(paths: dict[str, str]) -> str:
+    """The best configuration's interval coverage per held-out level (heldout_friction,
+    heldout_mass; a table per dataset and protocol), with the sentence naming its extremes."""
+    frames = [pd.read_csv(p) for p in paths.values()]
+    frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if not len(frame):
+        return ""
+    frame = frame[(frame["configuration"] == "best") & frame["coverage_pct"].notna()]
+    frame = frame[frame["noise_level"] == frame["noise_level"].min()]
+    if not len(frame):
+        return ""
+    blocks = []
+    for (dataset, protocol), part in frame.groupby(["dataset", "protocol"], sort=False):
+        name, unit = LEVEL_NAMES.get(protocol, ("level", ""))
+        levels = sorted(part["held_out"].unique())
+        body = []
+        for parameter, rows in part.groupby("parameter", sort=False):
+            by = rows.set_index("held_out")
+            body.append(
+                [LABELS[parameter]]
+                + [
+                    f"{by.at[v, 'coverage_pct']:.1f} ({int(by.at[v, 'n_test'])})" if v in by.index else ""
+                    for v in levels
+                ]
+            )
+        header = ["Output"] + [f"{name} {v:g}{unit}" for v in levels]
+        blocks.append(
+            f"<details><summary>Coverage (%) per held-out level, {esc(dataset)}, {esc(protocol)}, "
+            "best configuration (tested pushes)</summary>"
+            + _table(header, body, numeric=[False] + [True] * len(levels))
+            + "</details>"
+        )
+    lo, hi = frame.loc[frame["coverage_pct"].idxmin()], frame.loc[frame["coverage_pct"].idxmax()]
+
+    def where(r):
+        name, unit = LEVEL_NAMES.get(r["protocol"], ("level", ""))
+        return f"{r['dataset']}, {r['protocol']}, {LABELS[r['parameter']]} at {name} {r['held_out']:g}{unit}"
+
+    return (
+        "<p>Coverage per held-out level: under heldout_friction and heldout_mass a fold's widths "
+        "come from the other levels' residuals, most of them interpolations, so an extrapolated "
+        "level (the lowest or highest) can be covered far less than the nominal share. Over the "
+        f"levels it ranges from {lo['coverage_pct']:.1f}% ({where(lo)}) to "
+        f"{hi['coverage_pct']:.1f}% ({where(hi)}).</p>" + "".join(blocks)
+    )
+
+
 def _targets_section(checks: pd.DataFrame, coverage: float = 0.9) -> str:
     parts = ['<h2 id="targets">Accuracy targets</h2>']
     if not len(checks):
@@ -989,7 +1040,7 @@ def build_report(
     cv_csvs: list[str] | None = None,
     extra_tables: dict[str, str] | None = None,
     comparison_tables: dict[str, str] | None = None,
-    coverage_by_speed: dict[str, str] | None = None,
+    coverage_by: dict[str, dict[str, str]] | None = None,
     summary_figure: str | None = None,
     targets_csv: str | None = None,
     benchmarks: list[str] | None = None,
@@ -1017,8 +1068,9 @@ def build_report(
     extra_tables : heading -> CSV shown as is (numbers formatted).
     comparison_tables : heading -> comparison CSV (protocols, learners, ablation); the
         headings containing "Protocols" feed the summary.
-    coverage_by_speed : dataset -> its protocols' coverage per commanded pusher speed
-        (stages.results.coverage_by_speed), shown under the coverage targets.
+    coverage_by : "speed" / "level" -> dataset -> its protocols' coverage per commanded pusher
+        speed / per held-out level (stages.results.coverage_by), shown under the coverage
+        targets.
     summary_figure : the opening figure (PNG).
     targets_csv : resources/accuracy_targets.csv, checked against the best configuration.
     benchmarks : Snakemake benchmark TSVs under results/benchmarks/<rule>/.
@@ -1077,7 +1129,12 @@ def build_report(
     model = config.get("model", {})
     nominal = float(model.get("interval_coverage", 0.9))
     groups = int(model.get("interval_groups", 1))
-    body.append(_targets_section(checks, nominal) + _speed_coverage(coverage_by_speed or {}, groups))
+    coverage_by = coverage_by or {}
+    body.append(
+        _targets_section(checks, nominal)
+        + _speed_coverage(coverage_by.get("speed", {}), groups)
+        + _level_coverage(coverage_by.get("level", {}))
+    )
     body += [
         _comparison_section(name, frame, paper, anchor, nominal)
         for (anchor, _), (name, frame) in zip(sections, table_frames.items(), strict=True)

@@ -465,9 +465,17 @@ def protocol_labels(wildcards):
     return [l for _, l in comparison_entries(wildcards.dataset, "protocols")]
 
 
-def coverage_by_speed_tables():
-    """Dataset -> its protocols' interval coverage per commanded pusher speed, for the report."""
-    return {d: f"results/tables/{d}_coverage_by_speed.csv" for d in DATASETS}
+# what the intervals' coverage is tabled by (rule coverage_by; stages.results.COVERAGE_BY)
+COVERAGE_BY = ["speed", "level"]
+
+
+def coverage_by_tables():
+    """ "speed" / "level" -> dataset -> its protocols' interval coverage per commanded pusher
+    speed / per held-out level, for the report."""
+    return {
+        by: {d: f"results/tables/{d}_coverage_by_{by}.csv" for d in DATASETS}
+        for by in COVERAGE_BY
+    }
 
 
 def model_predictions_of_dataset(wildcards):
@@ -628,7 +636,9 @@ def benchmark_files():
     )
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
     files += expand(
-        "results/benchmarks/coverage_by_speed/{dataset}.tsv", dataset=DATASETS
+        "results/benchmarks/coverage_by_{by}/{dataset}.tsv",
+        by=COVERAGE_BY,
+        dataset=DATASETS,
     )
     for dataset in DATASETS:
         files += expand(
@@ -651,7 +661,11 @@ def final_outputs():
         )
     for dataset in DATASETS:
         outputs += [f"results/tables/{dataset}_com_y_by_start.csv"]
-        outputs += [f"results/tables/{dataset}_coverage_by_speed.csv"]
+        outputs += expand(
+            "results/tables/{dataset}_coverage_by_{by}.csv",
+            dataset=dataset,
+            by=COVERAGE_BY,
+        )
         outputs += expand(
             "results/tables/{dataset}_{comparison}.{ext}",
             dataset=dataset,
@@ -788,5 +802,7 @@ def comparison_table_files(wildcards):
     return list(comparison_tables().values())
 
 
-def coverage_by_speed_files(wildcards):
-    return list(coverage_by_speed_tables().values())
+def coverage_by_files(wildcards):
+    return [
+        path for tables in coverage_by_tables().values() for path in tables.values()
+    ]

@@ -58,15 +58,19 @@ rule comparison_table:
         "../scripts/comparison_table.py"
 
 
-rule coverage_by_speed:
+# the intervals' coverage per commanded speed, or per held-out level of heldout_friction and
+# heldout_mass (stages.results.coverage_by)
+rule coverage_by:
     input:
         predictions=protocol_predictions,
     output:
-        "results/tables/{dataset}_coverage_by_speed.csv",
+        "results/tables/{dataset}_coverage_by_{by}.csv",
     log:
-        "results/logs/coverage_by_speed/{dataset}.log",
+        "results/logs/coverage_by_{by}/{dataset}.log",
     benchmark:
-        "results/benchmarks/coverage_by_speed/{dataset}.tsv"
+        "results/benchmarks/coverage_by_{by}/{dataset}.tsv"
+    wildcard_constraints:
+        by="|".join(COVERAGE_BY),
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -76,7 +80,7 @@ rule coverage_by_speed:
     params:
         labels=protocol_labels,
     script:
-        "../scripts/coverage_by_speed.py"
+        "../scripts/coverage_by.py"
 
 
 rule figure_summary:
@@ -192,7 +196,7 @@ rule report:
         status=status_files(),
         cv=cv_files(),
         comparisons=comparison_table_files,
-        coverage_by_speed=coverage_by_speed_files,
+        coverage_by=coverage_by_files,
         summary_figure="results/figures/summary.png",
         targets="resources/accuracy_targets.csv",
         speed_targets="resources/speed_targets.csv",
@@ -224,7 +228,7 @@ rule report:
         figures=report_figures(),
         extra=extra_tables(),
         comparisons=comparison_tables(),
-        coverage_by_speed=coverage_by_speed_tables(),
+        coverage_by=coverage_by_tables(),
         config=config,
         notes=report_notes(),
         # the run's cores: the speed targets' rates and the whole run's bound are per core

@@ -15,7 +15,7 @@ if __name__ == "__main__":
         cv_csvs=list(snakemake.input.cv),
         extra_tables=dict(snakemake.params.extra),
         comparison_tables=dict(snakemake.params.comparisons),
-        coverage_by_speed=dict(snakemake.params.coverage_by_speed),
+        coverage_by={by: dict(paths) for by, paths in snakemake.params.coverage_by.items()},
         summary_figure=snakemake.input.summary_figure,
         targets_csv=snakemake.input.targets,
         speed_targets_csv=snakemake.input.speed_targets,

@@ -38,22 +38,39 @@ def comparison_table(
     tables.write_table(table, out_csv, out_md, out_tex)
 
 
-def coverage_by_speed(prediction_csvs: list[str], labels: list[dict], out_csv: str) -> None:
-    """The protocols' interval coverage (%), mean width and n_test per commanded pusher speed:
-    one width per output covers slow and fast pushes unevenly (bench/interval_groups.py)."""
-    frames = [_predictions([p]) for p in prediction_csvs]
-    table = tables.labelled_summary(frames, labels, by=["dataset", "noise_level", "speed_mps"])
-    keys = [k for k in ("protocol", "configuration") if k in table]
-    columns = [
-        *keys,
-        "dataset",
-        "noise_level",
-        "speed_mps",
-        "parameter",
-        "n_test",
-        "coverage_pct",
-        "mean_width",
-    ]
+#: the column each held-out protocol's folds share: the level it holds out (a μ level or an
+#: M-Cube surface's μ, a mass level); cubes held out are too many to show one by one
+HELD_OUT_LEVEL = {"heldout_friction": "friction", "heldout_mass": "mass_kg"}
+
+#: what rule coverage_by groups the intervals' coverage by ({by} wildcard) -> prediction column
+COVERAGE_BY = {"speed": "speed_mps", "level": "held_out"}
+
+
+def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by: str) -> None:
+    """The protocols' interval coverage (%), mean width and n_test per commanded pusher speed
+    (by "speed": the widths are set per measured-speed group, bench/interval_groups.py), or per
+    held-out level of heldout_friction and heldout_mass (by "level", column held_out: there a
+    fold's widths come from the other levels' residuals, mostly interpolations, which can
+    understate an extrapolated level's)."""
+    if by not in COVERAGE_BY:
+        raise ValueError(f"coverage by {by!r}: known {sorted(COVERAGE_BY)}")
+    frames, kept = [], []
+    for path, label in zip(prediction_csvs, labels, strict=True):
+        frame = _predictions([path])
+        if by == "level":
+            column = HELD_OUT_LEVEL.get(label.get("protocol"))
+            if column is None:
+                continue
+            frame = frame.assign(held_out=frame[column])
+        frames.append(frame)
+        kept.append(label)
+    keys = [k for k in ("protocol", "configuration") if any(k in label for label in kept)]
+    columns = [*keys, "dataset", "noise_level", COVERAGE_BY[by], "parameter", "n_test", "coverage_pct"]
+    columns += ["mean_width"]
+    if not frames:  # no held-out level among this run's protocols
+        pd.DataFrame(columns=columns).to_csv(out_csv, index=False)
+        return
+    table = tables.labelled_summary(frames, kept, by=["dataset", "noise_level", COVERAGE_BY[by]])
     table[columns].to_csv(out_csv, index=False)
 
 
