@@ -591,6 +591,7 @@ def test_the_coverage_per_held_out_level_names_its_extremes():
         ("heldout_friction", "best", 0.36, "mass", 6000, 97.3),
         ("heldout_mass", "best", 1.5, "friction", 4000, 88.0),
         ("heldout_friction", "model", 0.2, "mass", 6000, 10.0),  # not the best configuration
+        ("heldout_mass", "best", 1.1974, "com_x", 61, 14.8),  # too few pushes to be named
     ]
     columns = ["protocol", "configuration", "held_out", "parameter", "n_test", "coverage_pct"]
     frame = pd.DataFrame(rows, columns=columns).assign(dataset="sim", noise_level=0.05, mean_width=1.0)
@@ -603,5 +604,6 @@ def test_the_coverage_per_held_out_level_names_its_extremes():
         in section
     )
     assert "<th>mass 1.5 kg</th>" in section and '<td class="num">88.0 (4000)</td>' in section
+    assert "<th>mass 1.2 kg</th>" in section and '<td class="num">14.8 (61)</td>' in section
     assert "10.0" not in section
     assert report._level_coverage({}) == ""

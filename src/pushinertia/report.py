@@ -797,8 +797,9 @@ def _coverage_targets(checks: pd.DataFrame, coverage: float = 0.9) -> str:
     )
 
 
-#: the fewest tested pushes a speed's coverage must rest on to be named in the summary sentence
-MIN_SPEED_PUSHES = 100
+#: the fewest tested pushes a speed's or held-out level's coverage must rest on to be named in
+#: the sentence under the coverage targets
+MIN_NAMED_PUSHES = 100
 
 
 def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
@@ -831,7 +832,7 @@ def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
             + _table(header, body, numeric=[False] * 2 + [True] * len(speeds))
             + "</details>"
         )
-    named = frame[frame["n_test"] >= MIN_SPEED_PUSHES]
+    named = frame[frame["n_test"] >= MIN_NAMED_PUSHES]
     sentence = ""
     if len(named):
         lo, hi = named.loc[named["coverage_pct"].idxmin()], named.loc[named["coverage_pct"].idxmax()]
@@ -840,7 +841,7 @@ def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
             return f"{r['dataset']}, {r['protocol']}, {LABELS[r['parameter']]} at {r['speed_mps']:g} m/s"
 
         sentence = (
-            f" Over the speeds with at least {MIN_SPEED_PUSHES} tested pushes it ranges from "
+            f" Over the speeds with at least {MIN_NAMED_PUSHES} tested pushes it ranges from "
             f"{lo['coverage_pct']:.1f}% ({where(lo)}) to {hi['coverage_pct']:.1f}% ({where(hi)})."
         )
     how = (
@@ -887,25 +888,35 @@ def _level_coverage(paths: dict[str, str]) -> str:
                     for v in levels
                 ]
             )
-        header = ["Output"] + [f"{name} {v:g}{unit}" for v in levels]
+        header = ["Output"] + [f"{name} {v:.3g}{unit}" for v in levels]
         blocks.append(
             f"<details><summary>Coverage (%) per held-out level, {esc(dataset)}, {esc(protocol)}, "
             "best configuration (tested pushes)</summary>"
             + _table(header, body, numeric=[False] + [True] * len(levels))
             + "</details>"
         )
-    lo, hi = frame.loc[frame["coverage_pct"].idxmin()], frame.loc[frame["coverage_pct"].idxmax()]
+    named = frame[frame["n_test"] >= MIN_NAMED_PUSHES]
+    sentence = ""
+    if len(named):
+        lo, hi = named.loc[named["coverage_pct"].idxmin()], named.loc[named["coverage_pct"].idxmax()]
 
-    def where(r):
-        name, unit = LEVEL_NAMES.get(r["protocol"], ("level", ""))
-        return f"{r['dataset']}, {r['protocol']}, {LABELS[r['parameter']]} at {name} {r['held_out']:g}{unit}"
+        def where(r):
+            name, unit = LEVEL_NAMES.get(r["protocol"], ("level", ""))
+            level = f"{name} {r['held_out']:.3g}{unit}"
+            return f"{r['dataset']}, {r['protocol']}, {LABELS[r['parameter']]} at {level}"
 
+        sentence = (
+            f" Over the levels with at least {MIN_NAMED_PUSHES} tested pushes it ranges from "
+            f"{lo['coverage_pct']:.1f}% ({where(lo)}) to {hi['coverage_pct']:.1f}% ({where(hi)})."
+        )
     return (
         "<p>Coverage per held-out level: under heldout_friction and heldout_mass a fold's widths "
         "come from the other levels' residuals, most of them interpolations, so an extrapolated "
-        "level (the lowest or highest) can be covered far less than the nominal share. Over the "
-        f"levels it ranges from {lo['coverage_pct']:.1f}% ({where(lo)}) to "
-        f"{hi['coverage_pct']:.1f}% ({where(hi)}).</p>" + "".join(blocks)
+        "level (the lowest or highest), or on M-Cube an object unlike the others (each of its "
+        "mass levels is one object), can be covered far less than the nominal share."
+        + sentence
+        + "</p>"
+        + "".join(blocks)
     )
 
 
