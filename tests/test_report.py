@@ -599,10 +599,8 @@ def test_the_coverage_per_held_out_level_names_its_extremes():
         path = Path(folder) / "sim_coverage_by_level.csv"
         frame.to_csv(path, index=False)
         section = report._level_coverage({"sim": str(path)})
-    assert (
-        "from 53.6% (sim, heldout_friction, Mass at μ 0.2) to 97.3% (sim, heldout_friction, Mass at μ 0.36)"
-        in section
-    )
+    low, high = "53.6% (heldout_friction, Mass at μ 0.2)", "97.3% (heldout_friction, Mass at μ 0.36)"
+    assert f"it ranges, on sim from {low} to {high}." in section
     assert "<th>mass 1.5 kg</th>" in section and '<td class="num">88.0 (4000)</td>' in section
     assert "<th>mass 1.2 kg</th>" in section and '<td class="num">14.8 (61)</td>' in section
     assert "10.0" not in section

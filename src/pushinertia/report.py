@@ -895,20 +895,26 @@ def _level_coverage(paths: dict[str, str]) -> str:
             + _table(header, body, numeric=[False] + [True] * len(levels))
             + "</details>"
         )
+
+    def where(r):
+        name, unit = LEVEL_NAMES.get(r["protocol"], ("level", ""))
+        return f"{r['protocol']}, {LABELS[r['parameter']]} at {name} {r['held_out']:.3g}{unit}"
+
+    ranges = []
     named = frame[frame["n_test"] >= MIN_NAMED_PUSHES]
-    sentence = ""
-    if len(named):
-        lo, hi = named.loc[named["coverage_pct"].idxmin()], named.loc[named["coverage_pct"].idxmax()]
-
-        def where(r):
-            name, unit = LEVEL_NAMES.get(r["protocol"], ("level", ""))
-            level = f"{name} {r['held_out']:.3g}{unit}"
-            return f"{r['dataset']}, {r['protocol']}, {LABELS[r['parameter']]} at {level}"
-
-        sentence = (
-            f" Over the levels with at least {MIN_NAMED_PUSHES} tested pushes it ranges from "
-            f"{lo['coverage_pct']:.1f}% ({where(lo)}) to {hi['coverage_pct']:.1f}% ({where(hi)})."
+    for dataset, part in named.groupby("dataset", sort=False):
+        lo, hi = part.loc[part["coverage_pct"].idxmin()], part.loc[part["coverage_pct"].idxmax()]
+        ranges.append(
+            f"{dataset} from {lo['coverage_pct']:.1f}% ({where(lo)}) to "
+            f"{hi['coverage_pct']:.1f}% ({where(hi)})"
         )
+    sentence = (
+        f" Over the levels with at least {MIN_NAMED_PUSHES} tested pushes it ranges, on "
+        + "; on ".join(ranges)
+        + "."
+        if ranges
+        else ""
+    )
     return (
         "<p>Coverage per held-out level: under heldout_friction and heldout_mass a fold's widths "
         "come from the other levels' residuals, most of them interpolations, so an extrapolated "
