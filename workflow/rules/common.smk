@@ -636,7 +636,7 @@ def benchmark_files():
     )
     files += expand("results/benchmarks/error_by_start/{dataset}.tsv", dataset=DATASETS)
     files += expand(
-        "results/benchmarks/coverage_by_{by}/{dataset}.tsv",
+        "results/benchmarks/coverage_by/{by}_{dataset}.tsv",
         by=COVERAGE_BY,
         dataset=DATASETS,
     )

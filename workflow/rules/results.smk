@@ -66,9 +66,9 @@ rule coverage_by:
     output:
         "results/tables/{dataset}_coverage_by_{by}.csv",
     log:
-        "results/logs/coverage_by_{by}/{dataset}.log",
+        "results/logs/coverage_by/{by}_{dataset}.log",
     benchmark:
-        "results/benchmarks/coverage_by_{by}/{dataset}.tsv"
+        "results/benchmarks/coverage_by/{by}_{dataset}.tsv"
     wildcard_constraints:
         by="|".join(COVERAGE_BY),
     conda:
