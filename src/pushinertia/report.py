@@ -802,16 +802,22 @@ def _coverage_targets(checks: pd.DataFrame, coverage: float = 0.9) -> str:
 MIN_NAMED_PUSHES = 100
 
 
+def _best_coverage(paths: dict[str, str]) -> pd.DataFrame:
+    """The rows of the best configuration at the lowest noise level of coverage tables
+    (stages.results.coverage_by), those with a coverage."""
+    frames = [pd.read_csv(p) for p in paths.values()]
+    frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if not len(frame):
+        return frame
+    frame = frame[(frame["configuration"] == "best") & frame["coverage_pct"].notna()]
+    return frame[frame["noise_level"] == frame["noise_level"].min()]
+
+
 def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
     """The best configuration's interval coverage per commanded pusher speed (a table per
     dataset: one row per protocol and output), with the sentence naming its extremes;
     groups: model.interval_groups, how the widths were set."""
-    frames = [pd.read_csv(p) for p in paths.values()]
-    frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
-    if not len(frame):
-        return ""
-    frame = frame[(frame["configuration"] == "best") & frame["coverage_pct"].notna()]
-    frame = frame[frame["noise_level"] == frame["noise_level"].min()]
+    frame = _best_coverage(paths)
     if not len(frame):
         return ""
     blocks = []
@@ -866,12 +872,7 @@ LEVEL_NAMES = {"heldout_friction": ("μ", ""), "heldout_mass": ("mass", " kg")}
 def _level_coverage(paths: dict[str, str]) -> str:
     """The best configuration's interval coverage per held-out level (heldout_friction,
     heldout_mass; a table per dataset and protocol), with the sentence naming its extremes."""
-    frames = [pd.read_csv(p) for p in paths.values()]
-    frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
-    if not len(frame):
-        return ""
-    frame = frame[(frame["configuration"] == "best") & frame["coverage_pct"].notna()]
-    frame = frame[frame["noise_level"] == frame["noise_level"].min()]
+    frame = _best_coverage(paths)
     if not len(frame):
         return ""
     blocks = []
