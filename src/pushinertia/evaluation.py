@@ -93,15 +93,18 @@ def design(features: pd.DataFrame, ids, columns: list[str]) -> np.ndarray:
     return feature_rows(features, ids)[columns].to_numpy(dtype=float)
 
 
-def _speeds(features: pd.DataFrame, ids, n_groups: int) -> np.ndarray | None:
-    """The group feature of the pushes `ids`, or None when one group is asked for."""
+def _speed_groups(features: pd.DataFrame, ids, n_groups: int) -> tuple[np.ndarray, np.ndarray]:
+    """(edges, group of each push) of up to n_groups groups of the pushes `ids` by the group
+    feature (protocols.group_edges); no edges and group 0 throughout for one group."""
     if n_groups <= 1:
-        return None
+        return np.zeros(0), np.zeros(len(ids), dtype=int)
     if GROUP_FEATURE not in features:
         raise ValueError(
             f"model.interval_groups {n_groups} needs the feature {GROUP_FEATURE}, which the features lack"
         )
-    return design(features, ids, [GROUP_FEATURE])[:, 0]
+    speeds = design(features, ids, [GROUP_FEATURE])[:, 0]
+    edges = group_edges(speeds, n_groups)
+    return edges, assign_groups(speeds, edges)
 
 
 def prediction_frame(ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame, groups=None) -> pd.DataFrame:
@@ -218,9 +221,7 @@ def train_bundle(
     oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed, extra)
     done = ~np.isnan(oof).any(axis=1)
     res = residuals(variant.parameters, Y[done], oof[done])
-    speeds = _speeds(features, ids, interval_groups)
-    edges = np.zeros(0) if speeds is None else group_edges(speeds[done], interval_groups)
-    groups = np.zeros(int(done.sum()), int) if speeds is None else assign_groups(speeds[done], edges)
+    edges, groups = _speed_groups(features, ids[done], interval_groups)
     widths = group_widths(res, groups, len(edges) + 1, coverage)
     rows = []
     for record in fits:
@@ -270,18 +271,8 @@ def heldout(
     oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed, _copies(copies, ids, columns))
     tested = role == "cv"
     res = residuals(variant.parameters, Y[tested], oof[tested])
-    speeds = _speeds(features, ids[tested], interval_groups)
-    groups = None if speeds is None else assign_groups(speeds, group_edges(speeds, interval_groups))
+    _, groups = _speed_groups(features, ids[tested], interval_groups)
     lo, hi = fold_intervals(variant.parameters, oof[tested], res, fold[tested], coverage, groups)
-    out = prediction_frame(
-        ids[tested],
-        variant.parameters,
-        Y[tested],
-        oof[tested],
-        lo,
-        hi,
-        pushes,
-        np.zeros(int(tested.sum()), int) if groups is None else groups,
-    )
+    out = prediction_frame(ids[tested], variant.parameters, Y[tested], oof[tested], lo, hi, pushes, groups)
     out.insert(1, "fold", fold[tested])
     return out, fits
