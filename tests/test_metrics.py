@@ -168,3 +168,17 @@ def test_a_bound_that_equals_the_truth_up_to_rounding_covers_it():
     assert summarize(preds, by=[]).set_index("parameter").at["mass", "coverage_pct"] == 100.0
     preds["lo_mass"] = gt * (1 + 1e-6)  # a real miss is still a miss
     assert summarize(preds, by=[]).set_index("parameter").at["mass", "coverage_pct"] == 0.0
+
+
+def test_the_chance_band_holds_95_percent_of_binomial_shares_and_narrows_with_n():
+    rng = np.random.default_rng(3)
+    widths = []
+    for n in (113, 1132, 35994):
+        lo, hi = metrics.chance_band(n, 0.9)
+        shares = 100 * rng.binomial(n, 0.9, size=20000) / n
+        inside = ((shares >= lo) & (shares <= hi)).mean()
+        assert 0.95 <= inside <= 0.975, (n, inside)
+        assert lo < 90 < hi
+        widths.append(hi - lo)
+    assert widths == sorted(widths, reverse=True)
+    assert np.isnan(metrics.chance_band(0, 0.9)).all()

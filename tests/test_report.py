@@ -342,8 +342,21 @@ def test_the_report_opens_with_the_summary_then_the_contents(tmp_path, inputs):
             f'<td class="num{" worse" if not 88 <= c <= 92 else ""}">{c:.1f}</td>'
             for c in part["coverage_pct"]
         ]
-        assert f'<td>{protocol}</td><td class="num">{part["n_test"].iloc[0]}</td>' + "".join(cells) in targets
+        n = part["n_test"].iloc[0]
+        lo, hi = metrics.chance_band(n, 0.9)
+        row = f'<td>{protocol}</td><td class="num">{n}</td><td class="num">{lo:.1f}–{hi:.1f}</td>'
+        assert row + "".join(cells) in targets
     assert "points over 80 pushes" in targets
+    # each miss is counted inside or outside the chance band of its test pushes
+    missed = table[~inside]
+    lo, hi = zip(*(metrics.chance_band(n, 0.9) for n in missed["n_test"]), strict=True)
+    by_chance = int(
+        missed["coverage_pct"]
+        .between(pd.Series(lo, index=missed.index), pd.Series(hi, index=missed.index))
+        .sum()
+    )
+    assert len(missed) and f"; {by_chance} of the {len(missed)} misses lie within the chance band" in summary
+    assert f"Here {by_chance} of the {len(missed)} misses lie inside." in targets
     # the intervals of each protocol and configuration: coverage and width per parameter
     assert "Mass coverage (%)" in body and "CoM y mean width (mm)" in body
     # ... and every column (bias, MAE) of the comparison behind a fold-out
@@ -605,3 +618,30 @@ def test_the_coverage_per_held_out_level_names_its_extremes():
     assert "<th>mass 1.2 kg</th>" in section and '<td class="num">14.8 (61)</td>' in section
     assert "10.0" not in section
     assert report._level_coverage({}) == ""
+
+
+def test_a_coverage_miss_is_told_apart_from_chance_by_its_test_pushes():
+    # 94.7 % over 113 pushes is inside what chance gives around 90 % (84.1-95.6); 87.2 % over
+    # 35,994 pushes is far outside it (89.7-90.3): only the second is the intervals' own miss
+    checks = pd.DataFrame(
+        {
+            "dataset": ["mcube", "sim", "sim"],
+            "protocol": ["paper", "heldout_friction", "heldout_friction"],
+            "noise_level": 0.05,
+            "parameter": ["inertia", "friction", "mass"],
+            "metric": "coverage_pct",
+            "target_min": 88.0,
+            "target": 92.0,
+            "measured": [94.7, 87.2, 90.0],
+            "met": [False, False, True],
+            "n_test": [113.0, 35994.0, 35994.0],
+        }
+    )
+    flagged = report._with_chance(checks, 0.9)
+    assert flagged["by_chance"].tolist() == [True, False, False]
+    assert flagged["chance_lo"].round(1).tolist() == [84.1, 89.7, 89.7]
+    html = report._coverage_targets(checks, 0.9)
+    assert "Here 1 of the 2 misses lie inside." in html
+    assert '<td>mcube</td><td>paper</td><td class="num">113</td><td class="num">84.1–95.6</td>' in html
+    # nominal 80 %: the band moves with the intervals' coverage, and 87.2 % is no longer chance's
+    assert report._with_chance(checks, 0.8)["by_chance"].tolist() == [False, False, False]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 #: parameter -> (push-store column, display unit, factor from SI to the display unit); the
 #: method's four, then the friction coefficient μ, an optional fifth output (model.friction_output)
@@ -61,6 +62,18 @@ def within(lo, truth, hi):
     up to rounding. A NaN bound is not inside."""
     tie = TIE_TOLERANCE * np.maximum(np.abs(truth), 1e-12)
     return (lo - tie <= truth) & (truth <= hi + tie)
+
+
+def chance_band(n, coverage: float, level: float = 0.95) -> tuple[float, float]:
+    """(lo, hi) %: the central `level` range of the share of n exchangeable pushes inside
+    intervals of exact coverage `coverage` (binomial quantiles). A coverage measured inside it
+    cannot be told from exact coverage on that many pushes."""
+    n = int(n)
+    if n <= 0:
+        return float("nan"), float("nan")
+    tail = (1 - level) / 2
+    lo, hi = stats.binom.ppf([tail, 1 - tail], n, coverage)
+    return 100 * float(lo) / n, 100 * float(hi) / n
 
 
 def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:

@@ -21,7 +21,7 @@ import pandas as pd
 import yaml
 
 from pushinertia import tables as tables_module
-from pushinertia.metrics import LABELS, LOG_SCALE, PARAMETERS, parameter_columns
+from pushinertia.metrics import LABELS, LOG_SCALE, PARAMETERS, chance_band, parameter_columns
 from pushinertia.model import linear_base_outputs
 from pushinertia.tables import HEADERS, comparison_with_paper, fixed2, format_value
 
@@ -716,10 +716,18 @@ def _summary_section(
         "training mean and shows what the estimators add beyond it."
     )
     parts.append(f"<p>{esc(text)}</p>")
+    nominal = float(config.get("model", {}).get("interval_coverage", 0.9))
     for label, part in _target_kinds(checks):
         met = int(part["met"].sum())
+        missed = _with_chance(part, nominal).query("~met") if label.startswith("Interval") else part[:0]
+        chance = (
+            f"; {int(missed['by_chance'].sum())} of the {len(missed)} misses lie within the "
+            "chance band of their test pushes"
+            if len(missed)
+            else ""
+        )
         parts.append(
-            f'<p class="{"" if met == len(part) else "warn"}">{label}: {met} of {len(part)} met '
+            f'<p class="{"" if met == len(part) else "warn"}">{label}: {met} of {len(part)} met{chance} '
             '(see <a href="#targets">Accuracy targets</a>).</p>'
         )
     checked = speed[speed["at_scale"]] if speed is not None and len(speed) else pd.DataFrame()
@@ -763,17 +771,38 @@ def _target_kinds(checks: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     return [(label, part) for label, part in kinds if len(part)]
 
 
+def _with_chance(checks: pd.DataFrame, coverage: float) -> pd.DataFrame:
+    """The coverage checks with chance_lo / chance_hi (metrics.chance_band of each row's test
+    pushes around the nominal coverage) and by_chance: missed, yet inside that band."""
+    out = checks.copy()
+    bands = [chance_band(n, coverage) if pd.notna(n) else (np.nan, np.nan) for n in out["n_test"]]
+    out["chance_lo"], out["chance_hi"] = [b[0] for b in bands], [b[1] for b in bands]
+    out["by_chance"] = ~out["met"].astype(bool) & out["measured"].between(out["chance_lo"], out["chance_hi"])
+    return out
+
+
 def _coverage_targets(checks: pd.DataFrame, coverage: float = 0.9) -> str:
-    """The coverage targets as one row per dataset and protocol, red where outside the band;
-    coverage: the intervals' nominal coverage (model.interval_coverage)."""
+    """The coverage targets as one row per dataset and protocol, red where outside the band,
+    with the band chance alone spans on the row's test pushes; coverage: the intervals'
+    nominal coverage (model.interval_coverage)."""
     band = f"{checks['target_min'].iloc[0]:g}–{checks['target'].iloc[0]:g}"
+    checks = _with_chance(checks, coverage)
     parameters = [p for p in PARAMETERS if p in set(checks["parameter"])]
-    header = ["Dataset", "Protocol", "Test pushes"] + [f"{LABELS[p]} (%)" for p in parameters]
+    header = ["Dataset", "Protocol", "Test pushes", "Chance, 95% (%)"] + [
+        f"{LABELS[p]} (%)" for p in parameters
+    ]
     body, classes = [], []
     for (dataset, protocol), part in checks.groupby(["dataset", "protocol"], sort=False):
         by = part.set_index("parameter")
         n = part["n_test"].max()
-        row, cls = [dataset, protocol, "" if pd.isna(n) else f"{int(n)}"], ["", "", ""]
+        lo, hi = part["chance_lo"].min(), part["chance_hi"].max()
+        row = [
+            dataset,
+            protocol,
+            "" if pd.isna(n) else f"{int(n)}",
+            "" if pd.isna(lo) else f"{lo:.1f}–{hi:.1f}",
+        ]
+        cls = ["", "", "", ""]
         for p in parameters:
             row.append(f"{by.at[p, 'measured']:.1f}" if p in by.index else "")
             cls.append("" if p not in by.index or by.at[p, "met"] else "worse")
@@ -781,10 +810,19 @@ def _coverage_targets(checks: pd.DataFrame, coverage: float = 0.9) -> str:
         classes.append(cls)
     n = checks["n_test"].dropna()
     var = coverage * (1 - coverage)
+    missed = checks[~checks["met"].astype(bool)]
     chance = (
         f" By chance alone a share of n pushes inside a {coverage:.0%} interval scatters by "
         f"√({var:.2g} / n): {100 * (var / n.max()) ** 0.5:.1f} points over {int(n.max())} pushes, "
-        f"{100 * (var / n.min()) ** 0.5:.1f} over {int(n.min())}."
+        f"{100 * (var / n.min()) ** 0.5:.1f} over {int(n.min())}; the chance column is the range "
+        f"that holds 95% of such shares (binomial). A miss inside its row's range cannot be told "
+        f"from exact {coverage:.0%} coverage on that many pushes; one outside it is the intervals' "
+        "own."
+        + (
+            f" Here {int(missed['by_chance'].sum())} of the {len(missed)} misses lie inside."
+            if len(missed)
+            else ""
+        )
         if len(n)
         else ""
     )
@@ -793,7 +831,7 @@ def _coverage_targets(checks: pd.DataFrame, coverage: float = 0.9) -> str:
         "protocol tests, "
         f"noise ±{float(checks['noise_level'].iloc[0]):.0%}; the target is {band}% for every output "
         f"(red: outside it).{chance}</p>"
-        + _table(header, body, numeric=[False, False] + [True] * (1 + len(parameters)), cell_classes=classes)
+        + _table(header, body, numeric=[False, False] + [True] * (2 + len(parameters)), cell_classes=classes)
     )
 
 
