@@ -645,3 +645,23 @@ def test_a_coverage_miss_is_told_apart_from_chance_by_its_test_pushes():
     assert '<td>mcube</td><td>paper</td><td class="num">113</td><td class="num">84.1–95.6</td>' in html
     # nominal 80 %: the band moves with the intervals' coverage, and 87.2 % is no longer chance's
     assert report._with_chance(checks, 0.8)["by_chance"].tolist() == [False, False, False]
+
+
+def test_the_paper_splits_coverage_is_pooled_over_its_extreme_and_other_mass_levels(tmp_path):
+    # 7 levels, the 2 lightest and 2 heaviest extreme: CoM x 80 % over 100 + 300 pushes there
+    # (85 % pooled), 90 % over the 100 at the others; mass even
+    rows = [(m, "com_x", n, c) for m, n, c in [(1, 100, 80), (2, 100, 85), (6, 100, 85), (7, 100, 90)]]
+    rows += [(m, "com_x", 100, 90) for m in (3, 4, 5)]
+    rows += [(m, "mass", 100, 90) for m in range(1, 8)]
+    frame = pd.DataFrame(rows, columns=["mass_kg", "parameter", "n_test", "coverage_pct"])
+    frame = frame.assign(protocol="paper", configuration="best", dataset="sim", noise_level=0.05)
+    worse = frame.assign(configuration="model", coverage_pct=10.0)
+    path = tmp_path / "sim_coverage_by_mass.csv"
+    pd.concat([frame, worse]).to_csv(path, index=False)
+    section = report._mass_coverage({"sim": str(path)}, 2)
+    assert "on sim 57% of its 700 test pushes lie at these levels (4 of 7)" in section
+    assert "CoM x is covered 85.0% there against 90.0% at the others" in section
+    assert '<td>CoM x</td><td class="num">85.0 (400)</td><td class="num">90.0 (300)</td>' in section
+    assert "10.0" not in section  # the best configuration's only
+    assert report._mass_coverage({"sim": str(path)}, 4) == ""  # too few levels for 4 + 4
+    assert report._mass_coverage({}, 2) == ""

@@ -315,3 +315,20 @@ def test_coverage_by_level_counts_each_held_out_levels_pushes_and_leaves_the_oth
     assert not len(pd.read_csv(out))  # no held-out level in the run: an empty table
     with pytest.raises(ValueError, match="coverage by 'surface'"):
         results_stages.coverage_by([str(path)], labels[:1], str(out), "surface")
+
+
+def test_coverage_by_mass_counts_the_paper_splits_pushes_per_mass_level_only(tmp_path):
+    frame = pd.read_csv(_prediction_csv(tmp_path / "p.csv", 0.05, [0.0] * 6, [0.0] * 6))
+    frame["mass_kg"] = [0.5, 0.5, 0.5, 2.0, 5.0, 5.0]
+    frame["lo_mass"], frame["hi_mass"] = [1.05, 0.9, 0.9, 0.9, 1.05, 0.9], 1.2  # truth 1.0
+    path = tmp_path / "best.csv"
+    frame.to_csv(path, index=False)
+    out = tmp_path / "coverage.csv"
+    labels = [{"protocol": p, "configuration": "best"} for p in ("heldout_mass", "paper")]
+    results_stages.coverage_by([str(path)] * 2, labels, str(out), "mass")
+    table = pd.read_csv(out).query("parameter == 'mass'").set_index("mass_kg")
+    assert set(table["protocol"]) == {"paper"}  # held-out levels have their own table
+    assert table["coverage_pct"].round(1).to_dict() == {0.5: 66.7, 2.0: 100.0, 5.0: 50.0}
+    assert table["n_test"].to_dict() == {0.5: 3, 2.0: 1, 5.0: 2}
+    results_stages.coverage_by([str(path)], labels[:1], str(out), "mass")
+    assert not len(pd.read_csv(out))  # no paper protocol in the run: an empty table

@@ -965,6 +965,52 @@ def _level_coverage(paths: dict[str, str]) -> str:
     )
 
 
+def _pooled(rows: pd.DataFrame) -> tuple[float, int]:
+    """(coverage %, n) of rows of a coverage table pooled over their groups."""
+    n = int(rows["n_test"].sum())
+    return (float((rows["coverage_pct"] * rows["n_test"]).sum() / n) if n else float("nan")), n
+
+
+def _mass_coverage(paths: dict[str, str], extreme_levels: int) -> str:
+    """The best configuration's interval coverage on the paper split's test pushes at its
+    `extreme_levels` lightest and heaviest mass levels (split.extreme_levels) and at the others:
+    the split over-represents the first, the calibration pushes hold them as the data do."""
+    frame = _best_coverage(paths)
+    if not len(frame):
+        return ""
+    body, sentences = [], []
+    for dataset, part in frame.groupby("dataset", sort=False):
+        levels = np.sort(part["mass_kg"].unique())
+        if len(levels) < 2 * extreme_levels + 1:
+            continue
+        extreme = part["mass_kg"].isin(np.r_[levels[:extreme_levels], levels[-extreme_levels:]])
+        pooled = []
+        for parameter, rows in part.groupby("parameter", sort=False):
+            (a, n_a), (b, n_b) = _pooled(rows[extreme[rows.index]]), _pooled(rows[~extreme[rows.index]])
+            pooled.append((parameter, a, b))
+            body.append([esc(dataset), LABELS[parameter], f"{a:.1f} ({n_a})", f"{b:.1f} ({n_b})"])
+        share = 100 * n_a / (n_a + n_b)
+        worst = min(pooled, key=lambda r: r[1] - r[2])
+        sentences.append(
+            f"on {dataset} {share:.0f}% of its {n_a + n_b} test pushes lie at these levels "
+            f"({2 * extreme_levels} of {len(levels)}), and {LABELS[worst[0]]} is covered "
+            f"{worst[1]:.1f}% there against {worst[2]:.1f}% at the others"
+        )
+    if not body:
+        return ""
+    header = ["Dataset", "Output", "Extreme levels (%, pushes)", "Other levels (%, pushes)"]
+    return (
+        f"<p>Coverage on the paper split by mass level: its test set over-represents the "
+        f"{extreme_levels} lightest and {extreme_levels} heaviest mass levels (split.extreme_levels), "
+        "while the widths are set on cross-validation pushes spread over the levels as the data "
+        "are; where those levels' residuals are larger than the rest's, the test set's coverage "
+        "falls below the nominal with them. The largest gap: "
+        + "; ".join(sentences)
+        + ".</p><details><summary>Coverage (%) on the paper split's test pushes by mass level, best "
+        "configuration</summary>" + _table(header, body, numeric=[False, False, True, True]) + "</details>"
+    )
+
+
 def _targets_section(checks: pd.DataFrame, coverage: float = 0.9) -> str:
     parts = ['<h2 id="targets">Accuracy targets</h2>']
     if not len(checks):
@@ -1190,6 +1236,7 @@ def build_report(
         _targets_section(checks, nominal)
         + _speed_coverage(coverage_by.get("speed", {}), groups)
         + _level_coverage(coverage_by.get("level", {}))
+        + _mass_coverage(coverage_by.get("mass", {}), int(config.get("split", {}).get("extreme_levels", 3)))
     )
     body += [
         _comparison_section(name, frame, paper, anchor, nominal)

@@ -466,12 +466,12 @@ def protocol_labels(wildcards):
 
 
 # what the intervals' coverage is tabled by (rule coverage_by; stages.results.COVERAGE_BY)
-COVERAGE_BY = ["speed", "level"]
+COVERAGE_BY = ["speed", "level", "mass"]
 
 
 def coverage_by_tables():
-    """ "speed" / "level" -> dataset -> its protocols' interval coverage per commanded pusher
-    speed / per held-out level, for the report."""
+    """ "speed" / "level" / "mass" -> dataset -> its protocols' interval coverage per commanded
+    pusher speed / per held-out level / per mass level of the paper split, for the report."""
     return {
         by: {d: f"results/tables/{d}_coverage_by_{by}.csv" for d in DATASETS}
         for by in COVERAGE_BY

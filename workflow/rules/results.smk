@@ -58,8 +58,8 @@ rule comparison_table:
         "../scripts/comparison_table.py"
 
 
-# the intervals' coverage per commanded speed, or per held-out level of heldout_friction and
-# heldout_mass (stages.results.coverage_by)
+# the intervals' coverage per commanded speed, per held-out level of heldout_friction and
+# heldout_mass, or per mass level of the paper split (stages.results.coverage_by)
 rule coverage_by:
     input:
         predictions=protocol_predictions,

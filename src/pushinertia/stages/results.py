@@ -43,19 +43,23 @@ def comparison_table(
 HELD_OUT_LEVEL = {"heldout_friction": "friction", "heldout_mass": "mass_kg"}
 
 #: what rule coverage_by groups the intervals' coverage by ({by} wildcard) -> prediction column
-COVERAGE_BY = {"speed": "speed_mps", "level": "held_out"}
+COVERAGE_BY = {"speed": "speed_mps", "level": "held_out", "mass": "mass_kg"}
 
 
 def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by: str) -> None:
     """The protocols' interval coverage (%), mean width and n_test per commanded pusher speed
-    (by "speed": the widths are set per measured-speed group, bench/interval_groups.py), or per
+    (by "speed": the widths are set per measured-speed group, bench/interval_groups.py), per
     held-out level of heldout_friction and heldout_mass (by "level", column held_out: there a
     fold's widths come from the other levels' residuals, mostly interpolations, which can
-    understate an extrapolated level's)."""
+    understate an extrapolated level's), or per mass level of the paper protocol's test pushes
+    (by "mass": split.split_pushes draws them unevenly over the levels, the calibration pushes
+    evenly)."""
     if by not in COVERAGE_BY:
         raise ValueError(f"coverage by {by!r}: known {sorted(COVERAGE_BY)}")
     frames, kept = [], []
     for path, label in zip(prediction_csvs, labels, strict=True):
+        if by == "mass" and label.get("protocol") != "paper":
+            continue
         frame = _predictions([path])
         if by == "level":
             column = HELD_OUT_LEVEL.get(label.get("protocol"))
@@ -67,7 +71,7 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
     keys = [k for k in ("protocol", "configuration") if any(k in label for label in kept)]
     columns = [*keys, "dataset", "noise_level", COVERAGE_BY[by], "parameter", "n_test", "coverage_pct"]
     columns += ["mean_width"]
-    if not frames:  # no held-out level among this run's protocols
+    if not frames:  # no held-out level (or no paper protocol) among this run's protocols
         pd.DataFrame(columns=columns).to_csv(out_csv, index=False)
         return
     table = tables.labelled_summary(frames, kept, by=["dataset", "noise_level", COVERAGE_BY[by]])
