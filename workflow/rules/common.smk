@@ -471,7 +471,7 @@ COVERAGE_BY = ["speed", "level", "mass"]
 
 def coverage_by_tables():
     """ "speed" / "level" / "mass" -> dataset -> its protocols' interval coverage per commanded
-    pusher speed / per held-out level / per mass level of the paper split, for the report."""
+    pusher speed / held-out level / mass level of the paper split, for the report."""
     return {
         by: {d: f"results/tables/{d}_coverage_by_{by}.csv" for d in DATASETS}
         for by in COVERAGE_BY
