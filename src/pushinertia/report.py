@@ -1170,8 +1170,9 @@ def build_report(
     extra_tables : heading -> CSV shown as is (numbers formatted).
     comparison_tables : heading -> comparison CSV (protocols, learners, ablation); the
         headings containing "Protocols" feed the summary.
-    coverage_by : "speed" / "level" -> dataset -> its protocols' coverage per commanded pusher
-        speed / per held-out level (stages.results.coverage_by), shown under the coverage
+    coverage_by : "speed" / "level" / "mass" -> dataset -> its protocols' coverage per
+        commanded pusher speed / held-out level / the paper split's mass level
+        (stages.results.coverage_by), shown under the coverage
         targets.
     summary_figure : the opening figure (PNG).
     targets_csv : resources/accuracy_targets.csv, checked against the best configuration.
