@@ -1003,8 +1003,8 @@ def _mass_coverage(paths: dict[str, str], extreme_levels: int) -> str:
         f"<p>Coverage on the paper split by mass level: its test set over-represents the "
         f"{extreme_levels} lightest and {extreme_levels} heaviest mass levels (split.extreme_levels), "
         "while the widths are set on cross-validation pushes spread over the levels as the data "
-        "are; where those levels' residuals are larger than the rest's, the test set's coverage "
-        "falls below the nominal with them. The largest gap: "
+        "are (less the test set); where those levels' residuals differ from the rest's, the test "
+        "set's coverage departs from the nominal with them. The largest shortfall at those levels: "
         + "; ".join(sentences)
         + ".</p><details><summary>Coverage (%) on the paper split's test pushes by mass level, best "
         "configuration</summary>" + _table(header, body, numeric=[False, False, True, True]) + "</details>"

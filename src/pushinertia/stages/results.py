@@ -52,8 +52,8 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
     held-out level of heldout_friction and heldout_mass (by "level", column held_out: there a
     fold's widths come from the other levels' residuals, mostly interpolations, which can
     understate an extrapolated level's), or per mass level of the paper protocol's test pushes
-    (by "mass": split.split_pushes draws them unevenly over the levels, the calibration pushes
-    evenly)."""
+    (by "mass": split.split_pushes over-represents the extreme levels in them, while the
+    calibration pushes hold the levels as the data do, less the test set)."""
     if by not in COVERAGE_BY:
         raise ValueError(f"coverage by {by!r}: known {sorted(COVERAGE_BY)}")
     frames, kept = [], []
