@@ -719,7 +719,8 @@ def _summary_section(
     nominal = float(config.get("model", {}).get("interval_coverage", 0.9))
     for label, part in _target_kinds(checks):
         met = int(part["met"].sum())
-        missed = _with_chance(part, nominal).query("~met") if label.startswith("Interval") else part[:0]
+        coverage = (part["metric"] == "coverage_pct").all()
+        missed = _with_chance(part, nominal).query("~met") if coverage else part[:0]
         chance = (
             f"; {int(missed['by_chance'].sum())} of the {len(missed)} misses lie within the "
             "chance band of their test pushes"
@@ -851,6 +852,15 @@ def _best_coverage(paths: dict[str, str]) -> pd.DataFrame:
     return frame[frame["noise_level"] == frame["noise_level"].min()]
 
 
+def _coverage_cells(rows: pd.DataFrame, column: str, values) -> list[str]:
+    """ "coverage (tested pushes)" of coverage-table rows at each of `values` of `column`,
+    "" where none."""
+    by = rows.set_index(column)
+    return [
+        f"{by.at[v, 'coverage_pct']:.1f} ({int(by.at[v, 'n_test'])})" if v in by.index else "" for v in values
+    ]
+
+
 def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
     """The best configuration's interval coverage per commanded pusher speed (a table per
     dataset: one row per protocol and output), with the sentence naming its extremes;
@@ -863,12 +873,7 @@ def _speed_coverage(paths: dict[str, str], groups: int = 1) -> str:
         speeds = sorted(of_dataset["speed_mps"].unique())
         body = []
         for (protocol, parameter), part in of_dataset.groupby(["protocol", "parameter"], sort=False):
-            by = part.set_index("speed_mps")
-            cells = [
-                f"{by.at[s, 'coverage_pct']:.1f} ({int(by.at[s, 'n_test'])})" if s in by.index else ""
-                for s in speeds
-            ]
-            body.append([protocol, LABELS[parameter], *cells])
+            body.append([protocol, LABELS[parameter], *_coverage_cells(part, "speed_mps", speeds)])
         header = ["Protocol", "Output"] + [f"{s:g} m/s" for s in speeds]
         blocks.append(
             f"<details><summary>Coverage (%) per speed, {esc(dataset)}, best configuration "
@@ -919,14 +924,7 @@ def _level_coverage(paths: dict[str, str]) -> str:
         levels = sorted(part["held_out"].unique())
         body = []
         for parameter, rows in part.groupby("parameter", sort=False):
-            by = rows.set_index("held_out")
-            body.append(
-                [LABELS[parameter]]
-                + [
-                    f"{by.at[v, 'coverage_pct']:.1f} ({int(by.at[v, 'n_test'])})" if v in by.index else ""
-                    for v in levels
-                ]
-            )
+            body.append([LABELS[parameter], *_coverage_cells(rows, "held_out", levels)])
         header = ["Output"] + [f"{name} {v:.3g}{unit}" for v in levels]
         blocks.append(
             f"<details><summary>Coverage (%) per held-out level, {esc(dataset)}, {esc(protocol)}, "
@@ -983,10 +981,12 @@ def _mass_coverage(paths: dict[str, str], extreme_levels: int) -> str:
         levels = np.sort(part["mass_kg"].unique())
         if len(levels) < 2 * extreme_levels + 1:
             continue
-        extreme = part["mass_kg"].isin(np.r_[levels[:extreme_levels], levels[-extreme_levels:]])
+        part = part.assign(
+            extreme=part["mass_kg"].isin(np.r_[levels[:extreme_levels], levels[-extreme_levels:]])
+        )
         pooled = []
         for parameter, rows in part.groupby("parameter", sort=False):
-            (a, n_a), (b, n_b) = _pooled(rows[extreme[rows.index]]), _pooled(rows[~extreme[rows.index]])
+            (a, n_a), (b, n_b) = _pooled(rows[rows["extreme"]]), _pooled(rows[~rows["extreme"]])
             pooled.append((parameter, a, b))
             body.append([esc(dataset), LABELS[parameter], f"{a:.1f} ({n_a})", f"{b:.1f} ({n_b})"])
         share = 100 * n_a / (n_a + n_b)
