@@ -1,6 +1,6 @@
 # Paper-scale default: 20 x 6 x 3 = 360 cubes, 5 x 5 x 4 = 100 profiles, 36,000 pushes.
 # Every key is documented in config/README.md and typed in workflow/schemas/config.schema.yaml.
-datasets: [sim, mcube]
+datasets: [sim, mcube, mcube_real_sample]
 seed: 20190701
 
 cube_grid:
@@ -110,6 +110,11 @@ mcube:
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
   max_contact_gap_m: 0.005
+
+# dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
+# a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or
+# another real copy in the dataset's layout
+mcube_real_sample: {source: path, root: resources/mcube_real_sample, shards: 1}
 
 # rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
 predict: {}

@@ -2,7 +2,7 @@
 # 3 minutes on 2 cores. Same keys as config/config.yaml (the schema requires all of them);
 # values not mentioned in config/README.md's test notes are the paper-scale defaults.
 # Run: snakemake --cores 2 --configfile config/test.yaml
-datasets: [sim, mcube]
+datasets: [sim, mcube, mcube_real_sample]
 seed: 20190701
 
 cube_grid:
@@ -108,6 +108,11 @@ mcube:
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
   max_contact_gap_m: 0.005
+
+# dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
+# a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or
+# another real copy in the dataset's layout
+mcube_real_sample: {source: path, root: resources/mcube_real_sample, shards: 1}
 
 # rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
 predict: {}

@@ -122,3 +122,16 @@ def test_the_shipped_sheet_meets_its_schema_and_a_stand_in_needs_its_settings():
     assert all(not _sheet_errors(row) for row in rows)
     plates = next(row for row in rows if row["reader"] == "mcube" and not row["source_config"])
     assert _sheet_errors(plates | {"standin_config": ""}) == ["'' should be non-empty"]
+
+
+def test_a_test_only_dataset_is_a_real_copy_without_a_table_of_its_own():
+    """A row with no trains_on (real recordings only cross-tests predict) needs a reader and
+    a source_config (the copy's root) and has no results table; a trained row needs one."""
+    rows = _sheet_rows()
+    real = next(row for row in rows if not row["trains_on"])
+    assert real["dataset"] == "mcube_real_sample" and not _sheet_errors(real)
+    assert _sheet_errors(real | {"source_config": ""}) == ["'' should be non-empty"]
+    assert _sheet_errors(real | {"reader": ""}) == ["'' should be non-empty"]
+    assert _sheet_errors(real | {"table": "real"}) == ["'' was expected"]
+    trained = next(row for row in rows if row["dataset"] == "sim")
+    assert _sheet_errors(trained | {"table": ""}) == ["'' should be non-empty"]

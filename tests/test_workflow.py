@@ -346,6 +346,51 @@ def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube
         assert len(pd.read_csv(tiny_run / path)) == 2 * 2 * 5
 
 
+def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trains_on_none(tiny_run):
+    """Dataset mcube_real_sample: the real recordings are read, never trained on, and every
+    training set's configurations and constant guess predict each usable push as recorded."""
+    status = pd.read_csv(tiny_run / "results/mcube_real_sample/status.csv")
+    usable = int(status.loc[status["status"] == "ok", "n_pushes"].sum())
+    assert int(status["n_pushes"].sum()) == 58 and usable > 0
+    assert (tiny_run / "results/features/mcube_real_sample/noise0.h5").is_file()
+    assert not (tiny_run / "results/models/mcube_real_sample").exists()
+    assert not (tiny_run / "results/mcube_real_sample/split.csv").exists()
+    check = pd.read_csv(tiny_run / "results/checks/sim_to_real.csv")
+    rows = check[check["parameter"] != "files"]
+    pairs = set(zip(rows["trains_on"], rows["configuration"], strict=True))
+    assert pairs == {(d, c) for d in ("sim", "mcube") for c in ("model", "best", "baseline")}
+    assert set(rows["n_test"]) == {usable} and set(check["n_files"]) == {58}
+    predicted = pd.read_csv(tiny_run / "results/evaluations/sim_to_mcube_real_sample/best/noise0.05.csv")
+    assert len(predicted) == usable and set(predicted["dataset"]) == {"sim→mcube_real_sample"}
+    for table in ("real_sim", "real_mcube"):
+        assert set(pd.read_csv(tiny_run / f"results/tables/{table}.csv")["configuration"]) == {
+            "model",
+            "best",
+            "baseline",
+        }
+    page = (tiny_run / "results/report.html").read_text()
+    summary = page[page.index('id="summary"') : page.index("<h2>Contents</h2>")]
+    assert summary.index("Sim → real: mcube_real_sample") < summary.index("<h3>Dataset sim</h3>")
+    assert "Dataset mcube — the M-Cube stand-in" in summary
+    assert "Table II (mcube, the M-Cube stand-in)" in page
+
+
+def test_a_missing_real_copy_or_only_real_datasets_stop_the_run_naming_the_key(tmp_path):
+    work = copy_workflow(tmp_path)
+    (work / "gone.yaml").write_text(f"mcube_real_sample: {{root: {tmp_path / 'nowhere'}}}\n")
+    (work / "alone.yaml").write_text("datasets: [mcube_real_sample]\n")
+    said = {}
+    for overlay in ("gone", "alone"):
+        dry = _snakemake(
+            "-n", "--cores", "1", "--configfile", "config/test.yaml", f"{overlay}.yaml", cwd=work
+        )
+        said[overlay] = (dry.returncode, dry.stdout + dry.stderr)
+    rc, text = said["gone"]
+    assert rc != 0 and "config key mcube_real_sample.root" in text and "is not a directory" in text
+    rc, text = said["alone"]
+    assert rc != 0 and "['mcube_real_sample'] are only tested on" in text
+
+
 def test_tiny_run_mcube_stand_in_is_in_the_real_layout_and_every_file_is_accounted_for(tiny_run):
     from pushinertia.mcube import files
 

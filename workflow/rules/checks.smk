@@ -166,3 +166,34 @@ rule cv_summary:
         runtime=5,
     script:
         "../scripts/cv_summary.py"
+
+
+rule sim_to_real:
+    input:
+        predictions=sim_to_real_predictions(),
+        status=expand("results/{dataset}/status.csv", dataset=TESTED_ONLY),
+        skipped=expand("results/{dataset}/skipped_counts.csv", dataset=TESTED_ONLY),
+        targets="resources/transfer_targets.csv",
+    output:
+        report(
+            "results/checks/sim_to_real.csv",
+            caption="../report/sim_to_real.rst",
+            category="Checks",
+            labels={"check": "sim → real"},
+        ),
+    log:
+        "results/logs/sim_to_real/sim_to_real.log",
+    benchmark:
+        "results/benchmarks/sim_to_real/sim_to_real.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        labels=sim_to_real_labels(),
+        tests_on=TESTED_ONLY,
+        coverage=MODEL["interval_coverage"],
+    script:
+        "../scripts/sim_to_real.py"

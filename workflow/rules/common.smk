@@ -49,21 +49,35 @@ validate(SHEET, schema=str(SCHEMA_FILE.parent / "datasets.schema.yaml"))
 SHEET = SHEET.set_index("dataset")
 DATASETS = config["datasets"]
 for _dataset in DATASETS:
-    if _dataset not in SHEET.index or SHEET.at[_dataset, "trains_on"] != _dataset:
+    if _dataset not in SHEET.index or SHEET.at[_dataset, "trains_on"] not in (
+        _dataset,
+        "",
+    ):
         raise ValueError(
             f"config key datasets: {_dataset!r} has no row in {SHEET_FILE}"
         )
-# prediction sets: every dataset, and each cross-test whose two datasets both run
+# the datasets models train on, and the test-only ones (real recordings no model trains on,
+# which only cross-tests predict: the sheet's empty trains_on)
+TRAINED = [d for d in DATASETS if SHEET.at[d, "trains_on"] == d]
+TESTED_ONLY = [d for d in DATASETS if not SHEET.at[d, "trains_on"]]
+if TESTED_ONLY and not TRAINED:
+    raise ValueError(
+        f"config key datasets: {TESTED_ONLY} are only tested on; list a dataset to train on"
+    )
+# prediction sets: every trained dataset, and each cross-test whose two datasets both run
 PREDICTED = [
     d
     for d in SHEET.index
-    if d in DATASETS
+    if d in TRAINED
     or (
-        SHEET.at[d, "trains_on"] != d
-        and {SHEET.at[d, "trains_on"], SHEET.at[d, "tests_on"]} <= set(DATASETS)
+        d not in DATASETS
+        and SHEET.at[d, "trains_on"] in TRAINED
+        and SHEET.at[d, "tests_on"] in DATASETS
     )
 ]
 CROSS = [d for d in PREDICTED if d not in DATASETS]
+# the cross-tests on real recordings (a test-only dataset): sim → real
+REAL_CROSS = [d for d in CROSS if SHEET.at[d, "tests_on"] in TESTED_ONLY]
 # the simulated datasets (the cube grid pushed in an engine: the sheet's engine column, where
 # "config" means simulate.engine)
 SIMULATED = [d for d in DATASETS if SHEET.at[d, "engine"]]
@@ -72,6 +86,19 @@ MCUBE_FORMAT = [d for d in DATASETS if SHEET.at[d, "reader"] == "mcube"]
 # the M-Cube-format datasets that can be a real copy (a source_config section): the report's
 # M-Cube section shows the first, and says whether it was the real data or its stand-in
 REAL_CAPABLE = [d for d in MCUBE_FORMAT if SHEET.at[d, "source_config"]]
+# a real copy must be there before any job starts (mcube has its own check above)
+for _dataset in REAL_CAPABLE:
+    _section = SHEET.at[_dataset, "source_config"]
+    _copy = config[_section]
+    if (
+        _section != "mcube"
+        and _copy["source"] == "path"
+        and not Path(_copy["root"]).is_dir()
+    ):
+        raise ValueError(
+            f"config key {_section}.root: {_copy['root']} is not a directory "
+            f"(dataset {_dataset})"
+        )
 
 
 def rate_key(dataset):
@@ -108,6 +135,8 @@ for _key in sorted({rate_key(d) for d in DATASETS}):
             f"signals.savgol_polyorder {_SIGNALS['savgol_polyorder']}"
         )
 NOISE = [f"{level:g}" for level in config["noise"]["levels"]]
+# the noise level of real recordings' features: none added to what their sensors measured
+RECORDED_NOISE = "0"
 
 MODEL = config["model"]
 COMPARE = config["compare"]
@@ -280,14 +309,12 @@ wildcard_constraints:
         + [f"features_{name}" for name in FEATURE_SETS]
     ),
     comparison="protocols|learners|ablation",
-    table="|".join(SHEET["table"]),
+    table="|".join(t for t in SHEET["table"] if t),
     figure="|".join(f for f in SHEET["figure"] if f),
 
 
 scattergather:
     shard=config["simulate"]["shards"],
-    # M-Cube ingest jobs; 44, the default, is one per surface × shape
-    mcube=config["mcube"]["shards"],
 
 
 def shard_index(wildcards):
@@ -331,8 +358,33 @@ def mcube_ingest_settings():
     }
 
 
+def mcube_shards_of(mset):
+    """An M-Cube-format dataset's ingest jobs: its source_config section's shards (a real
+    sample's few files in one job), else mcube.shards (44: one per surface × shape)."""
+    section = sheet(mset, "source_config")
+    return (config[section] if section else MCUBE).get("shards", MCUBE["shards"])
+
+
+def mcube_shards(wildcards):
+    return mcube_shards_of(wildcards.mset)
+
+
+def mcube_scatter_items(mset):
+    n = mcube_shards_of(mset)
+    return [f"{k}-of-{n}" for k in range(1, n + 1)]
+
+
 def mcube_shard_files(kind, ext):
-    return gather.mcube(f"results/{{{{mset}}}}/shards/{{scatteritem}}_{kind}.{ext}")
+    """The ingest shards' files of one kind, for rule mcube_merge (Snakemake's scattergather
+    takes one count for every dataset; these take each dataset's own)."""
+
+    def files(wildcards):
+        return expand(
+            f"results/{wildcards.mset}/shards/{{item}}_{kind}.{ext}",
+            item=mcube_scatter_items(wildcards.mset),
+        )
+
+    return files
 
 
 def standin_pushes_of(dataset):
@@ -407,7 +459,21 @@ def cross_model(wildcards):
 
 
 def cross_features(wildcards):
-    return f"results/features/{sheet(wildcards.cross, 'tests_on')}/noise{wildcards.noise}.h5"
+    """The tested pushes' features: at the model's noise level, but real recordings as
+    recorded (RECORDED_NOISE: their sensors' own noise, none added)."""
+    dataset = sheet(wildcards.cross, "tests_on")
+    noise = RECORDED_NOISE if dataset in TESTED_ONLY else wildcards.noise
+    return f"results/features/{dataset}/noise{noise}.h5"
+
+
+def cross_entries(cross):
+    """(variant, noise) of a cross-test's predictions: the headline configurations at every
+    noise level; on real recordings also the constant guess (the training mean) at the
+    comparisons' levels, which says what the estimators add beyond it."""
+    entries = [(v, n) for v in CONFIGURATIONS for n in NOISE]
+    if cross in REAL_CROSS:
+        entries += [("baseline", n) for n in COMPARE_NOISE]
+    return entries
 
 
 def cross_pushes(wildcards):
@@ -418,12 +484,16 @@ def cross_pushes(wildcards):
 
 
 def table_entries(table):
-    """(predictions file, labels) of Table I / II / a cross-test: model and best per level."""
+    """(predictions file, labels) of Table I / II / a cross-test: model and best per level
+    (and a real cross-test's constant guess, cross_entries)."""
     dataset = dataset_of("table", table)
+    if dataset in CROSS:
+        entries = cross_entries(dataset)
+    else:
+        entries = [(v, n) for v in CONFIGURATIONS for n in NOISE]
     return [
         (predictions(dataset, variant, noise), {"configuration": variant})
-        for variant in CONFIGURATIONS
-        for noise in NOISE
+        for variant, noise in entries
     ]
 
 
@@ -497,7 +567,7 @@ def coverage_tables(wildcards):
     coverage_summary."""
     return expand(
         "results/tables/{dataset}_coverage_by_{by}.csv",
-        dataset=DATASETS,
+        dataset=TRAINED,
         by=wildcards.by,
     )
 
@@ -557,7 +627,7 @@ def comparison_tables():
             "path": f"results/tables/{d}_{c}.csv",
             "comparison": c,
         }
-        for d in DATASETS
+        for d in TRAINED
         for c in COMPARISONS
     ]
 
@@ -573,12 +643,23 @@ def report_tables():
     """Table I / II / the cross-tests, for the report: heading, path and the paper's table."""
     return [
         {
-            "heading": f"{sheet(d, 'title')} ({d})",
+            "heading": f"{sheet(d, 'title')} ({d}{standin_label(d)})",
             "path": f"results/tables/{sheet(d, 'table')}.csv",
             "paper_table": paper_table(d),
         }
         for d in PREDICTED
     ]
+
+
+def standin_label(dataset):
+    """', the stand-in' for a dataset or cross-test that predicts a stand-in's simulated
+    pushes in a real dataset's format, so that no heading passes them for real ones."""
+    tested = sheet(dataset, "tests_on")
+    return (
+        ", the M-Cube stand-in"
+        if tested in REAL_CAPABLE and mcube_synthetic(tested)
+        else ""
+    )
 
 
 def report_table_files():
@@ -597,7 +678,7 @@ def report_figures():
         "b": "mean |APD| across the test masses",
     }
     out = {}
-    for dataset in DATASETS:
+    for dataset in TRAINED:
         figure = sheet(dataset, "figure")
         for noise in NOISE:
             for panel in "ab":
@@ -609,7 +690,7 @@ def report_figures():
 def evaluation_keys():
     """(dataset, protocol, variant, noise) of every evaluation the default targets run."""
     keys = set()
-    for dataset in DATASETS:
+    for dataset in TRAINED:
         for comparison in COMPARISONS:
             for path, _ in comparison_entries(dataset, comparison):
                 keys.add(
@@ -640,7 +721,8 @@ def benchmark_files():
             _benchmarks("simulate", simset=simset, scatteritem="{scatteritem}")[0]
         )
         files += _benchmarks("merge_shards", simset=simset)
-    files += _benchmarks("features", dataset=DATASETS, noise=NOISE)
+    files += _benchmarks("features", dataset=TRAINED, noise=NOISE)
+    files += _benchmarks("features", dataset=TESTED_ONLY, noise=RECORDED_NOISE)
     keys = evaluation_keys()
     files += feature_draws_benchmarks(keys)
     for d, p, v, n in keys:
@@ -654,22 +736,26 @@ def benchmark_files():
             for path in _benchmarks("train", dataset=d, variant=v, noise=n)
         }
     )
-    files += _benchmarks("split", dataset=DATASETS)
+    files += _benchmarks("split", dataset=TRAINED)
     files += _benchmarks(
-        "protocol_folds", dataset=DATASETS, protocol=sorted(set(PROTOCOLS) | {"paper"})
+        "protocol_folds", dataset=TRAINED, protocol=sorted(set(PROTOCOLS) | {"paper"})
     )
     files += _benchmarks("push_status", dataset=DATASETS)
     files += _benchmarks("results_table", table=[sheet(d, "table") for d in PREDICTED])
-    files += _benchmarks("comparison_table", dataset=DATASETS, comparison=COMPARISONS)
+    files += _benchmarks("comparison_table", dataset=TRAINED, comparison=COMPARISONS)
     for mset in MCUBE_FORMAT:
         if mcube_synthetic(mset):
             files += _benchmarks("mcube_synthesize", mset=mset)
         files += mcube_ingest_benchmarks(mset)
         files += _benchmarks("mcube_merge", mset=mset)
-    files += _benchmarks("cross_test", cross=CROSS, variant=CONFIGURATIONS, noise=NOISE)
-    files += _benchmarks("error_by_start", dataset=DATASETS)
-    files += _benchmarks("coverage_by", by=COVERAGE_BY, dataset=DATASETS)
-    for dataset in DATASETS:
+    for cross in CROSS:
+        for variant, noise in cross_entries(cross):
+            files += _benchmarks(
+                "cross_test", cross=cross, variant=variant, noise=noise
+            )
+    files += _benchmarks("error_by_start", dataset=TRAINED)
+    files += _benchmarks("coverage_by", by=COVERAGE_BY, dataset=TRAINED)
+    for dataset in TRAINED:
         for name in ("figure_by_group", "figure_by_mass"):
             files += _benchmarks(name, figure=sheet(dataset, "figure"), noise=NOISE)
     files += _benchmarks("figure_summary")
@@ -678,9 +764,7 @@ def benchmark_files():
 
 def mcube_ingest_benchmarks(mset):
     """The benchmarks of an M-Cube-format dataset's ingest jobs, one per scatter item."""
-    return gather.mcube(
-        _benchmarks("mcube_ingest", mset=mset, scatteritem="{scatteritem}")[0]
-    )
+    return _benchmarks("mcube_ingest", mset=mset, scatteritem=mcube_scatter_items(mset))
 
 
 def ingest_benchmarks(wildcards):
@@ -695,7 +779,7 @@ def final_outputs():
             table=sheet(dataset, "table"),
             ext=["csv", "md", "tex"],
         )
-    for dataset in DATASETS:
+    for dataset in TRAINED:
         outputs += [f"results/tables/{dataset}_com_y_by_start.csv"]
         outputs += expand(
             "results/tables/{dataset}_coverage_by_{by}.csv",
@@ -726,21 +810,21 @@ def status_files():
 def cv_files():
     return expand(
         "results/cv/{dataset}/{variant}/noise{noise}.csv",
-        dataset=DATASETS,
+        dataset=TRAINED,
         variant=CONFIGURATIONS,
         noise=NOISE,
     )
 
 
 def protocol_tables():
-    return expand("results/tables/{dataset}_protocols.csv", dataset=DATASETS)
+    return expand("results/tables/{dataset}_protocols.csv", dataset=TRAINED)
 
 
 def extra_tables():
     """Extra report tables: the CoM-y error by start point, and the skipped M-Cube files."""
     tables = {
         f"CoM y error by start point ({dataset})": f"results/tables/{dataset}_com_y_by_start.csv"
-        for dataset in DATASETS
+        for dataset in TRAINED
     }
     for dataset in REAL_CAPABLE:
         tables[f"M-Cube files skipped, by reason ({dataset})"] = (
@@ -807,7 +891,13 @@ def report_notes():
     notes = []
     stand_ins = [d for d in REAL_CAPABLE if mcube_synthetic(d)]
     for dataset in REAL_CAPABLE:
-        if dataset in stand_ins:
+        if dataset in TESTED_ONLY:
+            notes.append(
+                f"{dataset}: real M-Cube recordings at {mcube_root(dataset)}, which no model "
+                "trains on: every estimator trained on a simulated dataset predicts each of "
+                "its usable pushes as recorded (no noise added), the sim → real table."
+            )
+        elif dataset in stand_ins:
             notes.append(
                 f"The M-Cube section ({dataset}) used the STAND-IN, not the real dataset: "
                 f"{standin_pushes_of(dataset)} pushes simulated in {standin_engine_of(dataset)} "
@@ -848,6 +938,38 @@ def headline_variants():
     return {name: variant_spec(name) for name in HEADLINE}
 
 
+def sim_to_real_entries():
+    """(predictions, labels) of the sim → real check: each real cross-test's configurations
+    and constant guess at the comparisons' noise levels."""
+    return [
+        (
+            predictions(cross, variant, noise),
+            {
+                "tests_on": sheet(cross, "tests_on"),
+                "trains_on": sheet(cross, "trains_on"),
+                "configuration": variant,
+                "noise_level": float(noise),
+            },
+        )
+        for cross in REAL_CROSS
+        for variant, noise in cross_entries(cross)
+        if noise in COMPARE_NOISE
+    ]
+
+
+def sim_to_real_predictions():
+    return [path for path, _ in sim_to_real_entries()]
+
+
+def sim_to_real_labels():
+    return [labels for _, labels in sim_to_real_entries()]
+
+
+def sim_to_real_check():
+    """The sim → real check's table, where the run tests on real recordings."""
+    return "results/checks/sim_to_real.csv" if REAL_CROSS else None
+
+
 def check_files():
     """The check rules' tables the report renders (pushinertia.report.page.CHECKS)."""
     return {
@@ -867,7 +989,9 @@ def report_inputs():
     """Everything the report renders, by name (pushinertia.report.build_report): each file
     with the facts the report states of it, so that it reads none from a path or title.
     """
-    mcube = REAL_CAPABLE[0] if REAL_CAPABLE else None
+    # the M-Cube section shows real files where the run reads any, else the stand-in
+    real = [d for d in REAL_CAPABLE if not mcube_synthetic(d)]
+    mcube = (real or REAL_CAPABLE or [None])[0]
     return {
         "title": "pushinertia report",
         "paper": "resources/paper_results.csv",
@@ -879,6 +1003,7 @@ def report_inputs():
         "status": status_files(),
         "extra": extra_tables(),
         "checks": check_files(),
+        "sim_to_real": sim_to_real_check(),
         "mcube_self_check": f"results/{mcube}/self_check.csv" if mcube else None,
         "mcube_ingest": f"results/checks/{mcube}_ingest.csv" if mcube else None,
         "simulated": bool(SIMULATED),
@@ -890,6 +1015,7 @@ def report_inputs():
             "interval_coverage": MODEL["interval_coverage"],
             "interval_groups": MODEL["interval_groups"],
             "engine": config["simulate"]["engine"],
+            "stand_ins": [d for d in REAL_CAPABLE if mcube_synthetic(d)],
         },
     }
 
@@ -903,7 +1029,7 @@ def report_input_files(wildcards):
     files += list(inputs["checks"].values())
     files += [
         inputs[name]
-        for name in ("mcube_self_check", "mcube_ingest", "engine_checks")
+        for name in ("sim_to_real", "mcube_self_check", "mcube_ingest", "engine_checks")
         if inputs[name]
     ]
     return files

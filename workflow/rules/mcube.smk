@@ -52,7 +52,7 @@ rule mcube_ingest:
         root=mcube_root_of,
         dataset=mset_name,
         shard=shard_index,
-        n_shards=MCUBE["shards"],
+        n_shards=mcube_shards,
         settings=mcube_ingest_settings(),
     script:
         "../scripts/mcube_ingest.py"

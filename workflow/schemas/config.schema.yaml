@@ -46,7 +46,7 @@ $defs:
 
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, cube_insert, sim_plates, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, predict, predict_model]
+required: [datasets, seed, cube_grid, cube_insert, sim_plates, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, mcube_real_sample, predict, predict_model]
 properties:
   predict:
     description: >-
@@ -71,16 +71,18 @@ properties:
     description: >-
       Data sets to run the pipeline on, each a row of config/datasets.tsv (its columns:
       workflow/schemas/datasets.schema.yaml): "sim" (the cube grid simulated with
-      simulate.engine), "mcube" (M-Cube real pushes), "sim_mujoco" (the same grid
-      simulated with MuJoCo, for the engine transfer), "sim_insert" (the grid's cubes
-      with a dense insert, see cube_insert) and "sim_plates" (the M-Cube plates simulated
-      with the dataset's protocol, see sim_plates). Unit: none (names).
+      simulate.engine), "mcube" (M-Cube pushes: its stand-in, or a real copy with
+      mcube.source path), "mcube_real_sample" (real M-Cube recordings only tested on, see
+      mcube_real_sample), "sim_mujoco" (the same grid simulated with MuJoCo, for the engine
+      transfer), "sim_insert" (the grid's cubes with a dense insert, see cube_insert) and
+      "sim_plates" (the M-Cube plates simulated with the dataset's protocol, see
+      sim_plates). Unit: none (names).
     type: array
     minItems: 1
     uniqueItems: true
     items:
       type: string
-    default: [sim, mcube]
+    default: [sim, mcube, mcube_real_sample]
 
   seed:
     description: >-
@@ -738,6 +740,37 @@ properties:
         type: string
         enum: [pybullet, mujoco]
         default: pybullet
+
+  mcube_real_sample:
+    description: >-
+      Dataset mcube_real_sample: real M-Cube recordings that no model trains on, which every
+      estimator trained on a simulated dataset predicts (the sim → real table). Read by the
+      M-Cube reader with the mcube section's reading settings (rate_hz, the contact checks).
+    type: object
+    additionalProperties: false
+    required: [source, root, shards]
+    properties:
+      source:
+        description: "Always \"path\": these are real files, never a stand-in. Unit: none (choice)."
+        type: string
+        enum: [path]
+        default: path
+      root:
+        description: >-
+          Root of the copy (<root>/<surface>/<shape>/...): the 58-file sample shipped in
+          resources/mcube_real_sample, or any other real copy in the dataset's layout (a
+          held-back set, to check that nothing is tuned to the sample). Unit: none (directory path).
+        type: string
+        minLength: 1
+        default: resources/mcube_real_sample
+      shards:
+        description: >-
+          Ingest jobs (the 44 surface × shape groups cut into this many contiguous blocks, as
+          mcube.shards): 1 reads the sample's 58 files in one job. Unit: none (count).
+        type: integer
+        minimum: 1
+        maximum: 44
+        default: 1
 
   mcube:
     description: "The M-Cube real pushing dataset: where it comes from and how it is read."

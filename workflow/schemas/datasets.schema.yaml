@@ -7,10 +7,16 @@ description: >-
   workflow/rules/common.smk validates each row against this schema.
 type: object
 additionalProperties: false
-# a dataset in the M-Cube format can be simulated here (always, or by its source_config): it
-# needs the section of its stand-in's n_pushes and its seed offset
-if: {properties: {reader: {const: mcube}}}
-then: {properties: {standin_config: {minLength: 1}, seed_offset: {minLength: 1}}}
+allOf:
+  # a trained dataset in the M-Cube format can be simulated here (always, or by its
+  # source_config): it needs the section of its stand-in's n_pushes and its seed offset
+  - if: {properties: {reader: {const: mcube}, trains_on: {minLength: 1}}}
+    then: {properties: {standin_config: {minLength: 1}, seed_offset: {minLength: 1}}}
+  # a test-only dataset (no trains_on: real recordings no model trains on, which cross-tests
+  # predict) is always a copy of real files: read by a reader from its source_config's root
+  - if: {properties: {trains_on: {const: ""}}}
+    then: {properties: {reader: {minLength: 1}, source_config: {minLength: 1}, table: {const: ""}}}
+    else: {properties: {table: {minLength: 1}}}
 required: [dataset, trains_on, tests_on, table, title, figure, group_column, group_label,
            friction_group, object_group, engine, cubes, reader, standin_config, seed_offset,
            source_config]
@@ -20,17 +26,21 @@ properties:
     type: string
     pattern: "^[a-z][a-z0-9_]*$"
   trains_on:
-    description: "The dataset whose model it uses: itself for a dataset, another for a cross-test."
+    description: >-
+      The dataset whose model it uses: itself for a dataset, another for a cross-test; empty for
+      a test-only dataset (real recordings that only cross-tests predict: no model trains on them).
     type: string
-    pattern: "^[a-z][a-z0-9_]*$"
+    pattern: "^([a-z][a-z0-9_]*)?$"
   tests_on:
     description: "The dataset whose pushes it predicts: itself, or another for a cross-test."
     type: string
     pattern: "^[a-z][a-z0-9_]*$"
   table:
-    description: "Key of its results table (results/tables/<table>.csv): table1 is the method's Table I."
+    description: >-
+      Key of its results table (results/tables/<table>.csv): table1 is the method's Table I;
+      empty for a test-only dataset (its cross-tests have the tables).
     type: string
-    pattern: "^[A-Za-z0-9_]+$"
+    pattern: "^([A-Za-z0-9_]+)?$"
   title:
     description: "The table's title in the report."
     type: string

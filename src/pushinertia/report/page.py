@@ -22,6 +22,7 @@ from .run import (
     physics_section,
 )
 from .summary import summary_section
+from .transfer import transfer_section
 
 #: the check tables build_report renders (inputs["checks"]: name -> CSV), by the rule that writes them
 CHECKS = {
@@ -58,13 +59,15 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
         status : per-dataset push status summaries (dataset, status, n_pushes[, reason]).
         extra : heading -> CSV shown as is (numbers formatted).
         checks : name -> CSV of the check rules (CHECKS).
+        sim_to_real : the sim → real check (real recordings no model trained on), or None.
         mcube_self_check, mcube_ingest : the M-Cube ingest's self-check and its totals and
             rate (the ingest_summary check), or None.
         engine_checks : both engines against the quasi-static model, or None.
         notes : free-text remarks on the data.
         facts : cores (the run's --cores; None: a cluster run, no speed target checked),
             interval_coverage (model.interval_coverage, a fraction), interval_groups
-            (model.interval_groups), engine (simulate.engine).
+            (model.interval_groups), engine (simulate.engine), stand_ins (the datasets
+            simulated in a real dataset's format: their headings say stand-in).
     config : the Snakemake config, shown as YAML.
     """
     facts = inputs["facts"]
@@ -111,6 +114,8 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
     absent |= {"physics"} if not inputs.get("engine_checks") else set()
     items = "".join(f'<li><a href="#{a}">{esc(t)}</a></li>' for a, t in anchors if a not in absent)
 
+    stand_ins = frozenset(facts.get("stand_ins", ()))
+    transfer = transfer_section(_read(inputs.get("sim_to_real")), paper, labels, stand_ins, nominal)
     body = [f"<h1>{esc(inputs['title'])}</h1>"]
     body.append(
         summary_section(
@@ -121,6 +126,8 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
             targets,
             inputs["headline_tables"],
             speed,
+            transfer,
+            stand_ins,
         )
     )
     body.append(f"<nav><h2>Contents</h2><ol>{items}</ol></nav>")

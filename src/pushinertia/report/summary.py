@@ -19,10 +19,12 @@ def headline(
     level: float,
     keys: Mapping[str, str],
     labels: Mapping[str, str],
+    stand_ins: frozenset[str] = frozenset(),
 ) -> str:
     """The headline table of each dataset: its protocols' configurations, and the paper's row
     where the paper has a table of the dataset's key (keys: dataset -> table key; labels:
-    configuration name -> the report's label)."""
+    configuration name -> the report's label; stand_ins: the datasets simulated in a real
+    dataset's format, whose heading says so)."""
     parts = []
     frame = protocols[protocols["noise_level"].round(6) == round(level, 6)].copy()
     frame["configuration"] = frame["configuration"].map(lambda c: labels.get(c, c))
@@ -40,7 +42,8 @@ def headline(
                     else "—"
                 )
             body.append(row)
-        parts.append(f"<h3>Dataset {esc(dataset)}</h3>")
+        what = " — the M-Cube stand-in, simulated here: not real pushes" if dataset in stand_ins else ""
+        parts.append(f"<h3>Dataset {esc(dataset)}{esc(what)}</h3>")
         parts.append(table(header, body, numeric=[False, False] + [True] * (len(header) - 2)))
     return "\n".join(parts)
 
@@ -89,13 +92,17 @@ def summary_section(
     checks: pd.DataFrame,
     headline_tables: Mapping[str, str],
     speed: pd.DataFrame | None = None,
+    transfer: str = "",
+    stand_ins: frozenset[str] = frozenset(),
 ) -> str:
     """protocols : the datasets' protocol tables, concatenated (empty: none was run).
     configurations, checks, speed : the configurations, accuracy-target and speed checks.
-    headline_tables : dataset -> the paper table its headline sits beside."""
-    parts = ['<section class="summary"><h2 id="summary">Summary</h2>']
+    headline_tables : dataset -> the paper table its headline sits beside.
+    transfer : the sim → real section (report.transfer), which opens the summary.
+    stand_ins : the datasets simulated in a real dataset's format (their headings say so)."""
+    parts = ['<section class="summary"><h2 id="summary">Summary</h2>', transfer]
     if not len(protocols):
-        return parts[0] + "<p>No protocol comparison was run.</p></section>"
+        return "".join(parts) + "<p>No protocol comparison was run.</p></section>"
     level = float(protocols["noise_level"].min())
     parts.append(f"<p>{esc(_configurations_text(configurations, level))}</p>")
     for label, part in target_kinds(checks):
@@ -116,7 +123,7 @@ def summary_section(
     if speed_text:
         parts.append(speed_text)
     labels = dict(zip(configurations["configuration"], configurations["label"], strict=True))
-    parts.append(headline(protocols, paper, level, headline_tables, labels))
+    parts.append(headline(protocols, paper, level, headline_tables, labels, stand_ins))
     if figure:
         parts.append(
             image(figure, "summary", "Mean |APD| per parameter by protocol and configuration.", "image/png")

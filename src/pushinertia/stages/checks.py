@@ -102,3 +102,29 @@ def cv_summary(cv_csvs: list[str], out_csv: str) -> None:
     frame = _concat(cv_csvs, "cross-validation table")
     out = summarise(frame) if len(frame) else pd.DataFrame(columns=["dataset", "noise_level", "parameter"])
     out.to_csv(out_csv, index=False)
+
+
+def sim_to_real(
+    prediction_csvs: list[str],
+    labels: list[dict],
+    tests_on: list[str],
+    status_csvs: list[str],
+    skipped_csvs: list[str],
+    targets_csv: str,
+    coverage: float,
+    out_csv: str,
+) -> None:
+    """The cross-tests on real recordings against resources/transfer_targets.csv
+    (checks.transfer.sim_to_real); status_csvs, skipped_csvs: the push status and skipped-file
+    counts of each real test set of tests_on, in its order."""
+    from ..checks import transfer
+
+    files = {
+        name: transfer.usable_files(read_csv(status, "push status"), read_csv(skipped, "skipped files"))
+        for name, status, skipped in zip(tests_on, status_csvs, skipped_csvs, strict=True)
+    }
+    frames = [read_csv(p, "cross-test predictions") for p in prediction_csvs]
+    out = transfer.sim_to_real(
+        frames, [dict(label) for label in labels], files, read_csv(targets_csv, "transfer targets"), coverage
+    )
+    out.to_csv(out_csv, index=False)

@@ -1,0 +1,125 @@
+"""Sim → real: estimators trained on simulated pushes predicting real recordings that no model
+trained on, one row per test set × training set × configuration × parameter, beside the share
+of the real files that were usable and the targets they are held to."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from pushinertia.metrics import METHOD_PARAMETERS, chance_band, summarize
+
+#: the columns of the sim → real check, also when no real set was run
+COLUMNS = [
+    "tests_on",
+    "trains_on",
+    "configuration",
+    "noise_level",
+    "parameter",
+    "n_files",
+    "n_usable",
+    "n_test",
+    "mean_abs_apd_pct",
+    "std_abs_apd_pct",
+    "bias_apd_pct",
+    "mae",
+    "mae_unit",
+    "coverage_pct",
+    "chance_lo",
+    "chance_hi",
+    "metric",
+    "target",
+    "target_min",
+    "measured",
+    "met",
+    "source",
+]
+
+
+def usable_files(status: pd.DataFrame, skipped: pd.DataFrame) -> tuple[int, int]:
+    """(files found, files usable) of one M-Cube-format dataset: its push status counts (every
+    file written to the store, usable or with the status that excludes it) plus the files the
+    reader skipped before the store (skipped_counts)."""
+    n_store = int(status["n_pushes"].sum())
+    n_ok = int(status.loc[status["status"] == "ok", "n_pushes"].sum())
+    return n_store + int(skipped["n_files"].sum()) if len(skipped) else n_store, n_ok
+
+
+def _target_of(targets: pd.DataFrame, parameter: str) -> list[dict]:
+    """The target rows of a parameter: its own, and those of every parameter ("*")."""
+    rows = targets[targets["parameter"].isin([parameter, "*"])]
+    return rows.to_dict("records")
+
+
+def _verdict(row: dict, target: dict) -> dict:
+    measured = float(row.get(target["metric"], np.nan))
+    hi, lo = target.get("target"), target.get("target_min")
+    met = (
+        bool(np.isfinite(measured))
+        and not (pd.notna(hi) and measured > hi)
+        and not (pd.notna(lo) and measured < lo)
+    )
+    return {
+        "metric": target["metric"],
+        "target": hi,
+        "target_min": lo,
+        "measured": measured,
+        "met": met,
+        "source": target.get("source", ""),
+    }
+
+
+def sim_to_real(
+    predictions: list[pd.DataFrame],
+    labels: list[dict],
+    files: dict[str, tuple[int, int]],
+    targets: pd.DataFrame,
+    coverage: float,
+) -> pd.DataFrame:
+    """Each cross-test's errors on the real pushes, per parameter of the method, with its target.
+
+    predictions : rule cross_test's frames, one per (cross-test, configuration, noise level).
+    labels : per frame its tests_on, trains_on, configuration and noise_level.
+    files : test set -> usable_files of it.
+    targets : resources/transfer_targets.csv (parameter or "*", metric, target, target_min,
+        source): a metric of this table (mean_abs_apd_pct, mae, coverage_pct) or usable_pct
+        (parameter "files", the share of the test set's files that were usable).
+    coverage : the intervals' nominal coverage, a fraction: each row's chance band
+        (metrics.chance_band of its test pushes) says how far chance alone moves coverage.
+
+    One row per (frame, parameter), and per target that applies to it (none: NaN target,
+    met NaN); the files' target (usable_pct) is a row with parameter "files".
+    """
+    rows = []
+    for frame, label in zip(predictions, labels, strict=True):
+        n_files, n_usable = files[label["tests_on"]]
+        summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
+        for parameter in METHOD_PARAMETERS:
+            base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}
+            if parameter in summary.index:
+                stats = summary.loc[parameter]
+                base |= {
+                    k: stats[k] for k in ("n_test", "mean_abs_apd_pct", "std_abs_apd_pct", "bias_apd_pct")
+                }
+                base |= {
+                    "mae": stats["mae"],
+                    "mae_unit": stats["mae_unit"],
+                    "coverage_pct": stats["coverage_pct"],
+                }
+                base["chance_lo"], base["chance_hi"] = chance_band(stats["n_test"], coverage)
+            else:
+                base["n_test"] = 0
+            checks = _target_of(targets, parameter)
+            rows += [base | _verdict(base, t) for t in checks]
+            rows += [] if checks else [base]
+        share = 100.0 * n_usable / n_files if n_files else np.nan
+        for target in targets[targets["parameter"] == "files"].to_dict("records"):
+            rows.append(
+                {**label, "parameter": "files", "n_files": n_files, "n_usable": n_usable}
+                | _verdict({"usable_pct": share}, target)
+            )
+    out = pd.DataFrame(rows)
+    for column in COLUMNS:
+        if column not in out:
+            out[column] = np.nan
+    return out[COLUMNS]

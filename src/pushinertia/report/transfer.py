@@ -1,0 +1,95 @@
+"""The summary's opening table: sim → real, the estimators trained on simulated pushes on real
+recordings no model trained on, beside what the paper reports for the same step."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import pandas as pd
+
+from .kit import esc, table
+
+#: the table's columns: (parameter, metric of the sim → real check, header)
+COLUMNS = [
+    ("mass", "mean_abs_apd_pct", "Mass |APD| (%)"),
+    ("inertia", "mean_abs_apd_pct", "Izz |APD| (%)"),
+    ("com_x", "mean_abs_apd_pct", "CoM x |APD| (%)"),
+    ("com_y", "mae", "CoM y MAE (mm)"),
+    ("mass", "coverage_pct", "interval covers mass (%)"),
+]
+#: the paper's sim → real cross-test, as its text states it (section V.A): one range for all
+PAPER_SIM_TO_REAL = "40–60"
+
+
+def _label(trains_on: str, configuration: str, labels: Mapping[str, str], stand_ins: set[str]) -> str:
+    what = f"{trains_on}, the M-Cube stand-in" if trains_on in stand_ins else trains_on
+    return f"{labels.get(configuration, configuration)} trained on {what}"
+
+
+def _cell(value: float) -> str:
+    return "–" if pd.isna(value) else f"{value:.1f}"
+
+
+def transfer_section(
+    check: pd.DataFrame | None,
+    paper: pd.DataFrame,
+    labels: Mapping[str, str],
+    stand_ins: set[str],
+    nominal: float,
+) -> str:
+    """The sim → real table of each real test set (the sim_to_real check), rows ordered from
+    the best mass estimate; a cell that misses its target is marked. Then the paper's two
+    figures for the same data: its sim → real range and its Table II (trained and tested on
+    real M-Cube pushes). Empty when the run tested on no real recordings."""
+    if check is None or not len(check):
+        return ""
+    parts = []
+    paper2 = paper[paper["table"] == "table2"].set_index("parameter")
+    header = ["estimator", "real pushes"] + [h for _, _, h in COLUMNS]
+    header[-1] = f"{nominal:.0%} interval covers mass (%)"
+    for tests_on, sub in check.groupby("tests_on", sort=False):
+        files = sub[sub["parameter"] == "files"]
+        body, classes = [], []
+        keys = ["trains_on", "configuration", "noise_level"]
+        rows = sub[sub["parameter"] != "files"]
+        order = rows[(rows["parameter"] == "mass") & (rows["metric"] == "mean_abs_apd_pct")]
+        order = order.sort_values("measured", kind="stable")[keys].drop_duplicates()
+        for key in order.itertuples(index=False, name=None):
+            mine = rows[(rows[keys] == pd.Series(key, index=keys)).all(axis=1)]
+            row, marks = [_label(key[0], key[1], labels, stand_ins), f"{int(mine['n_test'].max())}"], ["", ""]
+            for parameter, metric, _ in COLUMNS:
+                cell = mine[(mine["parameter"] == parameter)]
+                judged = cell[cell["metric"] == metric]
+                value = cell[metric].iloc[0] if len(cell) else float("nan")
+                row.append(_cell(value))
+                missed = len(judged) and pd.notna(value) and not bool(judged["met"].iloc[0])
+                marks.append("worse" if missed else "")
+            body.append(row)
+            classes.append(marks)
+        ref = [
+            paper2.at[p, "mean_abs_apd_pct"] if p in paper2.index else float("nan") for p, _, _ in COLUMNS[:3]
+        ]
+        body.append(
+            ["the paper: its sim → real cross-test (text, §V.A)", "–"] + [PAPER_SIM_TO_REAL] * 3 + ["–", "–"]
+        )
+        body.append(
+            ["the paper: Table II, trained and tested on real M-Cube", "–"]
+            + [_cell(v) for v in ref]
+            + ["–", "–"]
+        )
+        classes += [[""] * len(header)] * 2
+        usable = ""
+        if len(files):
+            first = files.iloc[0]
+            usable = (
+                f" {int(first['n_usable'])} of {int(first['n_files'])} real files usable "
+                f"({first['measured']:.0f} %; target ≥ {first['target_min']:.0f} %)."
+            )
+        parts.append(
+            f"<h3>Sim → real: {esc(tests_on)}</h3><p>Every estimator trained on simulated pushes predicts "
+            f"each usable push of real recordings no model trained on.{esc(usable)} Marked: a figure "
+            "that misses its target (resources/transfer_targets.csv). The paper's CoM y is an APD, "
+            "not comparable to a MAE.</p>"
+        )
+        parts.append(table(header, body, numeric=[False] + [True] * (len(header) - 1), cell_classes=classes))
+    return "\n".join(parts)

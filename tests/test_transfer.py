@@ -1,0 +1,113 @@
+"""The sim → real check (checks.transfer) and its table in the report's summary (report.transfer)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pushinertia.checks import transfer
+from pushinertia.metrics import METHOD_PARAMETERS, PARAMETERS
+from pushinertia.report.transfer import transfer_section
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+TARGETS = pd.read_csv(ROOT / "resources" / "transfer_targets.csv")
+
+
+def _predictions(n: int, mass_error: float, cover: bool) -> pd.DataFrame:
+    """n real pushes of a 0.8374 kg plate predicted `mass_error` too heavy (a fraction), every
+    other parameter exact; intervals around the prediction that hold the truth or not."""
+    frame = pd.DataFrame({"push_id": np.arange(n)})
+    truth = {"mass": 0.8374, "inertia": 0.001131, "com_x": 0.05, "com_y": 0.01}
+    for name, value in truth.items():
+        pred = value * (1 + mass_error) if name == "mass" else value
+        frame[f"gt_{name}"], frame[f"pred_{name}"] = value, pred
+        half = abs(pred - value) * (2 if cover else 0.5) + 1e-12
+        frame[f"lo_{name}"], frame[f"hi_{name}"] = pred - half, pred + half
+    return frame
+
+
+def _label(trains_on: str, configuration: str) -> dict:
+    return {"tests_on": "real", "trains_on": trains_on, "configuration": configuration, "noise_level": 0.05}
+
+
+def _check(frames_labels, files=(58, 41)) -> pd.DataFrame:
+    frames, labels = zip(*frames_labels, strict=True)
+    return transfer.sim_to_real(list(frames), list(labels), {"real": files}, TARGETS, 0.9)
+
+
+def test_usable_files_counts_every_file_the_reader_found_stored_or_skipped():
+    status = pd.DataFrame({"status": ["ok", "force_sign", "no_contact"], "n_pushes": [41, 11, 3]})
+    skipped = pd.DataFrame({"category": ["accelerating"], "n_files": [3]})
+    assert transfer.usable_files(status, skipped) == (58, 41)
+    assert transfer.usable_files(status, skipped[:0]) == (55, 41)
+
+
+def test_each_parameter_is_held_to_its_target_and_the_intervals_to_the_coverage_band():
+    check = _check([(_predictions(41, 0.05, cover=True), _label("sim", "best"))])
+    mass = check[(check["parameter"] == "mass") & (check["metric"] == "mean_abs_apd_pct")].iloc[0]
+    # APD of a 5 % heavier estimate: 2 * 0.05 / 2.05
+    assert mass["measured"] == pytest.approx(200 * 0.05 / 2.05) and mass["met"]
+    assert mass["target"] == 10.0 and mass["n_test"] == 41
+    coverage = check[check["metric"] == "coverage_pct"]
+    assert set(coverage["parameter"]) == set(METHOD_PARAMETERS)
+    # every interval holds its truth: 100 % is above the 95 % bound, so no coverage target is met
+    assert (coverage["measured"] == 100.0).all() and not coverage["met"].any()
+    lo, hi = coverage[["chance_lo", "chance_hi"]].iloc[0]
+    assert lo < 90 < hi
+    com_y = check[(check["parameter"] == "com_y") & (check["metric"] == "mae")].iloc[0]
+    assert com_y["measured"] == pytest.approx(0.0) and com_y["met"] and com_y["mae_unit"] == "mm"
+
+
+def test_a_heavy_estimate_misses_and_the_files_row_states_the_usable_share():
+    check = _check([(_predictions(41, 0.5, cover=False), _label("mcube", "model"))], files=(58, 41))
+    mass = check[(check["parameter"] == "mass") & (check["metric"] == "mean_abs_apd_pct")].iloc[0]
+    assert mass["measured"] == pytest.approx(200 * 0.5 / 2.5) and not mass["met"]
+    files = check[check["parameter"] == "files"].iloc[0]
+    assert files["measured"] == pytest.approx(100 * 41 / 58) and not files["met"]
+    assert files["target_min"] == 90.0 and "usable" in files["source"]
+    enough = _check([(_predictions(41, 0.5, cover=False), _label("mcube", "model"))], files=(44, 41))
+    assert enough[enough["parameter"] == "files"]["met"].iloc[0]
+
+
+def test_no_usable_push_leaves_its_row_unmeasured_not_perfect():
+    check = _check([(_predictions(0, 0.0, cover=True), _label("sim", "model"))])
+    apd = check[check["metric"] == "mean_abs_apd_pct"]
+    assert apd["measured"].isna().all() and not apd["met"].any()
+    assert (check.loc[check["parameter"] != "files", "n_test"] == 0).all()
+
+
+def test_the_summary_table_orders_by_mass_marks_misses_and_names_the_stand_in():
+    check = _check(
+        [
+            (_predictions(41, 0.5, cover=False), _label("sim", "model")),
+            (_predictions(41, 0.05, cover=True), _label("mcube", "best")),
+        ]
+    )
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    html = transfer_section(
+        check, paper, {"best": "best configuration", "model": "configured model"}, {"mcube"}, 0.9
+    )
+    first, second = (
+        html.index("best configuration trained on mcube, the M-Cube stand-in"),
+        html.index("configured model trained on sim"),
+    )
+    assert first < second  # the better mass estimate first
+    assert "41 of 58 real files usable" in html and "40–60" in html
+    # the paper's real-trained Table II beside it, to its printed figures
+    table2 = paper[paper["table"] == "table2"].set_index("parameter")["mean_abs_apd_pct"]
+    assert f"{table2['mass']:.1f}" in html and f"{table2['inertia']:.1f}" in html
+    row = html[second : html.index("</tr>", second)]
+    assert 'class="num worse">40.0<' in row  # 40 % mass APD against a 10 % target
+    best = html[first : html.index("</tr>", first)]
+    assert 'class="num">4.9<' in best  # 4.9 % meets it
+    assert transfer_section(None, paper, {}, set(), 0.9) == ""
+
+
+def test_the_check_has_a_row_per_method_parameter_and_target():
+    check = _check([(_predictions(10, 0.1, cover=True), _label("sim", "model"))])
+    per_parameter = check[check["parameter"] != "files"].groupby("parameter").size()
+    # one target of its own and the coverage target each
+    assert per_parameter.to_dict() == {p: 2 for p in METHOD_PARAMETERS}
+    assert list(check.columns) == transfer.COLUMNS
+    assert "friction" in PARAMETERS and "friction" not in set(check["parameter"])
