@@ -226,3 +226,39 @@ def test_a_malicious_pickle_given_as_the_model_is_refused_and_not_run(models, tm
     assert "a pickle (joblib)" in capsys.readouterr().err
     assert cli.main(["check", str(push), "--model", str(model)]) == 2
     assert not marker.exists()
+
+
+def test_predict_with_the_surfaces_friction_adds_the_known_surface_estimates(models, tmp_path, capsys):
+    # the shipped example: a noise-free simulated push of a 2 kg cube on μ 0.4
+    base = ["predict", str(EXAMPLE), "--model", str(models["best"]), "--face-angle", "0", "--format", "json"]
+    surface_file = tmp_path / "surface.json"
+    surface_file.write_text(json.dumps({"surface": "sim", "friction": 0.4}))
+    for known in (["--friction", "0.4"], ["--surface", str(surface_file)]):
+        assert cli.main([*base, *known]) == 0
+        (row,) = json.loads(capsys.readouterr().out)
+        assert list(row)[-len(cli.SURFACE_OUTPUTS) - 1 : -1] == list(cli.SURFACE_OUTPUTS)
+        assert row["surface_friction"] == 0.4
+        assert row["surface_mass_kg"] == pytest.approx(2.0, rel=0.05)
+    assert cli.main(base) == 0
+    assert "surface_mass_kg" not in json.loads(capsys.readouterr().out)[0]
+
+
+def test_predict_refuses_a_bad_surface_naming_the_file(models, tmp_path, capsys):
+    base = ["predict", str(EXAMPLE), "--model", str(models["best"]), "--face-angle", "0"]
+    bad = tmp_path / "surface.json"
+    bad.write_text('{"friction": 0}')
+    assert cli.main([*base, "--surface", str(bad)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and str(bad) in err and "'friction'" in err
+    assert cli.main([*base, "--friction", "40"]) == 2
+    assert "--friction 40" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        cli.main([*base, "--friction", "0.4", "--surface", str(bad)])
+    assert "not allowed with" in capsys.readouterr().err
+
+
+def test_predict_help_states_the_known_surface_columns(capsys):
+    text = _help_text(capsys, "predict")
+    for column in cli.SURFACE_OUTPUTS:
+        assert column in text
+    assert "--surface" in text and "--friction" in text

@@ -3,6 +3,8 @@
     pushinertia check my_push.csv --model results/models/sim/best/noise0.05.skops
     pushinertia predict my_push.csv --face-angle 0
     pushinertia card results/models/sim/best/noise0.05.skops
+    pushinertia calibrate rect1_pushes/ --mass 0.8374 --surface plywood -o plywood.json
+    pushinertia predict my_push.csv --face-angle 0 --surface plywood.json
 
 Also `python -m pushinertia`. The help text is built from the constants the code reads (the CSV
 columns, the parameters' columns and units, the simulator's defaults), so it cannot drift from
@@ -50,6 +52,11 @@ EXIT_CODES = {
         (1, "some inputs are not usable (each named, with the reason)"),
         (2, "no input is usable, the model cannot be used, or the arguments are wrong"),
     ),
+    "calibrate": (
+        (0, "the surface file was written, from every input push"),
+        (1, "the surface file was written; some inputs failed or gave no steady force (named on stderr)"),
+        (2, "no surface file: no input gave a steady force, or the arguments are wrong"),
+    ),
     "card": (
         (0, "the card was printed"),
         (2, "no readable card beside the model, or the arguments are wrong"),
@@ -66,6 +73,21 @@ OUTPUTS = {
         "the CoM left of the push direction seen from above"
     ),
     "friction": "object–table friction coefficient μ (dimensionless)",
+}
+
+
+#: the known-surface columns predict adds with --surface or --friction
+SURFACE_OUTPUTS = {
+    "surface_friction": "the surface's μ the columns below use (from --surface or --friction)",
+    "surface_steady_force_n": "F_steady: the median force along the object's motion, last half, N",
+    "surface_mass_kg": "mass from the steady force, F_steady / (μ g), kg (empty: the object lags)",
+    "surface_c_m": "the limit surface's m_max / f_max: twist and wrench about the tracked origin, m",
+    "surface_izz_kgm2": "Izz from the limit surface, M (c / 0.937)², M = f_max / (μ g), kg·m² (empty: no c)",
+}
+#: the per-push columns calibrate prints
+CALIBRATE_OUTPUTS = {
+    "steady_force_n": "F_steady: the median force along the object's motion over the push's last half, N",
+    "friction": "μ̂ of the push, F_steady / (M g) with M = --mass (empty: no steady force)",
 }
 
 
@@ -109,8 +131,13 @@ the recording contract (what the training pushes were; `pushinertia check` tests
     object's +x axis, as in the simulator)."""
 
 
+def _columns(table: dict[str, str], width: int = 16) -> str:
+    return "\n".join(f"  {c:<{width}}  {meaning}" for c, meaning in table.items())
+
+
 def _output_text(coverage: str = "90%") -> str:
-    rows = "\n".join(f"  {c:<16}  {meaning}" for c, meaning in OUTPUTS.items())
+    rows = _columns(OUTPUTS)
+    surface = _columns(SURFACE_OUTPUTS, 22)
     return f"""\
 output columns, one row per push:
   source, push      the file and the push in it
@@ -119,7 +146,11 @@ output columns, one row per push:
 {rows}
   <column>_lo, _hi  its conformal interval (the model's coverage, {coverage} by default)
   gt_<column>       the truth, where the input holds it (push stores, M-Cube files)
-  warnings          where the push lies outside the model's training domain ('; '-separated)"""
+  warnings          where the push lies outside the model's training domain ('; '-separated)
+
+with --surface FILE or --friction MU, the known-surface estimates (pushinertia.physics: from the
+wrench and the tracked motion with the surface's μ, no model), after the model's:
+{surface}"""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -160,6 +191,7 @@ def parser() -> argparse.ArgumentParser:
     _predict_parser(sub, raw)
     _check_parser(sub, raw)
     _card_parser(sub, raw)
+    _calibrate_parser(sub, raw)
     return top
 
 
@@ -227,7 +259,62 @@ def _predict_parser(sub, formatter) -> None:
             "model is refused"
         ),
     )
+    known = p.add_mutually_exclusive_group()
+    known.add_argument(
+        "--surface",
+        metavar="FILE",
+        help="a surface file (`pushinertia calibrate`): add the known-surface estimates that use its μ",
+    )
+    known.add_argument(
+        "--friction",
+        type=float,
+        metavar="MU",
+        help="the surface's friction coefficient μ, given: add the known-surface estimates that use it",
+    )
     _format_options(p)
+
+
+def _calibrate_parser(sub, formatter) -> None:
+    from .surface import SURFACE_KEYS
+
+    keys = _columns(SURFACE_KEYS, 12)
+    p = sub.add_parser(
+        "calibrate",
+        help="a surface's friction μ from pushes of one object of known mass",
+        description=(
+            "Calibrate a surface: from pushes of one object of known mass M on it, each push's "
+            "μ̂ = F_steady / (M g) (F_steady: the median force along the object's motion over the "
+            "push's last half, where the object moves at half the pusher's speed or more), and the "
+            "surface's μ̂, their median, written to a surface file for `pushinertia predict "
+            "--surface`. Inputs as predict reads them; no model is needed."
+        ),
+        epilog_of=lambda: "\n\n".join(
+            [
+                "printed, one row per push:\n  source, push            the file and the push in it\n"
+                + _columns(CALIBRATE_OUTPUTS, 22),
+                "the surface file (JSON), its keys:\n" + keys,
+                _contract().replace("the training pushes were", "the estimators expect"),
+                _exit_text("calibrate"),
+            ]
+        ),
+        formatter_class=formatter,
+    )
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="files or directories of pushes of one object")
+    p.add_argument("--mass", type=float, required=True, metavar="KG", help="the object's known mass, kg")
+    p.add_argument("--output", "-o", required=True, metavar="FILE", help="the surface file to write (.json)")
+    p.add_argument(
+        "--surface", default="surface", metavar="NAME", help="the surface's name (default: surface)"
+    )
+    p.add_argument("--object", default="object", metavar="NAME", help="the object's name (default: object)")
+    _face_angle_option(p, "required for a CSV")
+    p.add_argument(
+        "--rate",
+        type=float,
+        default=100.0,
+        metavar="HZ",
+        help="the uniform sample rate M-Cube raw files are resampled to, Hz (default 100, the workflow's)",
+    )
+    p.add_argument("--format", choices=FORMATS, default="table", help=FORMAT_HELP)
 
 
 def _check_parser(sub, formatter) -> None:
@@ -349,7 +436,10 @@ def predict(args) -> int:
             file=sys.stderr,
         )
         return 2
-    table, failures = estimator.predict_each(args.inputs, args.face_angle, args.noise)
+    friction = _known_friction(args)
+    if friction is False:
+        return 2
+    table, failures = estimator.predict_each(args.inputs, args.face_angle, args.noise, friction=friction)
     if args.no_intervals:
         table = table.drop(columns=[c for c in table if c.endswith(("_lo", "_hi"))])
     if args.speed is not None:
@@ -357,6 +447,66 @@ def predict(args) -> int:
     _write(_render(table, args.format), args.output)
     _report_failures(failures, len(table), "predicted")
     return 0 if not failures else (1 if len(table) else 2)
+
+
+def _known_friction(args):
+    """The μ of --surface or --friction, None without either, False after saying why it is unusable."""
+    from .surface import SurfaceError, read_surface
+
+    if args.surface is not None:
+        try:
+            return read_surface(args.surface).friction
+        except SurfaceError as err:
+            print(f"pushinertia predict: {err}", file=sys.stderr)
+            return False
+    if args.friction is not None and not (math.isfinite(args.friction) and 0 < args.friction < 5):
+        print(
+            f"pushinertia predict: --friction {args.friction} is not a friction coefficient in (0, 5)",
+            file=sys.stderr,
+        )
+        return False
+    return args.friction
+
+
+def calibrate(args) -> int:
+    from .surface import calibrate as calibrate_surface
+    from .surface import push_estimates, write_surface
+
+    if not (math.isfinite(args.mass) and args.mass > 0):
+        print(f"pushinertia calibrate: --mass {args.mass} is not a mass in kg", file=sys.stderr)
+        return 2
+    found, failures = read_pushes(args.inputs, args.face_angle, args.rate)
+    rows = []
+    for push in found:
+        try:
+            check_recording(push.recording, push.source, 11)
+            rows.append(push_estimates([push], None))
+        except (InputError, ValueError) as err:
+            failures.append(Failure(push.source, str(err)))
+    columns = ["source", "push", *CALIBRATE_OUTPUTS]
+    estimates = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=columns[:-1])
+    try:
+        surface, mu = calibrate_surface(
+            estimates["steady_force_n"].to_numpy(float), args.mass, args.surface, args.object
+        )
+    except ValueError as err:
+        _report_failures(failures, 0, "calibrated")
+        print(f"pushinertia calibrate: {err}; no surface file written", file=sys.stderr)
+        return 2
+    estimates["friction"] = np.where(np.isfinite(mu) & (mu > 0), mu, np.nan)
+    write_surface(args.output, surface)
+    _write(_render(estimates[columns], args.format), None)
+    for row in estimates[~np.isfinite(estimates["friction"])].itertuples():
+        where = row.source if row.source.endswith(row.push) else f"{row.source} push {row.push}"
+        failures.append(Failure(where, "no steady force: the object lags the pusher in the push's last half"))
+    _report_failures(failures, surface.n_pushes, "calibrated")
+    print(
+        f"surface {surface.surface}: μ̂ {surface.friction:.4g} (interquartile range "
+        f"{surface.friction_iqr:.3g}) over {surface.n_pushes} push(es) of {surface.object}, "
+        f"{surface.mass_kg:g} kg; written to {args.output}",
+        file=sys.stderr,
+    )
+    return 0 if not failures else 1
 
 
 def _approach_note(summary: dict) -> str:
@@ -475,7 +625,7 @@ def card(args) -> int:
     return 0
 
 
-COMMANDS = {"predict": predict, "check": check, "card": card}
+COMMANDS = {"predict": predict, "check": check, "card": card, "calibrate": calibrate}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -39,6 +39,22 @@ def min_samples(settings: FeatureSettings, sample_rate_hz: float) -> int:
     return max(window, 2 * s.windows, 2 * (s.start_windows or 0), 11)
 
 
+def known_surface_columns(pushes: list[Push], friction: float) -> pd.DataFrame:
+    """The known-surface estimates of each push (cli.SURFACE_OUTPUTS), from the instruments and μ."""
+    from .surface import push_estimates
+
+    est = push_estimates(pushes, friction)
+    return pd.DataFrame(
+        {
+            "surface_friction": np.full(len(pushes), float(friction)),
+            "surface_steady_force_n": est["steady_force_n"].to_numpy(float),
+            "surface_mass_kg": est["mass_kg"].to_numpy(float),
+            "surface_c_m": est["limit_surface_c_m"].to_numpy(float),
+            "surface_izz_kgm2": est["izz_kgm2"].to_numpy(float),
+        }
+    )
+
+
 class Estimator:
     """A fitted bundle (pushinertia.evaluation.Bundle) and its model card."""
 
@@ -87,7 +103,11 @@ class Estimator:
         return values
 
     def predict_each(
-        self, pushes, face_angle_rad: float | None = None, noise_level: float | None = None
+        self,
+        pushes,
+        face_angle_rad: float | None = None,
+        noise_level: float | None = None,
+        friction: float | None = None,
     ) -> tuple[pd.DataFrame, list[Failure]]:
         """Predictions of every usable push and the failures (file and reason) of the others.
 
@@ -100,6 +120,9 @@ class Estimator:
         card's conformal interval) per parameter in SI units (mass_kg, izz_kgm2,
         rx_m, ry_m, friction), gt_<target> where the truth is known, and warnings (outside
         the training domain, ';'-separated).
+
+        friction : the surface's μ, known (given, or `pushinertia calibrate`d): adds the
+            known-surface estimates of pushinertia.physics (cli.SURFACE_OUTPUTS) before warnings.
         """
         began = time.perf_counter()
         if not self.calibrated:
@@ -120,6 +143,8 @@ class Estimator:
             truth = [p.truth.get(column, np.nan) for p in kept]
             if np.isfinite(truth).any():
                 out[f"gt_{column}"] = truth
+        if friction is not None:
+            out = pd.concat([out, known_surface_columns(kept, friction)], axis=1)
         out["warnings"] = self._domain(kept, frame)["warnings"].to_numpy()
         for push, text in zip(kept, out["warnings"], strict=True):
             if text:
@@ -165,10 +190,14 @@ class Estimator:
         return pd.concat([out, self._domain(kept, frame)], axis=1), failures
 
     def predict(
-        self, pushes, face_angle_rad: float | None = None, noise_level: float | None = None
+        self,
+        pushes,
+        face_angle_rad: float | None = None,
+        noise_level: float | None = None,
+        friction: float | None = None,
     ) -> pd.DataFrame:
         """As predict_each, but raises InputError naming the first push that could not be read."""
-        out, failures = self.predict_each(pushes, face_angle_rad, noise_level)
+        out, failures = self.predict_each(pushes, face_angle_rad, noise_level, friction)
         if failures:
             raise InputError("; ".join(f"{f.source}: {f.reason}" for f in failures[:5]))
         return out
