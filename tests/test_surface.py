@@ -9,7 +9,6 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import pytest
 
@@ -164,3 +163,15 @@ def test_calibrate_help_states_columns_surface_keys_and_exit_codes(capsys):
         assert name in text
     for code, _ in cli.EXIT_CODES["calibrate"]:
         assert f"  {code}  " in text
+
+
+def test_rule_known_surfaces_stage_writes_the_table_and_names_a_missing_object(simulated, tmp_path):
+    from pushinertia.stages import surface as surface_stages
+
+    path = tmp_path / "pushes.h5"
+    store.write_store(path, _store(simulated, {"small": CALIBRATION, "large": OTHER}))
+    surface_stages.known_surface(str(path), str(tmp_path / "known.csv"), "small")
+    table = pd.read_csv(tmp_path / "known.csv")
+    assert list(table.columns) == surface.TABLE_COLUMNS and set(table["mode"]) == set(surface.MODES)
+    with pytest.raises(ValueError, match="known_surface.calibration_object 'rect1'"):
+        surface_stages.known_surface(str(path), str(tmp_path / "known.csv"), "rect1")
