@@ -83,6 +83,30 @@ def test_izz_is_mass_times_c_over_the_gyration_factor_squared(simulated):
     assert physics.estimate(rec, 0.0, 0.4, near_translation).izz_kgm2 == pytest.approx(truth, rel=0.15)
 
 
+#: the uniform support's ρ over the cube's: MuJoCo's support is the uniform square's; Bullet's
+#: four corner contacts (ρ² = a²/2) have √3 times the uniform cube's ρ (ρ² = a²/6)
+SUPPORT_RHO = {"mujoco": 1.0, "pybullet": math.sqrt(3)}
+
+
+@pytest.mark.parametrize(("mass", "mu", "edge", "start"), PUSHES[1:])
+def test_exact_uniform_limit_surface_gives_the_supports_radius_of_gyration(
+    simulated, engine, mass, mu, edge, start
+):
+    # measured 0.997-1.045 (MuJoCo) and 1.74-1.85 / √3 (pybullet) of the uniform cube's a/√6
+    est = _estimate(simulated, engine, mass, mu, edge, start)
+    assert est.uniform_gyration_radius_m == pytest.approx(SUPPORT_RHO[engine] * edge / math.sqrt(6), rel=0.08)
+    if engine == "mujoco":
+        assert est.uniform_izz_kgm2 == pytest.approx(mass * edge**2 / 6, rel=0.12)
+
+
+def test_the_uniform_limit_surface_runs_from_translation_to_rotation():
+    s, share, rotation = physics.uniform_limit_surface()
+    ratio = rotation / s**2  # m / (|f| ρ s): the spread along the motion over ρ², then 4/3
+    assert ratio[0] == pytest.approx(0.5, rel=1e-3) and share[0] == pytest.approx(1.0, abs=1e-5)
+    assert ratio[-1] == pytest.approx(4 / 3, rel=0.01) and share[-1] < 0.01
+    assert np.all(np.diff(rotation) > 0)  # one s for every measured m ω / (|f| |v|)
+
+
 def test_without_friction_there_is_no_mass_from_the_steady_force(simulated):
     rec, info, _ = simulated(simulate.SimParams(), mass_kg=1.0, friction=0.4, edge_m=0.1)
     est = physics.estimate(rec, 0.0, None)

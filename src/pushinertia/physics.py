@@ -20,12 +20,21 @@ measured moment transferred there.
                      and c / ρ (ρ = √(Izz / M), the radius of gyration) is nearly the same for
                      every compact shape (`gyration_factor`, ≈ 0.94), so Izz ≈ M (c / κ)².
                      A push that barely turns the object carries no c: NaN (`min_fit_r2`).
+                     The ellipsoid is an approximation: the exact limit surface of a uniform
+                     support has m / (|f| ρ) = g(ω ρ / |v|), from s / 2 near pure translation
+                     (where the ellipsoid's κ² s reads ρ 25 % short) to 4 s / 3 near pure
+                     rotation; `uniform_limit_surface` tabulates it for a disk, and
+                     PushPhysics.uniform_support solves it for ρ, so Izz = M ρ² (no κ).
+    Either limit surface measures the support's pressure, not the mass: they give Izz only where
+    the pressure is uniform (a flat plate on a flat table); a cube carried on its four corners
+    (Bullet's contacts) has ρ √3 times the uniform cube's.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -131,11 +140,52 @@ class PushPhysics:
         r2 = 1.0 - float(np.sum((y - c2 * x) ** 2)) / total if total > 0 else 0.0
         return (math.sqrt(c2) if c2 > 0 else math.nan), r2
 
+    def uniform_support(self) -> tuple[float, float]:
+        """(ρ, f_max) of the uniform disk support whose exact limit surface passes through each
+        steady sample's wrench and twist (`uniform_limit_surface`): medians over the samples that
+        turn the object the way the moment does (m ω > 0), ρ in m, f_max in N; NaN if none."""
+        part = self.steady
+        omega, speed, force = self.omega[part], self.speed[part], self.force[part]
+        moment = self.moment[part]
+        turning = (moment * omega > 0) & (speed > 0) & (force > 0)
+        if not turning.any():
+            return math.nan, math.nan
+        s_grid, share, rotation = uniform_limit_surface()
+        # m ω / (|f| |v|) = s g(s), s = ω ρ / |v|: one equation in s per sample, ρ-free
+        measured = (moment * omega)[turning] / (force * speed)[turning]
+        s = np.exp(np.interp(np.log(measured), np.log(rotation), np.log(s_grid)))
+        rho = s * speed[turning] / np.abs(omega[turning])
+        f_max = force[turning] / np.interp(np.log(s), np.log(s_grid), share)
+        return float(median(rho)), float(median(f_max))
+
     def limit_surface_force_n(self, c_m: float) -> float:
         """f_max = median √(|f|² + (m / c)²) over the steady part, N (the ellipsoid through the
         measured wrench about the CoM)."""
         part = self.steady
         return float(median(np.sqrt(self.force[part] ** 2 + (self.moment[part] / c_m) ** 2)))
+
+
+@lru_cache(maxsize=1)
+def uniform_limit_surface(n: int = 60) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The exact limit surface of a uniform disk of unit radius of gyration, along its twists.
+
+    Returns (s, |f| / f_max, s · m / (|f| ρ)) on a log grid of s = ω ρ / |v| from 10⁻³ (pure
+    translation: m / (|f| ρ) → s / 2, the support's spread along the motion) to 10³ (pure
+    rotation: → 4 s / 3), by summing the friction of an n × n grid of the disk's points. The
+    ellipsoid's m / (|f| ρ) = κ² s lies between (κ² = 0.88).
+    """
+    radius = math.sqrt(2.0)
+    axis = (np.arange(n) + 0.5) / n * 2 * radius - radius
+    x, y = (g.ravel() for g in np.meshgrid(axis, axis))
+    inside = x * x + y * y <= radius * radius
+    x, y = x[inside], y[inside]
+    s = np.logspace(-3, 3, 241)
+    ux, uy = 1.0 - s[:, None] * y, s[:, None] * x  # each point's velocity, v along x
+    norm = np.hypot(ux, uy)
+    fx, fy = (ux / norm).mean(axis=1), (uy / norm).mean(axis=1)
+    m = ((x * uy - y * ux) / norm).mean(axis=1)
+    force = np.hypot(fx, fy)
+    return s, force, s * m / force
 
 
 @dataclass(frozen=True)
@@ -149,6 +199,10 @@ class Estimate:
         support's sliding friction μ M g also where the push turns the object;
     limit_surface_mass_kg : f_max / (μ g), kg;
     izz_kgm2 : M (c / κ)² with that limit-surface mass, kg·m² (NaN without μ or c).
+    uniform_gyration_radius_m : ρ of the uniform disk support whose exact limit surface passes
+        through the push's wrench and twist (PushPhysics.uniform_support), m; served as c is;
+    uniform_force_n : that support's f_max, N;
+    uniform_izz_kgm2 : M ρ² with M = f_max / (μ g), kg·m².
     """
 
     steady_force_n: float
@@ -161,6 +215,9 @@ class Estimate:
     limit_surface_force_n: float
     limit_surface_mass_kg: float
     izz_kgm2: float
+    uniform_gyration_radius_m: float
+    uniform_force_n: float
+    uniform_izz_kgm2: float
 
 
 #: Estimate's fields in order, the columns of estimate frames
@@ -187,6 +244,8 @@ def estimate(
     mass = force / (friction * G) if known and force > 0 else math.nan
     f_max = push.limit_surface_force_n(c) if math.isfinite(c) else math.nan
     ls_mass = f_max / (friction * G) if known else math.nan
+    rho, uniform_f_max = push.uniform_support() if math.isfinite(c) else (math.nan, math.nan)
+    uniform_mass = uniform_f_max / (friction * G) if known else math.nan
     return Estimate(
         steady_force_n=force,
         mass_kg=mass,
@@ -198,6 +257,9 @@ def estimate(
         limit_surface_force_n=f_max,
         limit_surface_mass_kg=ls_mass,
         izz_kgm2=ls_mass * (c / settings.gyration_factor) ** 2,
+        uniform_gyration_radius_m=rho,
+        uniform_force_n=uniform_f_max,
+        uniform_izz_kgm2=uniform_mass * rho**2,
     )
 
 

@@ -154,6 +154,9 @@ TABLE_COLUMNS = [
     "n_limit_surface",
     "limit_surface_mass_abs_apd_pct",
     "izz_abs_apd_pct",
+    "uniform_izz_abs_apd_pct",
+    "n_momentum",
+    "momentum_mass_abs_apd_pct",
 ]
 #: the table's modes: μ calibrated on the calibration object and tested on the others; each
 #: calibration push predicted from μ calibrated on the others; μ as the surfaces table lists it
@@ -182,6 +185,12 @@ def _scores(est: pd.DataFrame, friction: np.ndarray) -> dict:
     n_mass, mass_apd = _mean_abs_apd(est["mass_kg_true"].to_numpy(float), mass)
     n_ls, ls_apd = _mean_abs_apd(est["mass_kg_true"].to_numpy(float), ls_mass)
     _, izz_apd = _mean_abs_apd(est["izz_kgm2_true"].to_numpy(float), izz)
+    # the exact uniform limit surface (physics.uniform_limit_surface): its own f_max and ρ
+    uniform_mass = est["uniform_force_n"].to_numpy(float) / (friction * G)
+    uniform = uniform_mass * est["uniform_gyration_radius_m"].to_numpy(float) ** 2
+    _, uniform_apd = _mean_abs_apd(est["izz_kgm2_true"].to_numpy(float), uniform)
+    momentum = est["momentum_mass_kg"].to_numpy(float)
+    n_momentum, momentum_apd = _mean_abs_apd(est["mass_kg_true"].to_numpy(float), momentum)
     return {
         "n": len(est),
         "n_mass": n_mass,
@@ -189,6 +198,9 @@ def _scores(est: pd.DataFrame, friction: np.ndarray) -> dict:
         "n_limit_surface": n_ls,
         "limit_surface_mass_abs_apd_pct": ls_apd,
         "izz_abs_apd_pct": izz_apd,
+        "uniform_izz_abs_apd_pct": uniform_apd,
+        "n_momentum": n_momentum,
+        "momentum_mass_abs_apd_pct": momentum_apd,
     }
 
 
@@ -222,7 +234,8 @@ def known_surface_table(estimates: pd.DataFrame, calibration_object: str) -> pd.
     `calibration_object`'s pushes and tested on the other objects' (mode calibrated), on each
     calibration push from the others (leave_one_push_out), and μ as listed (listed; the
     calibration columns empty). Mean |APD| (metrics.apd) over the pushes an estimator serves;
-    n_mass, n_limit_surface count them (Izz is served where the limit surface is). TABLE_COLUMNS.
+    n_mass, n_limit_surface count them (Izz is served where the limit surface is). The momentum
+    mass (J / Δu, no μ) is scored alike in every mode. TABLE_COLUMNS.
     """
     rows = []
     for surface, on in estimates.groupby("surface", sort=True):
