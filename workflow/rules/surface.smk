@@ -1,16 +1,6 @@
 # Known surface: each surface's μ calibrated on pushes of one object of known mass (the real
 # sample's rect1), and the physics estimators' mass and Izz of the other objects from it
-# (pushinertia.surface). Its input functions are its own: the real sample's push store.
-
-
-def known_surface_store():
-    """The push store of the real M-Cube sample (dataset mcube_real_sample)."""
-    return "results/mcube_real_sample/pushes.h5"
-
-
-def known_surface_object():
-    """The calibration object: config known_surface.calibration_object, rect1 by default."""
-    return config.get("known_surface", {}).get("calibration_object", "rect1")
+# (pushinertia.surface). Its input functions: workflow/rules/surface_common.smk.
 
 
 rule known_surface:
