@@ -36,6 +36,7 @@ from .inputs import (
     read_pushes,
     recording_summary,
 )
+from .physics import SQUARE_GYRATION_FACTOR
 
 FORMATS = ("table", "csv", "json")
 FORMAT_HELP = "table: aligned text for reading (default); csv: one row per push; json: a list of records"
@@ -82,7 +83,10 @@ SURFACE_OUTPUTS = {
     "surface_steady_force_n": "F_steady: the median force along the object's motion, last half, N",
     "surface_mass_kg": "mass from the steady force, F_steady / (μ g), kg (empty: the object lags)",
     "surface_c_m": "the limit surface's m_max / f_max: twist and wrench about the tracked origin, m",
-    "surface_izz_kgm2": "Izz from the limit surface, M (c / 0.937)², M = f_max / (μ g), kg·m² (empty: no c)",
+    "surface_izz_kgm2": (
+        f"Izz from the limit surface, M (c / {SQUARE_GYRATION_FACTOR:.3f})², M = f_max / (μ g), kg·m² "
+        "(empty: no c)"
+    ),
 }
 #: the per-push columns calibrate prints
 CALIBRATE_OUTPUTS = {

@@ -47,7 +47,7 @@ SQUARE_GYRATION_FACTOR = (math.sqrt(2.0) + math.asinh(1.0)) / 6.0 * math.sqrt(6.
 
 @dataclass(frozen=True)
 class PhysicsSettings:
-    """How the physics estimators read a push (config `physics`; defaults as the features').
+    """How the physics estimators read a push (no config key: the defaults serve every dataset).
 
     steady_fraction : the steady part is the last `steady_fraction` of the push's samples.
     min_speed_fraction : samples where the object moves slower than this share of the pusher's
