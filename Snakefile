@@ -20,6 +20,7 @@ include: "workflow/rules/features.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/results.smk"
 include: "workflow/rules/checks.smk"
+include: "workflow/rules/surface.smk"
 
 
 rule all:

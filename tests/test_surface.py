@@ -17,6 +17,7 @@ from pushinertia.inputs import CSV_COLUMNS, read_pushes
 from pushinertia.physics import G
 
 MU = 0.3
+TARGETS = Path(__file__).resolve().parents[1] / "resources" / "transfer_targets.csv"
 #: the calibration object's pushes (mass kg, edge m, start m) and another object's
 CALIBRATION = [(1.5, 0.1, 0.0), (1.5, 0.1, 0.01), (1.5, 0.1, -0.015)]
 OTHER = [(3.0, 0.15, 0.0), (3.0, 0.15, 0.02)]
@@ -170,8 +171,13 @@ def test_rule_known_surfaces_stage_writes_the_table_and_names_a_missing_object(s
 
     path = tmp_path / "pushes.h5"
     store.write_store(path, _store(simulated, {"small": CALIBRATION, "large": OTHER}))
-    surface_stages.known_surface(str(path), str(tmp_path / "known.csv"), "small")
+    surface_stages.known_surface(str(path), str(TARGETS), str(tmp_path / "known.csv"), "small")
     table = pd.read_csv(tmp_path / "known.csv")
-    assert list(table.columns) == surface.TABLE_COLUMNS and set(table["mode"]) == set(surface.MODES)
-    with pytest.raises(ValueError, match="known_surface.calibration_object 'rect1'"):
-        surface_stages.known_surface(str(path), str(tmp_path / "known.csv"), "rect1")
+    assert list(table.columns[: len(surface.TABLE_COLUMNS)]) == surface.TABLE_COLUMNS
+    assert set(table["mode"]) == set(surface.MODES)
+    # each target of resources/transfer_targets.csv's known_surface rows, judged per row
+    assert set(table["mass_abs_apd_pct_target"]) == {8.0} and set(table["izz_abs_apd_pct_target"]) == {20.0}
+    served = table["mass_abs_apd_pct"].notna()
+    assert (table.loc[served, "mass_abs_apd_pct_met"] == (table.loc[served, "mass_abs_apd_pct"] <= 8.0)).all()
+    with pytest.raises(ValueError, match="calibration_object 'rect1'"):
+        surface_stages.known_surface(str(path), str(TARGETS), str(tmp_path / "known.csv"), "rect1")

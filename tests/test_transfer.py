@@ -111,3 +111,35 @@ def test_the_check_has_a_row_per_method_parameter_and_target():
     assert per_parameter.to_dict() == {p: 2 for p in METHOD_PARAMETERS}
     assert list(check.columns) == transfer.COLUMNS
     assert "friction" in PARAMETERS and "friction" not in set(check["parameter"])
+
+
+def test_the_known_surface_table_is_judged_against_its_targets_and_rendered_with_its_marks():
+    table = pd.DataFrame(
+        {
+            "surface": ["plywood", "plywood"],
+            "mode": ["calibrated", "listed"],
+            "calibration_object": ["rect1", ""],
+            "friction": [0.245, np.nan],
+            "test_object": ["hex", "hex"],
+            "n": [3, 3],
+            "n_mass": [3, 3],
+            "n_limit_surface": [2, 0],
+            "mass_abs_apd_pct": [6.0, 12.0],
+            "izz_abs_apd_pct": [30.0, np.nan],
+        }
+    )
+    judged = transfer.known_surface_targets(table, TARGETS)
+    assert judged["mass_abs_apd_pct_met"].tolist() == [True, False]
+    assert judged["izz_abs_apd_pct_met"].iloc[0] == False  # noqa: E712 - 30 % against 20 %
+    assert pd.isna(judged["izz_abs_apd_pct_met"].iloc[1])  # no push served: not judged
+    with pytest.raises(ValueError, match="no such column"):
+        transfer.known_surface_targets(table.drop(columns="izz_abs_apd_pct"), TARGETS)
+    from pushinertia.report.transfer import known_surface_section
+
+    html = known_surface_section({"real": judged})
+    calibrated = html[html.index("μ calibrated on rect1") :]
+    assert 'class="num">6.0<' in calibrated[: calibrated.index("</tr>")]
+    assert 'class="num worse">30.0<' in calibrated[: calibrated.index("</tr>")]
+    listed = html[html.index("μ as the dataset lists it") :]
+    assert 'class="num worse">12.0<' in listed[: listed.index("</tr>")]
+    assert "3 (3 / 0)" in listed

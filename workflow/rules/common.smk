@@ -965,6 +965,17 @@ def sim_to_real_labels():
     return [labels for _, labels in sim_to_real_entries()]
 
 
+def calibration_object(wildcards):
+    """The object of known mass a real test set's surfaces are calibrated on (its section's
+    calibration_object), for rule known_surface."""
+    return config[sheet(wildcards.dataset, "source_config")]["calibration_object"]
+
+
+def known_surface_checks():
+    """Each real test set's known-surface table (rule known_surface)."""
+    return [f"results/checks/{d}_known_surface.csv" for d in TESTED_ONLY]
+
+
 def sim_to_real_check():
     """The sim → real check's table, where the run tests on real recordings."""
     return "results/checks/sim_to_real.csv" if REAL_CROSS else None
@@ -1004,6 +1015,7 @@ def report_inputs():
         "extra": extra_tables(),
         "checks": check_files(),
         "sim_to_real": sim_to_real_check(),
+        "known_surface": known_surface_checks(),
         "mcube_self_check": f"results/{mcube}/self_check.csv" if mcube else None,
         "mcube_ingest": f"results/checks/{mcube}_ingest.csv" if mcube else None,
         "simulated": bool(SIMULATED),
@@ -1027,6 +1039,7 @@ def report_input_files(wildcards):
     files += [entry["path"] for entry in inputs["tables"] + inputs["comparisons"]]
     files += list(inputs["figures"].values()) + list(inputs["extra"].values())
     files += list(inputs["checks"].values())
+    files += inputs["known_surface"]
     files += [
         inputs[name]
         for name in ("sim_to_real", "mcube_self_check", "mcube_ingest", "engine_checks")

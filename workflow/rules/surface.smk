@@ -1,22 +1,23 @@
-# Known surface: each surface's μ calibrated on pushes of one object of known mass (the real
-# sample's rect1), and the physics estimators' mass and Izz of the other objects from it
-# (pushinertia.surface). Its input functions: workflow/rules/surface_common.smk.
+# Known surface: on a real test set, each surface's μ calibrated on pushes of one object of
+# known mass (its section's calibration_object, rect1 in the sample), and the physics
+# estimators' mass and Izz of the other objects from it (pushinertia.surface).
 
 
 rule known_surface:
     input:
-        store=known_surface_store(),
+        store="results/{dataset}/pushes.h5",
+        targets="resources/transfer_targets.csv",
     output:
         report(
-            "results/checks/known_surface.csv",
+            "results/checks/{dataset}_known_surface.csv",
             caption="../report/known_surface.rst",
             category="Checks",
-            labels={"check": "known surface"},
+            labels={"check": "known surface", "dataset": "{dataset}"},
         ),
     log:
-        "results/logs/known_surface/known_surface.log",
+        "results/logs/known_surface/{dataset}.log",
     benchmark:
-        "results/benchmarks/known_surface/known_surface.tsv"
+        "results/benchmarks/known_surface/{dataset}.tsv"
     conda:
         "../../envs/pushinertia.yaml"
     threads: 1
@@ -24,6 +25,6 @@ rule known_surface:
         mem_mb=1000,
         runtime=5,
     params:
-        calibration_object=known_surface_object(),
+        calibration_object=calibration_object,
     script:
         "../scripts/known_surface.py"

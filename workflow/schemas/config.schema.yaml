@@ -748,8 +748,16 @@ properties:
       M-Cube reader with the mcube section's reading settings (rate_hz, the contact checks).
     type: object
     additionalProperties: false
-    required: [source, root, shards]
+    required: [source, root, shards, calibration_object]
     properties:
+      calibration_object:
+        description: >-
+          The object of known mass (an M-Cube shape, src/pushinertia/data/mcube_objects.csv)
+          whose pushes calibrate each surface's friction coefficient for the known-surface
+          estimates of the other objects (rule known_surface). Unit: none (name).
+        type: string
+        minLength: 1
+        default: rect1
       source:
         description: "Always \"path\": these are real files, never a stand-in. Unit: none (choice)."
         type: string

@@ -81,15 +81,17 @@ def sim_to_real(
     predictions : rule cross_test's frames, one per (cross-test, configuration, noise level).
     labels : per frame its tests_on, trains_on, configuration and noise_level.
     files : test set -> usable_files of it.
-    targets : resources/transfer_targets.csv (parameter or "*", metric, target, target_min,
-        source): a metric of this table (mean_abs_apd_pct, mae, coverage_pct) or usable_pct
-        (parameter "files", the share of the test set's files that were usable).
+    targets : resources/transfer_targets.csv, its rows of check sim_to_real (parameter or "*",
+        metric, target, target_min, source): a metric of this table (mean_abs_apd_pct, mae,
+        coverage_pct) or usable_pct (parameter "files", the share of the test set's files
+        that were usable).
     coverage : the intervals' nominal coverage, a fraction: each row's chance band
         (metrics.chance_band of its test pushes) says how far chance alone moves coverage.
 
     One row per (frame, parameter), and per target that applies to it (none: NaN target,
     met NaN); the files' target (usable_pct) is a row with parameter "files".
     """
+    targets = targets[targets["check"] == "sim_to_real"]
     rows = []
     for frame, label in zip(predictions, labels, strict=True):
         n_files, n_usable = files[label["tests_on"]]
@@ -123,3 +125,18 @@ def sim_to_real(
         if column not in out:
             out[column] = np.nan
     return out[COLUMNS]
+
+
+def known_surface_targets(table: pd.DataFrame, targets: pd.DataFrame) -> pd.DataFrame:
+    """The known-surface table (surface.known_surface_table) with, per target of check
+    known_surface (resources/transfer_targets.csv: its metric a column of the table), the
+    columns <metric>_target and <metric>_met (NaN where the estimate served no push)."""
+    out = table.copy()
+    for target in targets[targets["check"] == "known_surface"].to_dict("records"):
+        metric = target["metric"]
+        if metric not in out:
+            raise ValueError(f"transfer target {metric!r}: no such column of the known-surface table")
+        out[f"{metric}_target"] = target["target"]
+        measured = out[metric].astype(float)
+        out[f"{metric}_met"] = (measured <= target["target"]).where(measured.notna())
+    return out

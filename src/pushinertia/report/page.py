@@ -22,7 +22,7 @@ from .run import (
     physics_section,
 )
 from .summary import summary_section
-from .transfer import transfer_section
+from .transfer import known_surface_section, transfer_section
 
 #: the check tables build_report renders (inputs["checks"]: name -> CSV), by the rule that writes them
 CHECKS = {
@@ -60,6 +60,7 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
         extra : heading -> CSV shown as is (numbers formatted).
         checks : name -> CSV of the check rules (CHECKS).
         sim_to_real : the sim → real check (real recordings no model trained on), or None.
+        known_surface : each real test set's known-surface table (rule known_surface).
         mcube_self_check, mcube_ingest : the M-Cube ingest's self-check and its totals and
             rate (the ingest_summary check), or None.
         engine_checks : both engines against the quasi-static model, or None.
@@ -116,6 +117,11 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
 
     stand_ins = frozenset(facts.get("stand_ins", ()))
     transfer = transfer_section(_read(inputs.get("sim_to_real")), paper, labels, stand_ins, nominal)
+    known = {
+        Path(p).name.removesuffix("_known_surface.csv"): pd.read_csv(p)
+        for p in inputs.get("known_surface", [])
+    }
+    transfer += known_surface_section(known)
     body = [f"<h1>{esc(inputs['title'])}</h1>"]
     body.append(
         summary_section(

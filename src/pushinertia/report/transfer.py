@@ -93,3 +93,61 @@ def transfer_section(
         )
         parts.append(table(header, body, numeric=[False] + [True] * (len(header) - 1), cell_classes=classes))
     return "\n".join(parts)
+
+
+#: the known-surface table's modes, as the report names them
+MODES = {
+    "calibrated": "μ calibrated on {calibration_object}",
+    "leave_one_push_out": "μ from the other pushes of {calibration_object}",
+    "listed": "μ as the dataset lists it",
+}
+
+
+def known_surface_section(frames: Mapping[str, pd.DataFrame]) -> str:
+    """Each real test set's known-surface table (rule known_surface): the physics estimators'
+    mass and Izz where the surface's μ is known, a cell that misses its target marked."""
+    parts = []
+    header = [
+        "surface",
+        "μ",
+        "μ̂",
+        "tested on",
+        "pushes (mass / Izz served)",
+        "Mass |APD| (%)",
+        "Izz |APD| (%)",
+    ]
+    for name, frame in frames.items():
+        if not len(frame):
+            continue
+        body, classes = [], []
+        for row in frame.to_dict("records"):
+            mu = MODES.get(row["mode"], row["mode"]).format(calibration_object=row["calibration_object"])
+            body.append(
+                [
+                    row["surface"],
+                    mu,
+                    _cell3(row["friction"]),
+                    row["test_object"],
+                    f"{int(row['n'])} ({int(row['n_mass'])} / {int(row['n_limit_surface'])})",
+                    _cell(row["mass_abs_apd_pct"]),
+                    _cell(row["izz_abs_apd_pct"]),
+                ]
+            )
+            marks = ["", "", "", "", ""]
+            for metric in ("mass_abs_apd_pct", "izz_abs_apd_pct"):
+                met = row.get(f"{metric}_met")
+                marks.append("worse" if pd.notna(met) and not bool(met) else "")
+            classes.append(marks)
+        parts.append(
+            f"<h3>Known surface: {esc(name)}</h3><p>With the surface's μ known, mass is the steady push "
+            "force over μg and Izz follows from the limit surface (pushinertia.physics): no learner, "
+            "nothing trained on a simulator. Marked: a figure that misses its target.</p>"
+        )
+        parts.append(
+            table(header, body, numeric=[False, False, True, False, True, True, True], cell_classes=classes)
+        )
+    return "\n".join(parts)
+
+
+def _cell3(value: float) -> str:
+    return "–" if pd.isna(value) else f"{value:.3f}"
