@@ -120,4 +120,4 @@ mcube_real_sample:
 
 # rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
 predict: {}
-predict_model: results/models/sim/best/noise0.05.skops
+predict_model: results/models/transfer/best.skops

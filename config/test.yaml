@@ -116,4 +116,4 @@ mcube_real_sample: {source: path, root: resources/mcube_real_sample, shards: 1}
 
 # rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
 predict: {}
-predict_model: results/models/sim/best/noise0.05.skops
+predict_model: results/models/transfer/best.skops

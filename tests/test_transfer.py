@@ -143,3 +143,66 @@ def test_the_known_surface_table_is_judged_against_its_targets_and_rendered_with
     listed = html[html.index("μ as the dataset lists it") :]
     assert 'class="num worse">12.0<' in listed[: listed.index("</tr>")]
     assert "3 (3 / 0)" in listed
+
+
+def test_the_best_transfer_is_the_lowest_mean_apd_of_mass_izz_com_x_never_the_constant_guess():
+    check = _check(
+        [
+            (_predictions(41, 0.30, cover=False), _label("sim", "model")),
+            (_predictions(41, 0.10, cover=True), _label("mcube", "best")),
+            (_predictions(41, 0.00, cover=True), _label("mcube", "baseline")),
+        ]
+    )
+    chosen = transfer.best_transfer(check)
+    assert (chosen["trains_on"], chosen["configuration"]) == ("mcube", "best")
+    # only mass is off: the mean of mass, Izz and CoM x |APD| is a third of mass's
+    assert chosen["score"] == pytest.approx(200 * 0.10 / 2.10 / 3, abs=1e-3)
+    assert chosen["accuracy"]["mass"]["n_test"] == 41 and chosen["accuracy"]["mass"]["coverage_pct"] == 100.0
+    assert set(chosen["accuracy"]) == set(METHOD_PARAMETERS) and chosen["n_files"] == 58
+    with pytest.raises(ValueError, match="no estimator predicted a real push"):
+        transfer.best_transfer(check[check["configuration"] == "baseline"])
+
+
+def test_rule_transfer_models_stage_copies_the_chosen_bundle_and_adds_its_real_accuracy(
+    tmp_path, monkeypatch
+):
+    import json
+
+    from pushinertia import card as cards
+    from pushinertia.stages import model as model_stages
+
+    check = _check(
+        [
+            (_predictions(41, 0.30, cover=False), _label("sim", "best")),
+            (_predictions(41, 0.10, cover=True), _label("mcube", "model")),
+        ]
+    )
+    check.to_csv(tmp_path / "check.csv", index=False)
+    paths, labels = [], []
+    for trains_on, configuration in (("sim", "best"), ("mcube", "model")):
+        path = tmp_path / f"{trains_on}_{configuration}.skops"
+        path.write_bytes(f"bundle of {trains_on}".encode())
+        card = {"card_version": cards.CARD_VERSION, "dataset": trains_on}
+        (tmp_path / f"{trains_on}_{configuration}.json").write_text(json.dumps(card))
+        paths.append(str(path))
+        labels.append({"trains_on": trains_on, "configuration": configuration, "noise_level": 0.05})
+    # read_card checks the features a card names; these stand-in cards name none
+    original = cards.read_card
+    cards.read_card = lambda path: json.loads(open(path).read())
+    try:
+        model_stages.transfer_model(
+            str(tmp_path / "check.csv"),
+            paths,
+            labels,
+            str(tmp_path / "out.skops"),
+            str(tmp_path / "out.json"),
+        )
+    finally:
+        cards.read_card = original
+    assert (tmp_path / "out.skops").read_bytes() == b"bundle of mcube"
+    card = json.loads((tmp_path / "out.json").read_text())
+    assert card["dataset"] == "mcube" and card["real_transfer"]["configuration"] == "model"
+    assert (
+        card["real_transfer"]["model"] == paths[1]
+        and "lowest mean |APD|" in card["real_transfer"]["chosen_by"]
+    )

@@ -375,8 +375,27 @@ def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trai
     # with the surface's μ known: calibrated on rect1, tested on the other objects
     known = pd.read_csv(tiny_run / "results/checks/mcube_real_sample_known_surface.csv")
     calibrated = known[known["mode"] == "calibrated"]
-    assert set(calibrated["calibration_object"]) == {"rect1"} and "rect1" not in set(calibrated["test_object"])
+    assert set(calibrated["calibration_object"]) == {"rect1"} and "rect1" not in set(
+        calibrated["test_object"]
+    )
     assert summary.index("Known surface: mcube_real_sample") < summary.index("<h3>Dataset sim</h3>")
+    # the default predict model: the candidate of the lowest mean |APD| of M, Izz, CoM x
+    import json
+
+    card = json.loads((tiny_run / "results/models/transfer/best.json").read_text())
+    chosen = card["real_transfer"]
+    ranked = rows[
+        (rows["configuration"] != "baseline") & rows["parameter"].isin(["mass", "inertia", "com_x"])
+    ]
+    scores = (
+        ranked.drop_duplicates(["trains_on", "configuration", "parameter"])
+        .groupby(["trains_on", "configuration"])["mean_abs_apd_pct"]
+        .mean()
+    )
+    assert (chosen["trains_on"], chosen["configuration"]) == scores.idxmin()
+    assert card["dataset"] == chosen["trains_on"] and chosen["n_usable"] == usable
+    source = tiny_run / f"results/models/{chosen['trains_on']}/{chosen['configuration']}/noise0.05.skops"
+    assert (tiny_run / "results/models/transfer/best.skops").read_bytes() == source.read_bytes()
     assert "Table II (mcube, the M-Cube stand-in)" in page
 
 

@@ -614,6 +614,18 @@ def _card_text(card: dict) -> str:
     ]
     for key, (lo, hi) in card.get("domain", {}).items():
         lines.append(f"  {key:<15} {lo:.4g} .. {hi:.4g}   {cards.DOMAIN.get(key, '')}")
+    real = card.get("real_transfer")
+    if real:
+        lines.append(
+            f"real accuracy  on {real['n_usable']} usable real pushes of {real['tests_on']} "
+            f"({real['n_files']} files), never trained on; chosen: {real['chosen_by']}:"
+        )
+        for name, row in real.get("accuracy", {}).items():
+            cover = "–" if row.get("coverage_pct") is None else f"{row['coverage_pct']:.1f} %"
+            lines.append(
+                f"  {name:<15} mean |APD| {row['mean_abs_apd_pct']:.1f} %, MAE {row['mae']:.4g} "
+                f"{row['mae_unit']}, interval coverage {cover}"
+            )
     lines.append("versions       " + ", ".join(f"{k} {v}" for k, v in card.get("versions", {}).items()))
     return "\n".join(lines) + "\n"
 

@@ -1,7 +1,7 @@
 """A trained estimator as a tool: load a bundle with its card, predict new pushes.
 
     from pushinertia import Estimator
-    est = Estimator.load("results/models/sim/best/noise0.05.skops")
+    est = Estimator.load("results/models/transfer/best.skops")
     table = est.predict("my_pushes/")          # a DataFrame, one row per push
 
 `predict` takes what `pushinertia.inputs.read_pushes` takes (a recording dict, a PushStore,
@@ -28,7 +28,8 @@ from .signals import savgol_samples
 log = logging.getLogger(__name__)
 
 #: where the workflow writes its best simulated model at noise 0.05 (the command's default)
-DEFAULT_MODEL = Path(f"results/models/sim/best/noise0.05{MODEL_SUFFIX}")
+#: the workflow's estimator that transfers best to real pushes (rule transfer_model)
+DEFAULT_MODEL = Path(f"results/models/transfer/best{MODEL_SUFFIX}")
 
 
 def min_samples(settings: FeatureSettings, sample_rate_hz: float) -> int:

@@ -78,6 +78,13 @@ PREDICTED = [
 CROSS = [d for d in PREDICTED if d not in DATASETS]
 # the cross-tests on real recordings (a test-only dataset): sim → real
 REAL_CROSS = [d for d in CROSS if SHEET.at[d, "tests_on"] in TESTED_ONLY]
+# rule transfer_model picks the default predict model from the sim → real table
+TRANSFER_MODEL = "results/models/transfer/best.skops"
+if config["predict"] and config["predict_model"] == TRANSFER_MODEL and not REAL_CROSS:
+    raise ValueError(
+        f"config key predict_model: {TRANSFER_MODEL} is chosen on real recordings, and this "
+        "run tests on none (add mcube_real_sample to datasets, or name a trained model)"
+    )
 # the simulated datasets (the cube grid pushed in an engine: the sheet's engine column, where
 # "config" means simulate.engine)
 SIMULATED = [d for d in DATASETS if SHEET.at[d, "engine"]]
@@ -773,6 +780,8 @@ def ingest_benchmarks(wildcards):
 
 def final_outputs():
     outputs = ["results/report.html"]
+    if REAL_CROSS:
+        outputs += [TRANSFER_MODEL, TRANSFER_MODEL.replace(".skops", ".json")]
     for dataset in PREDICTED:
         outputs += expand(
             "results/tables/{table}.{ext}",
@@ -954,6 +963,21 @@ def sim_to_real_entries():
         for cross in REAL_CROSS
         for variant, noise in cross_entries(cross)
         if noise in COMPARE_NOISE
+    ]
+
+
+def transfer_candidates():
+    """(model, labels) of every estimator rule transfer_model chooses the default model from:
+    each real cross-test's training set's configurations at the comparisons' noise levels.
+    """
+    return [
+        (
+            f"results/models/{labels['trains_on']}/{labels['configuration']}/noise{noise}.skops",
+            labels,
+        )
+        for path, labels in sim_to_real_entries()
+        if labels["configuration"] in CONFIGURATIONS
+        for noise in [f"{labels['noise_level']:g}"]
     ]
 
 

@@ -148,3 +148,27 @@ rule predict:
         runtime=30,
     script:
         "../scripts/predict.py"
+
+
+rule transfer_model:
+    input:
+        check="results/checks/sim_to_real.csv",
+        models=[path for path, _ in transfer_candidates()],
+        cards=[path.replace(".skops", ".json") for path, _ in transfer_candidates()],
+    output:
+        model=TRANSFER_MODEL,
+        card=TRANSFER_MODEL.replace(".skops", ".json"),
+    log:
+        "results/logs/transfer_model/transfer_model.log",
+    benchmark:
+        "results/benchmarks/transfer_model/transfer_model.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        labels=[labels for _, labels in transfer_candidates()],
+    script:
+        "../scripts/transfer_model.py"

@@ -62,10 +62,12 @@ properties:
   predict_model:
     description: >-
       The model bundle rule predict applies (a .skops with its .json card beside it); the
-      default is the workflow's best configuration trained on the simulated pushes at noise
-      0.05. Unit: none (a path).
+      default is the estimator that transfers best to real pushes (rule transfer_model: of
+      every simulated training set's configured model and best configuration, the one with the
+      lowest mean |APD| of M, Izz and CoM x on the real test set), whose card states that
+      measured real accuracy. Unit: none (a path).
     type: string
-    default: results/models/sim/best/noise0.05.skops
+    default: results/models/transfer/best.skops
 
   datasets:
     description: >-

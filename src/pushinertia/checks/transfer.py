@@ -140,3 +140,48 @@ def known_surface_targets(table: pd.DataFrame, targets: pd.DataFrame) -> pd.Data
         measured = out[metric].astype(float)
         out[f"{metric}_met"] = (measured <= target["target"]).where(measured.notna())
     return out
+
+
+#: the parameters whose mean |APD| on real pushes ranks the estimators' transfer (CoM y's is
+#: scored as a MAE, in another unit, and its APD is meaningless near ry = 0)
+RANK_BY = ("mass", "inertia", "com_x")
+
+
+def best_transfer(check: pd.DataFrame) -> dict:
+    """The estimator that transfers best to real pushes, from the sim → real check: of the
+    configured models and best configurations (the constant guess estimates nothing of a push),
+    the lowest mean over RANK_BY of the mean |APD| on the first real test set, ties to the
+    earlier row. Returns its labels (tests_on, trains_on, configuration, noise_level), `score`,
+    and `accuracy`: per method parameter its n_test, mean |APD|, MAE (unit) and coverage (%).
+
+    Raises ValueError when no candidate predicted a real push.
+    """
+    keys = ["tests_on", "trains_on", "configuration", "noise_level"]
+    rows = check[(check["configuration"] != "baseline") & (check["parameter"].isin(METHOD_PARAMETERS))]
+    rows = rows[rows["tests_on"] == rows["tests_on"].iloc[0]] if len(rows) else rows
+    ranked = rows[rows["parameter"].isin(RANK_BY)].drop_duplicates([*keys, "parameter"])
+    scores = ranked.groupby(keys, sort=False)["mean_abs_apd_pct"].agg(["mean", "count"])
+    scores = scores[scores["count"] == len(RANK_BY)]["mean"].dropna()
+    if not len(scores):
+        raise ValueError("no estimator predicted a real push: the sim → real check has no candidate")
+    best = scores.index[int(np.argmin(scores.to_numpy()))]
+    label = dict(zip(keys, best, strict=True))
+    mine = rows[(rows[keys] == pd.Series(best, index=keys)).all(axis=1)].drop_duplicates("parameter")
+    accuracy = {
+        r["parameter"]: {
+            "n_test": int(r["n_test"]),
+            "mean_abs_apd_pct": round(float(r["mean_abs_apd_pct"]), 3),
+            "mae": round(float(r["mae"]), 6),
+            "mae_unit": r["mae_unit"],
+            "coverage_pct": round(float(r["coverage_pct"]), 2) if pd.notna(r["coverage_pct"]) else None,
+        }
+        for r in mine.to_dict("records")
+    }
+    files = mine.iloc[0]
+    return label | {
+        "noise_level": float(label["noise_level"]),
+        "score": round(float(scores[best]), 3),
+        "n_files": int(files["n_files"]),
+        "n_usable": int(files["n_usable"]),
+        "accuracy": accuracy,
+    }

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+
 import pandas as pd
 
 from .. import card as cards
@@ -225,3 +227,38 @@ def predict(pushes: str, model_file: str, out_csv: str) -> None:
     out = pd.concat([table, failed], ignore_index=True) if len(failed) else table
     out.to_csv(out_csv, index=False)
     log.info("%d push(es) predicted, %d failed", len(table), len(failures))
+
+
+def transfer_model(
+    check_csv: str, models: list[str], labels: list[dict], out_model: str, out_card: str
+) -> None:
+    """The estimator that transfers best to real pushes (checks.transfer.best_transfer), copied
+    byte for byte with its card, to which the measured real accuracy and the rule that chose it
+    are added (`real_transfer`): the default model of `pushinertia predict`.
+
+    models, labels : the candidate bundles and, per bundle, its trains_on, configuration and
+        noise_level, as the sim → real check labels its rows.
+    """
+    from ..checks.transfer import RANK_BY, best_transfer
+
+    chosen = best_transfer(read_csv(check_csv, "sim → real check"))
+    key = (chosen["trains_on"], chosen["configuration"], round(chosen["noise_level"], 6))
+    found = [
+        m
+        for m, lab in zip(models, labels, strict=True)
+        if (lab["trains_on"], lab["configuration"], round(float(lab["noise_level"]), 6)) == key
+    ]
+    if len(found) != 1:
+        raise ValueError(f"the chosen estimator {key} is not one of the candidate models {labels}")
+    card = cards.read_card(cards.card_path(found[0]))
+    card["real_transfer"] = chosen | {
+        "model": found[0],
+        "chosen_by": (
+            f"lowest mean |APD| of {', '.join(RANK_BY)} on the usable real pushes of "
+            f"{chosen['tests_on']}, among every simulated training set's configured model and "
+            "best configuration (rule transfer_model)"
+        ),
+    }
+    shutil.copyfile(found[0], out_model)
+    cards.write_card(out_card, card)
+    log.info("default model: %s (score %.2f)", found[0], chosen["score"])
