@@ -967,7 +967,7 @@ def sim_to_real_entries():
 
 
 def transfer_candidates():
-    """(model, labels) of every estimator rule transfer_model chooses the default model from:
+    """(model, labels) of the candidates for the default predict model (rule transfer_model),
     each real cross-test's training set's configurations at the comparisons' noise levels.
     """
     return [
