@@ -182,3 +182,48 @@ def test_the_readme_holds_one_results_block_with_a_table_and_the_ci_test_command
         "&& pip install -e '.[test]' && python -m pytest"
     )
     assert len(lines) <= 200
+
+
+def test_the_readme_block_opens_with_sim_to_real_where_the_run_tested_on_real_recordings(tmp_path):
+    results = tmp_path / "results"
+    write_protocols(results, "sim")
+    (results / "checks").mkdir(parents=True)
+    rows = []
+    for configuration, apd in (("model", 50.0), ("best", 20.0), ("baseline", 22.0)):
+        for parameter, column, value in (("mass", "mean_abs_apd_pct", apd), ("com_y", "mae", 6.0)):
+            rows.append(
+                {
+                    "tests_on": "real",
+                    "trains_on": "sim",
+                    "configuration": configuration,
+                    "parameter": parameter,
+                    "n_test": 41,
+                    "n_files": 58,
+                    column: value,
+                }
+            )
+    rows.append(
+        {
+            "tests_on": "real",
+            "trains_on": "sim",
+            "configuration": "model",
+            "parameter": "files",
+            "n_files": 58,
+        }
+    )
+    from pushinertia.checks.transfer import COLUMNS
+
+    pd.DataFrame(rows).reindex(columns=COLUMNS).to_csv(results / "checks" / "sim_to_real.csv", index=False)
+    lines = readme_table.block(results, "abc1234")
+    text = "\n".join(lines)
+    assert (
+        text.startswith("**Sim → real**")
+        and "| real (41 of 58 files) | sim | 50.00 / 20.00 / 22.00 |" in text
+    )
+    assert "| 6.00 / 6.00 / 6.00 |" in text
+    assert text.index("Sim → real") < text.index("| sim | paper |")
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    mass = paper[(paper["table"] == "table2") & (paper["parameter"] == "mass")]["mean_abs_apd_pct"].item()
+    assert f"{mass:.2f} /" in text
+    (results / "checks" / "sim_to_real.csv").unlink()
+    assert readme_table.transfer_table(results) == []
