@@ -6,7 +6,8 @@ unsynchronised ~250 Hz streams with timing jitter, repeated rows and yaw wrapped
 tracker reports it. ft_wrench is the object's wrench on the rod (the negated force on the object).
 The motion is known exactly: a rest with the rod at the contact, then a rigid object motion with
 the rod's centre riding one rod radius outside the contact of (side, s), so every derived quantity
-has a true value.
+has a true value. The F/T carries a live sensor's last-digit noise (FT_NOISE_N), far below every
+tolerance: a reading that repeats exactly is a frozen sensor to the reader (streams.held_samples).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ T_START = 1.47e9 + 0.123456  # Unix epoch seconds, mid-2016
 RATE_HZ = 250.0
 # each stream starts at its own time: they are not synchronised
 OFFSETS_S = {"tip_pose": 0.0013, "object_pose": 0.0029, "ft_wrench": 0.0}
+FT_NOISE_N = 1e-6  # N (N·m for τz): keeps a live sensor's readings distinct, changes no figure
 
 
 def push_name(surface="abs", shape="rect1", acc=0, speed=20, side=0, s=0.5, angle=0.0, rep=None, ext="h5"):
@@ -56,7 +58,7 @@ class Motion:
     omega_radps: float = 0.0
     force_face_n: tuple = (2.0, 0.3)
     moment_nm: float = 0.01
-    rest_s: float = 0.0
+    rest_s: float = 0.05
     duration_s: float = 0.4
 
     @property
@@ -121,7 +123,7 @@ def streams(
             pose = motion.object_pose(rel)
             values = np.column_stack([pose[:, :2], wrap(pose[:, 2])])
         else:
-            values = -motion.wrench_on_object(rel)
+            values = -motion.wrench_on_object(rel) + rng.normal(0, FT_NOISE_N, (n, 3))
         rows = np.column_stack([t_start + rel, values])
         if duplicate_every:
             rows = np.insert(rows, np.arange(3, n, duplicate_every), rows[3:n:duplicate_every], axis=0)

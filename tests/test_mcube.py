@@ -360,9 +360,12 @@ def test_ingest_of_a_rotation_gives_the_known_omega_and_rod_velocity(tmp_path):
     motion = replace(motion, force_face_n=(upx / np.hypot(upx, upy), upy / np.hypot(upx, upy)))
     result, pushes, derived = one_push(tmp_path, motion)
     assert statuses(result) == {"ok": 1}
-    assert derived["omega"] == pytest.approx(np.full(len(derived["omega"]), 0.8), abs=1e-3)
-    assert derived["upx"] == pytest.approx(np.full(len(derived["upx"]), upx), abs=1e-4)
-    assert derived["upy"] == pytest.approx(np.full(len(derived["upy"]), upy), abs=1e-4)
+    turning = slice(6, None)  # after the differentiator's window has left the rest before the push
+    for name, value in (("omega", 0.8), ("upx", upx), ("upy", upy)):
+        tolerance = 1e-3 if name == "omega" else 1e-4
+        assert derived[name][turning] == pytest.approx(
+            np.full(len(derived[name][turning]), value), abs=tolerance
+        )
     row = pushes.pushes.iloc[0]
     # rect2 side 1 is the edge x = -a from (-a, b) down; s = 0.25 is at y = b/2; face x = +x, y = +y
     assert (row["rx_m"], row["ry_m"]) == pytest.approx((0.08991 / 2, -0.11258 / 4), abs=1e-12)
@@ -400,7 +403,8 @@ def test_ingest_fills_the_store_metadata_from_the_name_and_the_tables(tmp_path):
     assert np.isnan(row["end_m"])
     assert row["size_m"] == pytest.approx(np.sqrt(0.12587 * 0.1510 / 2))
     assert row["seed"] == protocol.push_seed(name)
-    assert row["t0_s"] == pytest.approx(T_START + 0.0029, abs=1e-3)  # the latest-starting stream
+    # the push starts where the rod leaves its rest (the store holds no rest)
+    assert row["t0_s"] == pytest.approx(T_START + Motion().rest_s, abs=0.01)
     assert row["n_samples"] > 20
 
 
@@ -485,8 +489,8 @@ def test_an_accelerating_push_gives_its_growing_velocity_in_the_signals(tmp_path
     assert statuses(result) == {"ok": 1}
     row = pushes.pushes.iloc[0]
     assert np.isnan(row["speed_mps"]) and row["acc_mps2"] == pytest.approx(0.5)
-    moving = (float(row["t0_s"]) - T_START) + pushes.recording(0)["t_s"].astype(float)
-    inner = slice(5, -5)  # away from the ends, where the differentiator has one-sided windows
+    moving = (float(row["t0_s"]) - T_START - motion.rest_s) + pushes.recording(0)["t_s"].astype(float)
+    inner = slice(6, -5)  # away from the ends, where the differentiator has one-sided windows or the rest
     assert derived["ux"][inner] == pytest.approx(0.5 * moving[inner], abs=1e-3)
     assert derived["upx"][inner] == pytest.approx(0.5 * moving[inner], abs=1e-3)
     assert derived["uy"] == pytest.approx(np.zeros(len(derived["uy"])), abs=1e-4)

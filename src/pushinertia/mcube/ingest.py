@@ -11,6 +11,11 @@ and check the push against the conventions it was read with:
 (b) the **sign**: the force on the object must, on average over the push, have a positive
     component along the rod's motion.
 
+Before resampling, the F/T reading in the rest before the rod moves is measured (streams.ft_rest):
+a sensor offset is subtracted from the whole recording, a contact preload (the rod pressing on the
+face) is kept as the real force it is (streams.ft_offset). A recording whose rest is too short to
+measure it (no_rest) or whose F/T stream is frozen on one held reading (ft_frozen) is flagged.
+
 A file that fails gets its own status (contact_gap, force_sign) and a reason. If the median gap
 of a surface × shape exceeds the limit, or most of its files fail the sign check, the ingest
 stops with a ConventionError naming the convention that is wrong: one bad file is data, a whole
@@ -49,10 +54,15 @@ from .protocol import (
 )
 from .streams import (
     ARRAYS,
+    FTRest,
     StreamTooShort,
     TrackerJump,
     clean_stream,
+    ft_offset,
+    ft_repeat_fraction,
+    ft_rest,
     push_phase,
+    remove_ft_offset,
     repair_yaw,
     resample,
     rod_moving,
@@ -68,7 +78,21 @@ SOURCE = (
     "MIT M-Cube planar pushing dataset"
 )
 #: columns of the per-file check table
-CHECK_COLUMNS = ["push_id", "path", "surface", "shape", "status", "gap_m", "force_along_n", "flips", "reason"]
+CHECK_COLUMNS = [
+    "push_id",
+    "path",
+    "surface",
+    "shape",
+    "status",
+    "gap_m",
+    "force_along_n",
+    "flips",
+    "rest_s",
+    "ft_rest_n",
+    "ft_offset_n",
+    "ft_repeat_fraction",
+    "reason",
+]
 SKIP_COLUMNS = ["path", "surface", "shape", "category", "reason"]
 
 
@@ -89,6 +113,14 @@ class IngestSettings:
     max_contact_gap_m : a push whose first-contact gap exceeds this gets status "contact_gap";
         a surface × shape whose median gap exceeds it stops the ingest.
     rod_radius_m : the pusher rod's radius, m.
+    ft_offset_min_rest_s : shortest rest (F/T time before the rod moves, s) in which the F/T
+        offset is measured; a push with a shorter rest gets status "no_rest". 0 accepts any rest:
+        a push with no F/T sample before the rod moves is then read with nothing removed.
+    rod_friction : rod–face friction coefficient: a rest force within atan(rod_friction) of the
+        inward normal can be the rod pressing on the face (a preload) and is kept, any other is
+        removed as the sensor's offset (streams.is_preload).
+    max_ft_repeat_fraction : a push whose F/T samples repeat their predecessor exactly in more
+        than this share gets status "ft_frozen" (streams.ft_repeat_fraction).
     """
 
     rate_hz: float = 100.0
@@ -98,6 +130,9 @@ class IngestSettings:
     max_contact_loss_fraction: float = 0.05
     max_contact_gap_m: float = 0.005
     rod_radius_m: float = ROD_RADIUS_M
+    ft_offset_min_rest_s: float = 0.01
+    rod_friction: float = 0.25
+    max_ft_repeat_fraction: float = 0.5
 
     @property
     def min_samples(self) -> int:
@@ -252,7 +287,21 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
     except TrackerJump as err:
         raise _Skip("tracker_jump", f"{entry.label}: {err}") from None
     row = _row(entry, info, spec, frictions[info["surface"]])
-    check = {"status": "ok", "gap_m": math.nan, "force_along_n": math.nan, "flips": flips, "reason": ""}
+    rest = ft_rest(streams, row["face_angle_rad"])
+    offset = ft_offset(rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s)
+    if np.isfinite(offset).all():
+        streams["ft_wrench"] = remove_ft_offset(streams["ft_wrench"], offset)
+    check = {
+        "status": "ok",
+        "gap_m": math.nan,
+        "force_along_n": math.nan,
+        "flips": flips,
+        "rest_s": rest.duration_s,
+        "ft_rest_n": float(np.hypot(*rest.wrench[:2])),
+        "ft_offset_n": float(np.hypot(*offset[:2])),
+        "ft_repeat_fraction": ft_repeat_fraction(streams["ft_wrench"]),
+        "reason": "",
+    }
     try:
         full, start = resample(streams, settings.rate_hz)
     except StreamTooShort as err:
@@ -271,16 +320,28 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
             f"{entry.label}: push phase of {len(recording['t_s'])} samples, fewer than {settings.min_samples}"
         )
         return _failed(row, check, "too_short", reason)
-    check.update(judge_push(recording, spec, info["side"], info["s"], settings))
+    check.update(
+        judge_push(recording, spec, info["side"], info["s"], settings, rest, check["ft_repeat_fraction"])
+    )
     row["status"] = check["status"]
     return row, recording, check
 
 
-def judge_push(recording: dict, spec: geo.ObjectSpec, side: int, s: float, settings: IngestSettings) -> dict:
+def judge_push(
+    recording: dict,
+    spec: geo.ObjectSpec,
+    side: int,
+    s: float,
+    settings: IngestSettings,
+    rest: FTRest | None = None,
+    repeat_fraction: float = 0.0,
+) -> dict:
     """The self-check of one push phase: status, gap_m, force_along_n and reason.
 
-    In order: the first-contact gap (contact_gap), a rod that never pushes (no_contact), the
-    force's sign (force_sign), contact lost while the rod moves (lost_contact); else ok.
+    In order: an F/T stream frozen on one reading (ft_frozen, from repeat_fraction), the
+    first-contact gap (contact_gap), a rest too short to measure the F/T offset (no_rest, from
+    `rest`; not judged if None), a rod that never pushes (no_contact), the force's sign
+    (force_sign), contact lost while the rod moves (lost_contact); else ok.
     """
     gap = contact_gap_m(recording, spec, side, s, settings.rod_radius_m)
     along = force_along_motion_n(recording)
@@ -288,11 +349,23 @@ def judge_push(recording: dict, spec: geo.ObjectSpec, side: int, s: float, setti
     force = np.hypot(recording["fx_n"], recording["fy_n"])[moving]
     lost = float(np.mean(force <= settings.contact_force_n)) if len(force) else 1.0
     status, reason = "ok", ""
-    if gap > settings.max_contact_gap_m:
+    if repeat_fraction > settings.max_ft_repeat_fraction:
+        status = "ft_frozen"
+        reason = (
+            f"the F/T reading repeats its previous sample exactly in {repeat_fraction:.0%} of the samples "
+            f"(limit {settings.max_ft_repeat_fraction:.0%}): the sensor stream is frozen, no force measured"
+        )
+    elif gap > settings.max_contact_gap_m:
         status = "contact_gap"
         reason = (
             f"the rod starts {1000 * gap:.1f} mm from the named contact "
             f"(limit {1000 * settings.max_contact_gap_m:.1f} mm)"
+        )
+    elif rest is not None and rest.duration_s < settings.ft_offset_min_rest_s:
+        status = "no_rest"
+        reason = (
+            f"the rod moves {rest.duration_s:.3f} s after the F/T stream starts, shorter than the "
+            f"{settings.ft_offset_min_rest_s:.3f} s rest the F/T offset is measured in"
         )
     elif not (len(force) and force.mean() > settings.contact_force_n):
         status, reason = "no_contact", "the force stays at the contact level: the rod misses the object"

@@ -215,3 +215,144 @@ def rod_moving(t_s: np.ndarray, tip_x_m: np.ndarray, tip_y_m: np.ndarray, share:
         return np.ones(len(t), bool)
     speed = np.hypot(np.gradient(np.asarray(tip_x_m, float), t), np.gradient(np.asarray(tip_y_m, float), t))
     return speed > share * np.median(speed)
+
+
+# ----------------------------------------------------------------------------- the F/T in the rests
+
+
+@dataclass(frozen=True)
+class FTRest:
+    """The F/T reading in the rests: before the rod starts moving (the collection script's rest
+    at the contact) and after it has stopped (to the end of the recording).
+
+    duration_s : F/T time from the first rest's first live sample to the rod's first move, s (0 if
+        it holds none); end_duration_s : the span of the last rest's live samples, s.
+    n_samples : live F/T samples in the rest before the rod moves. A sample that repeats a
+        neighbour's reading exactly is a held reading (`held_samples`), not a measurement.
+    wrench, end_wrench : (3,) median [fx, fy, τz] over each rest, N and N·m, store sign, robot
+        frame; NaN where the rest holds no sample.
+    inward_normal_rad : the pushed face's inward normal in the robot frame during the rest, rad.
+    """
+
+    duration_s: float
+    n_samples: int
+    wrench: np.ndarray
+    end_duration_s: float
+    end_wrench: np.ndarray
+    inward_normal_rad: float
+
+
+def _rest_wrench(ft: np.ndarray, rest: np.ndarray) -> tuple[float, np.ndarray]:
+    if not rest.any():
+        return 0.0, np.full(3, np.nan)
+    times = ft[rest, 0]
+    return float(times[-1] - times[0]), np.median(ft[rest, 1:], axis=0)
+
+
+def ft_rest(streams: dict[str, np.ndarray], face_angle_rad: float) -> FTRest:
+    """The F/T reading in the rests before and after the rod moves, from the cleaned raw streams.
+
+    The rests are judged on the raw tip stream as push_phase judges them: the rod's first rest
+    ends at its last sample within ONSET_M of its first position before it is first MOVING_M
+    away; the last rest begins at its first sample within ONSET_M of its final position after it
+    was last MOVING_M away.
+
+    Parameters
+    ----------
+    streams : tip_pose, object_pose, ft_wrench as `resample` takes them (ft_wrench in the store's
+        sign).
+    face_angle_rad : the pushed face's inward normal in the tracked object frame, rad; turned
+        into the robot frame by the object's median yaw over the first rest.
+    """
+    tip, ft, obj = streams["tip_pose"], streams["ft_wrench"], streams["object_pose"]
+    from_start = np.hypot(tip[:, 1] - tip[0, 1], tip[:, 2] - tip[0, 2])
+    from_end = np.hypot(tip[:, 1] - tip[-1, 1], tip[:, 2] - tip[-1, 2])
+    moving, away = np.flatnonzero(from_start > MOVING_M), np.flatnonzero(from_end > MOVING_M)
+    if not len(moving):  # the rod never moves: no push, no rests to tell apart
+        start = stop = float(tip[-1, 0])
+    else:
+        start = float(tip[np.flatnonzero(from_start[: moving[0]] <= ONSET_M)[-1], 0])
+        settled = np.flatnonzero(from_end[away[-1] :] <= ONSET_M)
+        stop = float(tip[away[-1] + settled[0], 0]) if len(settled) else float(tip[-1, 0])
+    before = obj[:, 0] < start
+    yaw = float(np.median(obj[before, 3])) if before.any() else float(obj[0, 3])
+    live = ~held_samples(ft)
+    first = live & (ft[:, 0] < start)
+    duration = max(start - float(ft[first, 0][0]), 0.0) if first.any() else 0.0
+    _, wrench = _rest_wrench(ft, first)
+    end_duration, end_wrench = _rest_wrench(ft, live & (ft[:, 0] > stop))
+    return FTRest(duration, int(first.sum()), wrench, end_duration, end_wrench, face_angle_rad + yaw)
+
+
+def is_contact_force(force_xy, inward_normal_rad: float, rod_friction: float, contact_force_n: float) -> bool:
+    """True if a force on the object (N, robot frame) can be the rod's contact at rest: no force
+    (at most contact_force_n), or a push into the face within the rod–face friction cone
+    (half-angle atan(rod_friction)) about the inward normal. A rod cannot pull, nor push
+    sideways outside that cone."""
+    fx, fy = (float(v) for v in force_xy)
+    if not math.isfinite(fx) or not math.isfinite(fy):
+        return False
+    if math.hypot(fx, fy) <= contact_force_n:
+        return True
+    off_normal = math.remainder(math.atan2(fy, fx) - inward_normal_rad, 2 * math.pi)
+    return abs(off_normal) <= math.atan(rod_friction)
+
+
+def ft_offset(rest: FTRest, rod_friction: float, contact_force_n: float, min_rest_s: float) -> np.ndarray:
+    """The F/T sensor's offset in the first rest, to remove from a recording: (3,) [fx, fy, τz],
+    N and N·m, store sign; NaN if that rest holds no sample.
+
+    The reading at rest is the offset plus the rod's contact force, and the rod, stopped by the
+    collection script at the contact computed from the tracked pose, can stop a fraction of a
+    millimetre inside the face and press on it (a preload, held by the plate's static friction on
+    the table). After the push the rod stops and the plate slides on, off the rod: the last rest
+    reads the offset alone. So, in order:
+
+    1. the last rest's reading, if it lasts min_rest_s and what it leaves of the first rest is a
+       contact force (is_contact_force): the offset held through the push, any preload stays;
+    2. nothing, if the first rest's reading is itself a contact force: it is a preload (or no
+       force at all), a real force on the object;
+    3. the first rest's reading, which no contact can exert: the offset, changed by the end of
+       the recording (the sensor's reading can step when the rod stops hard).
+    """
+    if rest.n_samples == 0:
+        return np.full(3, np.nan)
+    normal = rest.inward_normal_rad
+    if rest.end_duration_s >= min_rest_s and np.isfinite(rest.end_wrench).all():
+        left = rest.wrench[:2] - rest.end_wrench[:2]
+        if is_contact_force(left, normal, rod_friction, contact_force_n):
+            return np.asarray(rest.end_wrench, float)
+    if is_contact_force(rest.wrench[:2], normal, rod_friction, contact_force_n):
+        return np.zeros(3)
+    return np.asarray(rest.wrench, float)
+
+
+def remove_ft_offset(ft: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """ft_wrench rows [t, fx, fy, τz] with `offset` (3,) subtracted from every sample (a copy)."""
+    out = np.array(ft, dtype=np.float64)
+    out[:, 1:] -= np.asarray(offset, float)
+    return out
+
+
+def held_samples(ft: np.ndarray) -> np.ndarray:
+    """(n,) bool: F/T samples whose [fx, fy, τz] equals a neighbour's exactly (a held reading).
+
+    A live sensor's noise makes an exact repeat of all three channels rare; the driver's first
+    readings after zeroing, and a dropout, show as runs of one held value.
+    """
+    values = np.asarray(ft, float)[:, 1:]
+    same = np.all(np.diff(values, axis=0) == 0, axis=1)
+    return np.r_[same, False] | np.r_[False, same]
+
+
+def ft_repeat_fraction(ft: np.ndarray) -> float:
+    """Share of F/T samples that repeat their predecessor's [fx, fy, τz] exactly.
+
+    A live sensor's noise makes an exact repeat of all three channels rare (on the real sample's
+    live streams at most 9 %, in one short dropout); a stream whose driver kept publishing one
+    held reading repeats nearly every sample (98-99 % in the real sample's ABS files).
+    """
+    values = np.asarray(ft, float)[:, 1:]
+    if len(values) < 2:
+        return 0.0
+    return float(np.mean(np.all(np.diff(values, axis=0) == 0, axis=1)))
