@@ -110,6 +110,10 @@ mcube:
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
   max_contact_gap_m: 0.005
+  # the F/T offset, measured in the rest before the rod moves and removed (a contact preload stays)
+  ft_offset_min_rest_s: 0.01
+  rod_friction: 0.25
+  max_ft_repeat_fraction: 0.5
 
 # rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
 predict: {}

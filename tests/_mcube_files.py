@@ -109,9 +109,14 @@ def streams(
     duplicate_every: int = 9,
     seed: int = 0,
     t_start: float = T_START,
+    ft_offset: tuple = (0.0, 0.0, 0.0),
 ) -> dict[str, np.ndarray]:
     """The three raw arrays of a push: own start times, jittered ~rate_hz timestamps, yaw
-    wrapped, ft_wrench the object's on the rod, and every `duplicate_every`-th row repeated (0: none)."""
+    wrapped, ft_wrench the object's on the rod, and every `duplicate_every`-th row repeated (0: none).
+
+    ft_offset : the sensor's offset [fx, fy, τz] (N, N·m; the store's sign, robot frame), read on
+        every F/T sample, rest and push alike.
+    """
     rng = np.random.default_rng(seed)
     out = {}
     n = int((motion.rest_s + motion.duration_s) * rate_hz)
@@ -123,7 +128,9 @@ def streams(
             pose = motion.object_pose(rel)
             values = np.column_stack([pose[:, :2], wrap(pose[:, 2])])
         else:
-            values = -motion.wrench_on_object(rel) + rng.normal(0, FT_NOISE_N, (n, 3))
+            values = -(motion.wrench_on_object(rel) + np.asarray(ft_offset)) + rng.normal(
+                0, FT_NOISE_N, (n, 3)
+            )
         rows = np.column_stack([t_start + rel, values])
         if duplicate_every:
             rows = np.insert(rows, np.arange(3, n, duplicate_every), rows[3:n:duplicate_every], axis=0)

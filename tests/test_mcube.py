@@ -641,3 +641,108 @@ def test_a_shifted_side_numbering_stops_the_ingest_naming_the_outline(tmp_path, 
         ingest.ConventionError, match=r"abs/rect1: median first-contact gap .*side numbering of rect1"
     ):
         read(root)
+
+
+# ----------------------------------------------------------------------------- the F/T in the rests
+
+#: the real sample's plywood offset state (N, N, N·m; store sign, robot frame): no contact can
+#: exert it on a face whose inward normal is 92° away, as Motion()'s is
+OFFSET = (1.56, 0.55, 0.0035)
+
+
+def _rest(wrench, end=None, normal_rad=0.0, duration_s=0.2):
+    """An FTRest: `wrench` over the first rest, `end` over the last (None: no last rest)."""
+    end_wrench = np.full(3, np.nan) if end is None else np.asarray(end, float)
+    return st.FTRest(
+        duration_s, 50, np.asarray(wrench, float), 0.0 if end is None else 0.3, end_wrench, normal_rad
+    )
+
+
+def test_a_rod_pushes_into_the_face_within_its_friction_cone_and_never_pulls():
+    mu = 0.25  # cone half-angle 14.0°
+    assert st.is_contact_force((1.0, 0.0), 0.0, mu, 0.05)
+    assert st.is_contact_force(np.array(rotate(1.0, 0.0, np.radians(13.5))), 0.0, mu, 0.05)
+    assert not st.is_contact_force(np.array(rotate(1.0, 0.0, np.radians(15.0))), 0.0, mu, 0.05)
+    assert not st.is_contact_force((-1.0, 0.0), 0.0, mu, 0.05)  # a pull
+    assert st.is_contact_force((-0.03, 0.02), 0.0, mu, 0.05)  # no force: no contact, or a light one
+    assert st.is_contact_force((0.0, 2.0), np.pi / 2, mu, 0.05)  # the normal turns with the face
+
+
+def test_an_offset_read_before_and_after_the_push_is_the_offset_removed():
+    offset = st.ft_offset(_rest(OFFSET, end=OFFSET, normal_rad=-1.27), 0.25, 0.05, 0.01)
+    assert offset == pytest.approx(np.array(OFFSET))
+
+
+def test_a_preload_the_rod_presses_on_the_face_stays_a_force_on_the_object():
+    preload = np.r_[rotate(0.8, 0.05, 0.7), 0.0]  # 0.8 N into the face at 0.7 rad, 3.6° off its normal
+    assert st.ft_offset(_rest(preload, end=(0.01, -0.02, 0.0), normal_rad=0.7), 0.25, 0.05, 0.01) == (
+        pytest.approx(np.array([0.01, -0.02, 0.0]))
+    )
+    assert st.ft_offset(_rest(preload, normal_rad=0.7), 0.25, 0.05, 0.01) == pytest.approx(np.zeros(3))
+
+
+def test_an_offset_beside_a_preload_is_told_apart_by_the_last_rest():
+    preload = np.r_[rotate(1.5, 0.0, 2.1), 0.0]
+    offset = st.ft_offset(_rest(preload + np.array(OFFSET), end=OFFSET, normal_rad=2.1), 0.25, 0.05, 0.01)
+    assert offset == pytest.approx(np.array(OFFSET))  # the preload stays
+
+
+def test_an_offset_that_steps_when_the_rod_stops_is_measured_in_the_first_rest():
+    before = (-0.12, 0.19, 0.0)  # no contact force on a face whose normal is at 0 rad (it pulls)
+    offset = st.ft_offset(_rest(before, end=OFFSET, normal_rad=0.0), 0.25, 0.05, 0.01)
+    assert offset == pytest.approx(np.array(before))
+
+
+def test_a_rest_without_a_sample_has_no_offset_to_remove():
+    rest = st.FTRest(0.0, 0, np.full(3, np.nan), 0.3, np.zeros(3), 0.0)
+    assert np.isnan(st.ft_offset(rest, 0.25, 0.05, 0.01)).all()
+
+
+def test_an_ft_offset_in_the_rest_is_removed_from_the_whole_recording(tmp_path):
+    motion = Motion(rest_s=0.2)
+    clean, store_clean, derived_clean = one_push(tmp_path / "clean", motion)
+    root = tmp_path / "offset" / "root"
+    write_push(root, push_name(), streams(motion, ft_offset=OFFSET))
+    pushes, result = read(root)
+    check = result.checks.iloc[0]
+    assert check["status"] == "ok" and check["ft_offset_n"] == pytest.approx(np.hypot(*OFFSET[:2]), abs=1e-4)
+    assert check["ft_rest_n"] == pytest.approx(check["ft_offset_n"]) and check["rest_s"] > 0.15
+    for column in ("fx_n", "fy_n", "mz_nm"):
+        assert pushes.recording(0)[column] == pytest.approx(store_clean.recording(0)[column], abs=1e-4)
+    assert clean.checks["ft_offset_n"].iat[0] < 1e-4  # no offset, nothing removed
+
+
+def test_a_push_whose_rod_moves_as_recording_starts_gets_status_no_rest(tmp_path):
+    root = tmp_path / "root"
+    for s in (0.3, 0.4):
+        write_motion(root, Motion(s=s))
+    write_motion(root, Motion(s=0.6, rest_s=0.0))
+    _, result = read(root)
+    assert statuses(result) == {"ok": 2, "no_rest": 1}
+    reason = result.checks.loc[result.checks["status"] == "no_rest", "reason"].iat[0]
+    assert "shorter than the 0.010 s rest the F/T offset is measured in" in reason
+    _, accepted = read(root, ft_offset_min_rest_s=0.0)  # no minimum: read as recorded
+    assert statuses(accepted) == {"ok": 3}
+
+
+def test_a_frozen_ft_stream_gets_status_ft_frozen(tmp_path):
+    root = tmp_path / "root"
+    for s in (0.3, 0.4):
+        write_motion(root, Motion(s=s))
+    arrays = streams(Motion(s=0.6))
+    ft = arrays["ft_wrench"]
+    ft[:, 1:] = ft[0, 1:]  # the driver kept publishing one held reading
+    ft[len(ft) // 2, 1:] = (-30.0, -20.0, 1.0)  # and one spike, as the real frozen files show
+    write_push(root, push_name(s=0.6), arrays)
+    _, result = read(root)
+    assert statuses(result) == {"ok": 2, "ft_frozen": 1}
+    frozen = result.checks.loc[result.checks["status"] == "ft_frozen"].iloc[0]
+    assert frozen["ft_repeat_fraction"] > 0.95 and "frozen" in frozen["reason"]
+
+
+def test_a_live_sensors_readings_are_not_held_but_a_run_of_one_reading_is():
+    ft = np.column_stack([np.arange(6.0), np.array([[1.0, 2.0, 0.1], [1.1, 2.0, 0.1]] * 3)])
+    assert not st.held_samples(ft).any() and st.ft_repeat_fraction(ft) == 0.0
+    ft[2:5, 1:] = ft[2, 1:]
+    assert st.held_samples(ft).tolist() == [False, False, True, True, True, False]
+    assert st.ft_repeat_fraction(ft) == pytest.approx(2 / 5)

@@ -743,7 +743,18 @@ properties:
     description: "The M-Cube real pushing dataset: where it comes from and how it is read."
     type: object
     additionalProperties: false
-    required: [source, root, shards, n_pushes, rate_hz, constant_speed_only, max_contact_loss_fraction, max_contact_gap_m]
+    required:
+      - source
+      - root
+      - shards
+      - n_pushes
+      - rate_hz
+      - constant_speed_only
+      - max_contact_loss_fraction
+      - max_contact_gap_m
+      - ft_offset_min_rest_s
+      - rod_friction
+      - max_ft_repeat_fraction
     properties:
       source:
         description: >-
@@ -807,3 +818,30 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.1
         default: 0.005
+      ft_offset_min_rest_s:
+        description: >-
+          Shortest rest before the rod moves (F/T time, from the first live F/T sample) in which
+          the F/T offset is measured; a push with a shorter rest is flagged "no_rest" (its offset
+          is unknown). 0 accepts any rest; a push with no F/T sample before the rod moves is then
+          read with nothing removed. Unit: s.
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.01
+      rod_friction:
+        description: >-
+          Rod–face friction coefficient: a force at rest within atan(rod_friction) of the face's
+          inward normal can be the rod pressing on the face (a preload, kept as a real force);
+          any other rest reading is the sensor's offset and is removed. Unit: none (coefficient).
+        type: number
+        minimum: 0
+        maximum: 2
+        default: 0.25
+      max_ft_repeat_fraction:
+        description: >-
+          A push whose F/T samples repeat their predecessor's reading exactly in more than this
+          share is flagged "ft_frozen": the sensor stream is frozen on a held reading. Unit: fraction.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5

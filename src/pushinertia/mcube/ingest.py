@@ -288,7 +288,11 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
         raise _Skip("tracker_jump", f"{entry.label}: {err}") from None
     row = _row(entry, info, spec, frictions[info["surface"]])
     rest = ft_rest(streams, row["face_angle_rad"])
+    repeats = ft_repeat_fraction(streams["ft_wrench"])
     offset = ft_offset(rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s)
+    frozen = repeats > settings.max_ft_repeat_fraction
+    if frozen:  # a frozen stream (ft_frozen) measures no offset: its rest's live samples are spikes
+        offset = np.full(3, np.nan)
     if np.isfinite(offset).all():
         streams["ft_wrench"] = remove_ft_offset(streams["ft_wrench"], offset)
     check = {
@@ -297,9 +301,9 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
         "force_along_n": math.nan,
         "flips": flips,
         "rest_s": rest.duration_s,
-        "ft_rest_n": float(np.hypot(*rest.wrench[:2])),
+        "ft_rest_n": math.nan if frozen else float(np.hypot(*rest.wrench[:2])),
         "ft_offset_n": float(np.hypot(*offset[:2])),
-        "ft_repeat_fraction": ft_repeat_fraction(streams["ft_wrench"]),
+        "ft_repeat_fraction": repeats,
         "reason": "",
     }
     try:

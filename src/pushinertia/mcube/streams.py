@@ -39,6 +39,9 @@ FT_TO_STORE_SIGN = -1.0
 # carries the mass information, so it must not be cut).
 MOVING_M = 0.001
 ONSET_M = 0.0001
+# The last rest measures the F/T offset only if it lasts this long (s): shorter, it can be the
+# recording's last samples with the rod still moving (a recording cut mid-push ends "at rest").
+LAST_REST_MIN_S = 0.05
 
 
 class StreamTooShort(ValueError):
@@ -308,8 +311,9 @@ def ft_offset(rest: FTRest, rod_friction: float, contact_force_n: float, min_res
     the table). After the push the rod stops and the plate slides on, off the rod: the last rest
     reads the offset alone. So, in order:
 
-    1. the last rest's reading, if it lasts min_rest_s and what it leaves of the first rest is a
-       contact force (is_contact_force): the offset held through the push, any preload stays;
+    1. the last rest's reading, if it lasts min_rest_s and LAST_REST_MIN_S and what it leaves of
+       the first rest is a contact force (is_contact_force): the offset held through the push,
+       any preload stays;
     2. nothing, if the first rest's reading is itself a contact force: it is a preload (or no
        force at all), a real force on the object;
     3. the first rest's reading, which no contact can exert: the offset, changed by the end of
@@ -318,7 +322,7 @@ def ft_offset(rest: FTRest, rod_friction: float, contact_force_n: float, min_res
     if rest.n_samples == 0:
         return np.full(3, np.nan)
     normal = rest.inward_normal_rad
-    if rest.end_duration_s >= min_rest_s and np.isfinite(rest.end_wrench).all():
+    if rest.end_duration_s >= max(min_rest_s, LAST_REST_MIN_S) and np.isfinite(rest.end_wrench).all():
         left = rest.wrench[:2] - rest.end_wrench[:2]
         if is_contact_force(left, normal, rod_friction, contact_force_n):
             return np.asarray(rest.end_wrench, float)

@@ -1,0 +1,151 @@
+"""The M-Cube reader on real recordings: the 58 files of resources/mcube_real_sample.
+
+Every file's status and the words of its reason are the reader's regression record
+(tests/data/mcube_real_sample_statuses.csv, with what the data show for each rejection); the
+other tests assert what physics and the authors' protocol guarantee on real data.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path, PurePath
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pushinertia import signals
+from pushinertia.feature_sets import physics_features, physics_names
+from pushinertia.mcube import GROUPS, IngestSettings, build_group, ingest, load_surfaces
+from pushinertia.mcube import streams as st
+from pushinertia.mcube.files import find_push_files, read_push_file
+from pushinertia.mcube.protocol import parse_name
+
+ROOT = Path(__file__).resolve().parents[1] / "resources" / "mcube_real_sample"
+RECORD = Path(__file__).parent / "data" / "mcube_real_sample_statuses.csv"
+SAMPLE_GROUPS = (("abs", "rect1"), ("plywood", "hex"), ("plywood", "rect1"))
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def sample():
+    """(stores, checks) of the three groups, read with the default settings."""
+    stores, checks = {}, []
+    for group in SAMPLE_GROUPS:
+        store, result = build_group(ROOT, GROUPS.index(group), IngestSettings())
+        stores[group] = store
+        checks.append(result.checks.assign(file=result.checks["path"].map(lambda p: PurePath(p).name)))
+    return stores, pd.concat(checks, ignore_index=True)
+
+
+def test_every_real_file_gets_its_recorded_status_and_reason(sample):
+    _, checks = sample
+    record = pd.read_csv(RECORD, comment="#", keep_default_na=False)
+    assert sorted(checks["file"]) == sorted(record["file"])  # all 58, each once
+    got = checks.set_index("file")
+    for row in record.itertuples():
+        assert got.at[row.file, "status"] == row.status, row.file
+        assert row.reason_words in got.at[row.file, "reason"], row.file
+        assert (row.status == "ok") == (row.why == ""), (
+            f"{row.file}: a rejection says why, an ok file nothing"
+        )
+
+
+def test_the_rod_starts_at_the_named_contact_on_real_files(sample):
+    """The authors' conventions (outline, side numbering, pose frame) put the rod's centre at the
+    contact plus one rod radius: a convention error would put it centimetres off."""
+    _, checks = sample
+    median_gap_mm = 1000 * checks.groupby(["surface", "shape"])["gap_m"].median()
+    assert len(median_gap_mm) == 3 and (median_gap_mm < 0.9).all(), median_gap_mm.to_dict()
+
+
+def test_a_frozen_ft_stream_holds_a_few_readings_where_a_live_one_holds_one_per_sample(sample):
+    _, checks = sample
+    for check in checks.itertuples():
+        ft = read_push_file(next(ROOT.glob(f"*/*/{check.file}")))["ft_wrench"]
+        distinct = len(np.unique(ft[:, 1:], axis=0))
+        if check.status == "ft_frozen":
+            assert distinct <= 4 < len(ft) / 50, check.file
+        else:
+            assert distinct > 0.9 * len(ft), check.file
+
+
+def _rests():
+    """(file, FTRest, push direction in the robot frame, rad) of every live real file."""
+    objects = ingest.geo.load_objects()
+    out = []
+    for surface, shape in SAMPLE_GROUPS:
+        for entry in find_push_files(ROOT, [surface], [shape]):
+            info = parse_name(entry.label)
+            streams, _ = ingest.read_streams(entry, info["speed_mmps"])
+            if st.ft_repeat_fraction(streams["ft_wrench"]) > IngestSettings().max_ft_repeat_fraction:
+                continue
+            face = ingest.targets(objects[shape], info["side"], info["s"])["face_angle_rad"]
+            tip = streams["tip_pose"]
+            direction = math.atan2(tip[-1, 2] - tip[0, 2], tip[-1, 1] - tip[0, 1])
+            out.append((entry.name, st.ft_rest(streams, face), direction))
+    return out
+
+
+def test_the_plywood_offset_is_one_vector_of_the_sensor_whatever_the_push_direction():
+    """The rest readings the reader removes as offsets (over 1 N, from rests long enough) are one
+    vector in the robot frame while the pushes point every way: no contact force does that, a
+    sensor offset does. Tolerance 0.3 N: the shortest rests hold 3-5 samples of a noisy rest."""
+    settings = IngestSettings()
+    offsets, directions = [], []
+    for _, rest, direction in _rests():
+        offset = st.ft_offset(
+            rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s
+        )
+        long_enough = rest.duration_s >= settings.ft_offset_min_rest_s
+        if long_enough and np.isfinite(offset).all() and math.hypot(*offset[:2]) > 1.0:
+            offsets.append(offset[:2])
+            directions.append(direction)
+    offsets = np.array(offsets)
+    assert len(offsets) >= 5
+    spread = np.hypot(*(offsets - np.median(offsets, axis=0)).T)
+    assert spread.max() < 0.3  # N, against offsets of 1.6-1.7 N
+    span = np.ptp(np.unwrap(np.sort(directions)))
+    assert span > math.radians(180)  # the pushes that carry it point over more than half a turn
+
+
+def test_a_rest_reading_kept_as_a_preload_pushes_into_the_face_and_is_gone_after_the_push():
+    """The rod can stop inside the face and press on it; the plate's static friction holds it.
+    Such a preload lies in the rod's friction cone and vanishes once the rod has stopped and the
+    plate has slid off it."""
+    settings = IngestSettings()
+    kept = 0
+    for name, rest, _ in _rests():
+        offset = st.ft_offset(
+            rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s
+        )
+        if rest.duration_s < settings.ft_offset_min_rest_s or math.hypot(*rest.wrench[:2]) < 0.3:
+            continue
+        preload = rest.wrench[:2] - offset[:2]
+        if math.hypot(*preload) < 0.3:
+            continue  # all of the reading was the offset
+        kept += 1
+        assert st.is_contact_force(preload, rest.inward_normal_rad, settings.rod_friction, 0.0), name
+    assert kept >= 4
+
+
+def test_after_the_offset_the_steady_push_force_is_at_most_sliding_friction(sample):
+    """Quasi-static pushing: the table's friction on a sliding plate is at most μMg, so is the
+    push's normal force (phys_steady_fx, over the second half). Tolerance 10 %: the listed μ
+    ranges are the authors' ±7-8 %."""
+    stores, _ = sample
+    surfaces = load_surfaces()
+    k = physics_names(4).index("phys_steady_fx")
+    for (surface, _shape), store in stores.items():
+        mu_max = surfaces[surface][1]
+        ratios = []
+        for i, row in enumerate(store.pushes.itertuples()):
+            if row.status != "ok":
+                continue
+            recording = {c: np.asarray(v, float) for c, v in store.recording(i).items()}
+            derived = signals.derive_signals(recording, row.face_angle_rad)
+            ratios.append(physics_features(derived, recording["t_s"])[k] / (row.mass_kg * G))
+        if not ratios:
+            continue
+        assert max(ratios) <= 1.10 * mu_max, (surface, max(ratios))
+        assert np.median(ratios) > 0  # the rod pushes the plate
