@@ -746,3 +746,10 @@ def test_a_live_sensors_readings_are_not_held_but_a_run_of_one_reading_is():
     ft[2:5, 1:] = ft[2, 1:]
     assert st.held_samples(ft).tolist() == [False, False, True, True, True, False]
     assert st.ft_repeat_fraction(ft) == pytest.approx(2 / 5)
+
+
+def test_a_last_rest_with_the_plate_stopped_against_the_rod_is_no_offset():
+    preload = np.r_[rotate(1.5, 0.0, 0.4), 0.0]
+    residual = np.r_[rotate(0.4, 0.02, 0.4), 0.0]  # still pressing on the face after the push
+    offset = st.ft_offset(_rest(preload, end=residual, normal_rad=0.4), 0.25, 0.05, 0.01)
+    assert offset == pytest.approx(np.zeros(3))  # both are forces on the object: nothing removed

@@ -309,11 +309,12 @@ def ft_offset(rest: FTRest, rod_friction: float, contact_force_n: float, min_res
     collection script at the contact computed from the tracked pose, can stop a fraction of a
     millimetre inside the face and press on it (a preload, held by the plate's static friction on
     the table). After the push the rod stops and the plate slides on, off the rod: the last rest
-    reads the offset alone. So, in order:
+    reads the offset alone, unless the plate stopped against the rod (a slow push, a notch of the
+    outline), which leaves a contact force there too. So, in order:
 
-    1. the last rest's reading, if it lasts min_rest_s and LAST_REST_MIN_S and what it leaves of
-       the first rest is a contact force (is_contact_force): the offset held through the push,
-       any preload stays;
+    1. the last rest's reading, if it lasts min_rest_s and LAST_REST_MIN_S, is no contact force
+       itself (none, or one no contact can exert) and what it leaves of the first rest is a
+       contact force (is_contact_force): the offset held through the push, any preload stays;
     2. nothing, if the first rest's reading is itself a contact force: it is a preload (or no
        force at all), a real force on the object;
     3. the first rest's reading, which no contact can exert: the offset, changed by the end of
@@ -322,10 +323,15 @@ def ft_offset(rest: FTRest, rod_friction: float, contact_force_n: float, min_res
     if rest.n_samples == 0:
         return np.full(3, np.nan)
     normal = rest.inward_normal_rad
-    if rest.end_duration_s >= max(min_rest_s, LAST_REST_MIN_S) and np.isfinite(rest.end_wrench).all():
-        left = rest.wrench[:2] - rest.end_wrench[:2]
-        if is_contact_force(left, normal, rod_friction, contact_force_n):
-            return np.asarray(rest.end_wrench, float)
+    end = rest.end_wrench
+    if rest.end_duration_s >= max(min_rest_s, LAST_REST_MIN_S) and np.isfinite(end).all():
+        end_is_offset = math.hypot(*end[:2]) <= contact_force_n or not is_contact_force(
+            end[:2], normal, rod_friction, contact_force_n
+        )
+        if end_is_offset and is_contact_force(
+            rest.wrench[:2] - end[:2], normal, rod_friction, contact_force_n
+        ):
+            return np.asarray(end, float)
     if is_contact_force(rest.wrench[:2], normal, rod_friction, contact_force_n):
         return np.zeros(3)
     return np.asarray(rest.wrench, float)
