@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pushinertia import signals
+from pushinertia import signals, store
 from pushinertia.feature_sets import physics_features, physics_names
 from pushinertia.mcube import GROUPS, IngestSettings, build_group, ingest, load_surfaces
 from pushinertia.mcube import streams as st
@@ -136,16 +136,25 @@ def test_after_the_offset_the_steady_push_force_is_at_most_sliding_friction(samp
     stores, _ = sample
     surfaces = load_surfaces()
     k = physics_names(4).index("phys_steady_fx")
-    for (surface, _shape), store in stores.items():
+    for (surface, _shape), pushes in stores.items():
         mu_max = surfaces[surface][1]
         ratios = []
-        for i, row in enumerate(store.pushes.itertuples()):
+        for i, row in enumerate(pushes.pushes.itertuples()):
             if row.status != "ok":
                 continue
-            recording = {c: np.asarray(v, float) for c, v in store.recording(i).items()}
+            recording = {c: np.asarray(v, float) for c, v in pushes.recording(i).items()}
             derived = signals.derive_signals(recording, row.face_angle_rad)
             ratios.append(physics_features(derived, recording["t_s"])[k] / (row.mass_kg * G))
         if not ratios:
             continue
         assert max(ratios) <= 1.10 * mu_max, (surface, max(ratios))
         assert np.median(ratios) > 0  # the rod pushes the plate
+
+
+def test_the_real_samples_store_writes_and_reads_back_with_every_status(sample, tmp_path):
+    stores, _ = sample
+    for (surface, shape), pushes in stores.items():
+        path = tmp_path / f"{surface}_{shape}.h5"
+        store.write_store(path, pushes)
+        back = store.read_store(path)
+        assert back.pushes["status"].tolist() == pushes.pushes["status"].tolist()

@@ -69,7 +69,7 @@ PUSH_COLUMNS = {
 }
 
 #: statuses a push can have; only "ok" pushes are used for training and testing. no_motion,
-#: contact_gap and force_sign are the M-Cube ingest's self-check (mcube.ingest).
+#: contact_gap, force_sign, ft_frozen and no_rest are the M-Cube ingest's self-check (mcube.ingest).
 STATUSES = (
     "ok",
     "no_contact",
@@ -81,6 +81,8 @@ STATUSES = (
     "no_motion",
     "contact_gap",
     "force_sign",
+    "ft_frozen",
+    "no_rest",
 )
 
 
