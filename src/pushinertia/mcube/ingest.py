@@ -494,11 +494,14 @@ def check_summary(checks: pd.DataFrame, skipped: pd.DataFrame, surface: str, sha
 
     Columns: surface, shape, n_files (written to the store), n_ok, n_checked (with a push
     phase), median_gap_mm, max_gap_mm, n_contact_gap, n_force_sign, share_force_sign,
-    n_files_flipped, n_flips, n_tracker_jump (skipped), n_skipped.
+    n_ft_frozen, n_no_rest, median_ft_offset_n, max_ft_offset_n (the F/T offset removed, N, over
+    the files it was measured in), n_files_flipped, n_flips, n_tracker_jump (skipped), n_skipped.
     """
     checked = checks[np.isfinite(checks["gap_m"].to_numpy(float))]
     n_checked = len(checked)
     n_sign = int((checks["status"] == "force_sign").sum())
+    # a check table written before the F/T offset was measured has no ft_offset_n
+    offsets = checks.get("ft_offset_n", pd.Series(dtype=float)).astype(float)
     row = {
         "surface": surface,
         "shape": shape,
@@ -510,6 +513,10 @@ def check_summary(checks: pd.DataFrame, skipped: pd.DataFrame, surface: str, sha
         "n_contact_gap": int((checks["status"] == "contact_gap").sum()),
         "n_force_sign": n_sign,
         "share_force_sign": n_sign / n_checked if n_checked else math.nan,
+        "n_ft_frozen": int((checks["status"] == "ft_frozen").sum()),
+        "n_no_rest": int((checks["status"] == "no_rest").sum()),
+        "median_ft_offset_n": float(offsets.median()) if offsets.notna().any() else math.nan,
+        "max_ft_offset_n": float(offsets.max()) if offsets.notna().any() else math.nan,
         "n_files_flipped": int((checks["flips"] > 0).sum()),
         "n_flips": int(checks["flips"].sum()),
         "n_tracker_jump": int((skipped["category"] == "tracker_jump").sum()),
