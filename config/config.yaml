@@ -110,6 +110,10 @@ mcube:
   constant_speed_only: true
   max_contact_loss_fraction: 0.05
   max_contact_gap_m: 0.005
+  # the F/T offset, measured in the rest before the rod moves and removed (a contact preload stays)
+  ft_offset_min_rest_s: 0.01
+  rod_friction: 0.25
+  max_ft_repeat_fraction: 0.5
 
 # dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
 # a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or
