@@ -115,8 +115,10 @@ mcube:
 
 # dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
 # a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or
-# another real copy in the dataset's layout
-mcube_real_sample: {source: path, root: resources/mcube_real_sample, shards: 1}
+# another real copy in the dataset's layout; calibration_object: the object of known mass each
+# surface's μ is calibrated on for the known-surface estimates (rule known_surface)
+mcube_real_sample:
+  {source: path, root: resources/mcube_real_sample, shards: 1, calibration_object: rect1}
 
 # rule predict: new pushes to estimate (name -> folder; set with --config) and the model it applies
 predict: {}

@@ -362,6 +362,9 @@ def mcube_ingest_settings():
         "contact_force_n": config["signals"]["contact_force_n"],
         "max_contact_loss_fraction": MCUBE["max_contact_loss_fraction"],
         "max_contact_gap_m": MCUBE["max_contact_gap_m"],
+        "ft_offset_min_rest_s": MCUBE["ft_offset_min_rest_s"],
+        "rod_friction": MCUBE["rod_friction"],
+        "max_ft_repeat_fraction": MCUBE["max_ft_repeat_fraction"],
     }
 
 
