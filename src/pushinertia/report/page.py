@@ -117,11 +117,11 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
 
     stand_ins = frozenset(facts.get("stand_ins", ()))
     transfer = transfer_section(_read(inputs.get("sim_to_real")), paper, labels, stand_ins, nominal)
-    known = {
+    surfaces = {
         Path(p).name.removesuffix("_known_surface.csv"): pd.read_csv(p)
         for p in inputs.get("known_surface", [])
     }
-    transfer += known_surface_section(known)
+    transfer += known_surface_section(surfaces)
     body = [f"<h1>{esc(inputs['title'])}</h1>"]
     body.append(
         summary_section(
