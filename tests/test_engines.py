@@ -148,7 +148,7 @@ def centre_push(request):
 def test_a_plate_pushed_at_a_side_centre_needs_mu_m_g_in_every_engine(centre_push):
     engine, rows = centre_push
     spec = OBJECTS["rect1"]
-    t = rows[:, 0] - protocol.REST_S
+    t = rows[:, 0] - standin.push_figures(pd.Series(PLATE), standin.SynthParams())["rest_s"]
     steady = (t > 0.3) & (t < protocol.PUSH_LENGTH_M / 0.05 - 0.05)  # sliding, before the rest
     force = np.hypot(rows[steady, 7], rows[steady, 8]).mean()
     assert force == pytest.approx(PLATE["friction"] * spec.mass_kg * G, rel=0.05), engine

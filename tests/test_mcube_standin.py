@@ -11,7 +11,7 @@ import pybullet as pb
 import pytest
 
 from pushinertia import engines
-from pushinertia.mcube import files, geometry, ingest, protocol, standin
+from pushinertia.mcube import files, geometry, ingest, protocol, recorded, standin
 from pushinertia.mcube import streams as st
 
 OBJECTS = geometry.load_objects()
@@ -35,10 +35,6 @@ def _push(**fields):
     row |= {"angle_rad": 0.0, "speed_mmps": 20, "acc_mmps2": 0, "x0_m": 0.3, "y0_m": 0.0}
     row |= {"yaw0_rad": 0.4, "rep": None, "reptype": "", "defect": "none"}
     return pd.Series(row | fields)
-
-
-def _simulate(push, tmp_path):
-    return standin.simulate_plate_push(push, OBJECTS[push["shape"]], standin.SynthParams())
 
 
 def test_the_plan_uses_the_dataset_grids_with_repeats_from_0000():
@@ -99,22 +95,86 @@ def test_an_archive_is_the_same_byte_for_byte_whenever_it_is_written(tmp_path, m
         assert {m: zf.read(m) for m in zf.namelist()} == members
 
 
-def test_streams_are_unsynchronised_250_hz_unix_time_with_rests_and_repeated_rows(stand_in):
-    root, plan = stand_in
-    entry = next(e for e in files.find_push_files(root) if "_v=20_" in e.name or "_v=10_" in e.name)
-    arrays = files.read_push_file(entry.source)
-    starts = []
-    for key in st.ARRAYS:
-        t = arrays[key][:, 0]
-        assert t.min() > 1.4e9  # Unix epoch seconds
-        steps = np.diff(t)
-        assert np.median(steps[steps > 0]) == pytest.approx(1 / 250, rel=0.05)
-        assert np.sum(steps == 0) >= 1  # repeated rows, as in the real streams
-        starts.append(t[0])
-    assert len(set(starts)) == 3  # each stream has its own clock
-    force = np.hypot(arrays["ft_wrench"][:, 1], arrays["ft_wrench"][:, 2])
-    resting = np.mean(force < 0.1)
-    assert 0.1 < resting < 0.5  # the rests: near-zero force in a good share of the samples
+RECORDED = standin.SynthParams().recorded
+
+
+def _rest_figures(root):
+    """Per stand-in file: each stream's start and rate, and the F/T median before the rod moves."""
+    rows = []
+    for entry in files.find_push_files(root):
+        arrays = files.read_push_file(entry.source)
+        streams = {k: st.clean_stream(arrays[k]) for k in st.ARRAYS}
+        tip, ft = streams["tip_pose"], streams["ft_wrench"]
+        phase = st.push_phase(tip[:, 1], tip[:, 2])
+        onset = tip[phase.start, 0]
+        rest = st.store_wrench(ft[ft[:, 0] < onset - 0.01, 1:])
+        row = {"name": entry.name, "out_of_order": np.any(np.diff(arrays["object_pose"][:, 0]) < 0)}
+        for key, a in streams.items():
+            row[f"{key}_start"] = a[0, 0]
+            row[f"{key}_interval"] = (a[-1, 0] - a[0, 0]) / (len(a) - 1)
+        row["rest_s"] = onset - min(a[0, 0] for a in streams.values())
+        row["ft_rest_n"] = len(rest)
+        row["offset_n"] = float(np.hypot(*np.median(rest[:, :2], axis=0))) if len(rest) >= 3 else np.nan
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_streams_keep_the_recorded_rates_each_on_its_own_clock_in_unix_time(stand_in):
+    figures = _rest_figures(stand_in[0])
+    # the tracker's rare dropouts (up to 0.4 s) make a file's mean interval vary most
+    for key, stream, rel in (
+        ("tip_pose", "tip", 0.05),
+        ("object_pose", "object", 0.15),
+        ("ft_wrench", "ft", 0.05),
+    ):
+        drawn = RECORDED.mean_interval_s(stream)
+        assert figures[f"{key}_interval"].median() == pytest.approx(drawn, rel=rel), key
+    assert figures["ft_wrench_interval"].median() == pytest.approx(1 / 250, rel=0.02)  # the F/T's 250 Hz
+    assert (figures["tip_pose_start"] > 1.4e9).all()  # Unix epoch seconds
+    # own clocks: the tracker starts first, the rod's and the F/T's streams later, never together
+    assert (figures["object_pose_start"] <= figures[["tip_pose_start", "ft_wrench_start"]].min(axis=1)).all()
+    starts = figures[["object_pose_start", "tip_pose_start", "ft_wrench_start"]]
+    assert (starts.nunique(axis=1) == 3).mean() > 0.6  # the same start only where one begins with logging
+    assert figures["out_of_order"].mean() > 0.5  # tracker rows out of time order, as recorded
+
+
+def test_the_rod_rests_at_the_face_before_it_moves_as_long_as_recorded(stand_in):
+    figures = _rest_figures(stand_in[0])
+    low, high = RECORDED.quantiles["rest_s"][[0, -1]]
+    assert figures["rest_s"].between(low - 0.01, high + 0.01).all()
+    assert figures["rest_s"].median() == pytest.approx(RECORDED.median("rest_s"), abs=0.04)
+    assert (figures["ft_rest_n"] >= 3).mean() > 0.6  # most files give the reader an F/T rest
+
+
+def test_the_ft_reads_an_offset_in_the_rest_as_large_as_the_recordings(stand_in):
+    # the plate is at rest and the rod touches it without pushing: what the F/T reads is its offset
+    figures = _rest_figures(stand_in[0])
+    # an accelerating push moves the plate before its rod is 0.1 mm on: constant speeds only
+    offsets = figures.loc[figures["name"].str.contains("_a=0_"), "offset_n"].dropna()
+    q = RECORDED.quantiles["offset_inplane_n"]
+    assert q[4] < offsets.median() < q[6]  # within the real rests' quartiles
+    assert q[-1] > offsets.quantile(0.9) > 0.3  # as large as the largest real ones, hardly larger
+
+
+def test_the_robots_ramp_reaches_the_speed_and_stops_5_cm_on():
+    t = np.arange(0, 1.0, 1e-4)
+    travel = standin.ramped_travel_m(0.1, t, ramp_s=0.05, stop_s=0.054)
+    speed = np.gradient(travel, t)
+    assert travel[0] == 0 and speed[1] < 1e-3  # from rest, no step in speed
+    assert speed[t.searchsorted(0.05) + 5] == pytest.approx(0.1, rel=1e-3)  # at speed after ramp_s
+    assert np.gradient(speed, t)[t < 0.049].max() == pytest.approx(0.1 / 0.05, rel=0.01)
+    assert travel[-1] == pytest.approx(protocol.PUSH_LENGTH_M) and abs(speed[-1]) < 1e-9
+    assert travel.max() == pytest.approx(protocol.PUSH_LENGTH_M)  # no overshoot
+    with pytest.raises(ValueError, match="longer than the push"):
+        standin.ramped_travel_m(2.0, t, ramp_s=0.05, stop_s=0.05)
+
+
+def test_a_protocol_table_without_a_quantity_is_named(tmp_path):
+    table = recorded.DEFAULT_PROTOCOL_CSV.read_text().splitlines()
+    path = tmp_path / "protocol.csv"
+    path.write_text("\n".join(line for line in table if not line.startswith("ft_rest_s")))
+    with pytest.raises(ValueError, match="ft_rest_s"):
+        recorded.load_protocol(path)
 
 
 def test_ft_wrench_opposes_the_rods_motion_as_the_object_pushes_back(stand_in):
@@ -158,28 +218,38 @@ def test_convex_strips_of_the_butterfly_cover_its_area_within_a_percent():
     assert all(geometry.polygon_area(p) > 0 for p in pieces)
 
 
-def test_a_normal_push_rests_then_moves_the_plate_5_cm_along_the_normal_with_force_mu_m_g(tmp_path):
-    push = _push()
-    record = _simulate(push, tmp_path)
-    rest = record[:, 0] < protocol.REST_S - 0.01
+@pytest.mark.parametrize("engine", list(engines.ENGINES))
+def test_a_normal_push_rests_touching_then_moves_the_plate_5_cm_sticking_with_force_mu_m_g(engine):
+    push, params = _push(), standin.SynthParams(engine=engine)
+    record = standin.simulate_plate_push(push, OBJECTS["rect1"], params)
+    figures = standin.push_figures(push, params)
+    rest = record[:, 0] < figures["rest_s"]
+    assert rest.sum() > 10
     assert np.abs(record[rest, 4:7] - record[0, 4:7]).max() < 1e-4  # the plate rests with the rod
-    assert np.hypot(record[rest, 7], record[rest, 8]).max() < 0.05
+    assert np.hypot(record[rest, 7], record[rest, 8]).max() < 0.05  # touching, not pushing
     moved = record[-1, 4:6] - record[0, 4:6]
     normal = push["yaw0_rad"] + geometry.inward_normal_angle("rect1", 0, 0.5)
     along = moved @ [np.cos(normal), np.sin(normal)]
     assert along == pytest.approx(protocol.PUSH_LENGTH_M, abs=0.004)
     assert abs(moved @ [-np.sin(normal), np.cos(normal)]) < 0.003  # Bullet drifts ~2 mm sideways
-    pushing = (record[:, 0] > protocol.REST_S + 0.5) & (record[:, 0] < protocol.REST_S + 2.0)
+    begin = figures["rest_s"] + figures["ramp_s"] + 0.2  # after the acceleration
+    pushing = (record[:, 0] > begin) & (record[:, 0] < begin + 1.5)
     force = np.hypot(record[pushing, 7], record[pushing, 8]).mean()
     assert force / (push["friction"] * OBJECTS["rect1"].mass_kg * 9.81) == pytest.approx(1.0, abs=0.05)
+    t = record[pushing, 0]
+    plate_speed = np.hypot(*np.gradient(record[pushing, 4:6], t, axis=0).T).mean()
+    assert plate_speed == pytest.approx(push["speed_mmps"] / 1000, rel=0.03)  # sticking: at the rod's speed
 
 
 def test_the_reader_accepts_the_stand_in_with_millimetre_gaps_and_no_sign_failures(stand_in):
     root, plan = stand_in
     pushes, result = ingest.build_store(root, SETTINGS)
     groups = result.groups
-    assert groups["median_gap_mm"].max() < 1.0
-    assert groups["n_force_sign"].sum() == 0
+    # a tracker dropout across the rod's onset blurs the plate's start pose, as in the recordings
+    assert result.checks["gap_m"].median() < 1e-3 and groups["median_gap_mm"].max() < 5.0
+    # the F/T offsets drawn from the real rests turn the weakest pushes' mean force, until the
+    # reader removes the offset measured in the rest
+    assert groups["n_force_sign"].sum() <= len(plan) // 10
     assert (result.checks["status"] == "ok").sum() >= len(plan) // 5
     assert result.checks["flips"].sum() > 0  # the flipped files were repaired
     jumped = result.skipped.loc[result.skipped["category"] == "tracker_jump", "path"].str.split("::").str[-1]

@@ -7,13 +7,18 @@ with the authors' conventions (protocol, geometry and streams state them; nothin
 one):
 
 - the 11 plates (outlines of `geometry`, published mass, Izz and CoM) on the 4 surfaces; the rod
-  (4.75 mm) starts at the contact, rests 0.5 s with logging on, pushes 5 cm at one of the
-  dataset's 10 speeds (or accelerates at one of its 8 rates) and rests again; sides, positions
-  and angles on the dataset's grids; repeats of the nominal push with ``_rep=%04d`` names in the
-  ``straight_push_rep`` tree;
-- three unsynchronised ~250 Hz streams with Unix timestamps, jitter, repeated rows and sensor
-  noise; yaw wrapped as a tracker reports it, with tracker flips (±π/2, π) in a few % of the
-  files and, rarer, a jump no repair can undo; ft_wrench as the object's wrench on the rod;
+  (4.75 mm) starts at the face, touching, and rests with logging on; then the robot's ramp to
+  one of the dataset's 10 speeds (or the commanded acceleration at one of its 8 rates), 5 cm,
+  the ramp down and a final rest; sides, positions and angles on the dataset's grids; repeats of
+  the nominal push with ``_rep=%04d`` names in the ``straight_push_rep`` tree;
+- three unsynchronised streams with Unix timestamps, each on its own clock, with sensor noise
+  and an F/T offset; yaw wrapped as a tracker reports it, rows out of time order, tracker flips
+  (±π/2, π) in a few % of the files and, rarer, a jump no repair can undo; ft_wrench as the
+  object's wrench on the rod;
+
+The rest, the ramps, the final rest, each stream's sample intervals, start and end, the noise
+and the F/T offset are drawn as the real recordings show them (`recorded`, the figures
+bench/real_protocol.py measured in resources/mcube_real_sample).
 - ``<root>/<surface>/<shape>/<shape>_h5.zip`` archives (the pu surface's with an inner folder).
 
 Because it follows the authors' conventions, not the reader's, reading it back is a test of the
@@ -22,6 +27,7 @@ reader: a reader convention flipped makes the ingest's self-check fail (tests/te
 
 from __future__ import annotations
 
+import functools
 import io
 import logging
 import time
@@ -38,23 +44,32 @@ from ..signals import rotate
 from . import geometry as geo
 from . import protocol as proto
 from .ingest import load_surfaces
+from .recorded import DEFAULT_PROTOCOL_CSV, RecordedProtocol, load_protocol
 
 log = logging.getLogger(__name__)
 
 ROD_FRICTION = 0.25  # rod–plate friction of the stand-in
 ROD_LENGTH_M = 0.02  # the rod's simulated length, centred on the plate's mid-plane
-STREAM_RATE_HZ = 250.0
 EPOCH_START_S = 1.47e9  # mid-2016, when the dataset was recorded
+#: what synth_plan draws per push from the recorded protocol (plan column -> its quantity)
+PLAN_FIGURES = {
+    "rest_s": "rest_s",
+    "ramp_s": "time_to_speed_s",
+    "stop_s": "deceleration_s",
+    "final_rest_s": "final_rest_s",
+}
 
 
 @dataclass(frozen=True)
 class SynthParams:
     """Settings of the stand-in: the engine (engines.ENGINES), 500 Hz physics (finer than the
-    250 Hz streams), sensor noise, and the shares of accelerating pushes, repeats, tracker flips
-    and irreparable jumps.
+    ~250 Hz streams), the recorded protocol it draws from (protocol_csv: recorded's data file),
+    and the shares of accelerating pushes, repeats, tracker flips and irreparable jumps.
 
-    Bullet pads convex meshes with a ~1 mm collision margin: the rod, placed at the contact,
-    would start inside that shell and kick the plate. collision_margin_m shrinks it on both.
+    The rod starts approach_gap_m off the face: 0, touching, as the recordings start. Bullet pads
+    convex meshes with a ~1 mm collision margin: collision_margin_m shrinks it on both, and in
+    Bullet the rod starts at that shell (inside it, it would kick the plate). duplicate_fraction: rows
+    repeated with their timestamp (none in the real sample, so none by default).
     """
 
     engine: str = "pybullet"
@@ -63,16 +78,11 @@ class SynthParams:
     solver_iterations: int = 20
     tip_mass_kg: float = 1.0
     max_force_n: float = 200.0
-    approach_gap_m: float = 0.0002
+    approach_gap_m: float = 0.0
     collision_margin_m: float = 0.0001
     settle_s: float = 0.3
-    end_rest_s: float = 0.3
-    jitter_s: float = 0.0004
-    duplicate_fraction: float = 0.01
-    force_noise_n: float = 0.02
-    moment_noise_nm: float = 0.0005
-    tracker_noise_m: float = 0.0001
-    tracker_noise_rad: float = 0.001
+    protocol_csv: str = str(DEFAULT_PROTOCOL_CSV)
+    duplicate_fraction: float = 0.0
     accelerating_fraction: float = 0.05
     repeat_fraction: float = 0.03
     flip_fraction: float = 0.04
@@ -82,6 +92,15 @@ class SynthParams:
         if self.engine not in ENGINES:
             raise ValueError(f"stand-in engine {self.engine!r} is not one of {list(ENGINES)}")
 
+    @property
+    def recorded(self) -> RecordedProtocol:
+        return _recorded(self.protocol_csv)
+
+
+@functools.lru_cache(maxsize=4)
+def _recorded(path: str) -> RecordedProtocol:
+    return load_protocol(path)
+
 
 def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: SynthParams) -> pd.DataFrame:
     """The pushes to synthesise, one row each: where the file goes, its name and its protocol.
@@ -89,8 +108,10 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
     Push k's draw depends on (seed, k) only. Its surface × shape cycles through protocol.GROUPS;
     side, s, t and the speed or acceleration come from the dataset's grids. A drawn parameter set
     that already exists is drawn again, as the dataset holds each once; repeats are the nominal
-    push (protocol.REP_NOMINAL), numbered from 0000 per surface × shape.
+    push (protocol.REP_NOMINAL), numbered from 0000 per surface × shape. The rod's rest, ramps
+    and final rest (PLAN_FIGURES, s) are drawn from the recorded protocol.
     """
+    recorded = params.recorded
     rows, seen = [], set()
     reps: dict[tuple, int] = {}
     for k in range(n_pushes):
@@ -119,6 +140,7 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
             "yaw0_rad": float(rng.uniform(-np.pi, np.pi)),
             "defect": str(rng.choice(["none", "flip", "jump"], p=_defect_odds(params))),
         }
+        row |= {column: float(recorded.draw(q, rng)) for column, q in PLAN_FIGURES.items()}
         rows.append(row)
     plan = pd.DataFrame(rows)
     plan["name"] = [
@@ -216,23 +238,66 @@ def world_params(params: SynthParams) -> SimParams:
     )
 
 
+def push_figures(push, params: SynthParams) -> dict[str, float]:
+    """The push's rest, ramps and final rest (PLAN_FIGURES, s): its plan row's, or the recorded
+    medians for a row that has none (a push written by hand)."""
+    recorded, get = params.recorded, getattr(push, "get", None)
+    out = {}
+    for column, quantity in PLAN_FIGURES.items():
+        value = get(column) if get else getattr(push, column, None)
+        out[column] = recorded.median(quantity) if value is None or pd.isna(value) else float(value)
+    return out
+
+
+def ramped_travel_m(speed_mps: float, t_s: np.ndarray, ramp_s: float, stop_s: float) -> np.ndarray:
+    """Distance the rod has pushed at t_s after it starts moving, m, as the robot moves it: a
+    uniform acceleration to speed_mps over ramp_s, the speed, and a uniform deceleration over
+    stop_s that ends PUSH_LENGTH_M from the start."""
+    v, length = speed_mps, proto.PUSH_LENGTH_M
+    if v * (ramp_s + stop_s) / 2 > length:
+        raise ValueError(f"a {ramp_s + stop_s:.3f} s ramp at {v} m/s is longer than the push ({length} m)")
+    t = np.clip(np.asarray(t_s, float), 0.0, None)
+    braking = (length - v * stop_s / 2) / v + ramp_s / 2  # when the deceleration starts
+    end = braking + stop_s
+    return np.select(
+        [t < ramp_s, t < braking, t < end],
+        [0.5 * v / ramp_s * t * t, v * (t - ramp_s / 2), length - 0.5 * v / stop_s * (end - t) ** 2],
+        length,
+    )
+
+
+def rod_path(push, figures: dict[str, float], t_s: np.ndarray) -> tuple[np.ndarray, float]:
+    """(travel m at t_s after the rod starts, the push's duration s): the measured ramps at a
+    constant speed, the commanded acceleration (protocol.rod_travel_m) of an accelerating push."""
+    info = {"acc_mmps2": push.acc_mmps2, "speed_mmps": push.speed_mmps}
+    if proto.is_accelerating(info):
+        return proto.rod_travel_m(info, t_s), proto.push_duration_s(info)
+    v = push.speed_mmps / 1000.0
+    ramp, stop = figures["ramp_s"], figures["stop_s"]
+    duration = (proto.PUSH_LENGTH_M - v * stop / 2) / v + ramp / 2 + stop
+    return ramped_travel_m(v, t_s, ramp, stop), duration
+
+
 def plate_plan(push, spec: geo.ObjectSpec, params: SynthParams) -> PushPlan:
     """One stand-in push as an engine-neutral plan, at the physics rate.
 
     The rod (protocol.ROD_RADIUS_M) starts approach_gap_m off the contact at side, s, outside
-    the plate, at half its thickness; the plate rests settle_s before logging; from the start of
-    logging the rod rests protocol.REST_S, pushes (at the speed or acceleration of the push) at
-    angle_rad from the inward normal, and rests end_rest_s.
+    the plate (0: touching; in Bullet, its collision shell), at half its thickness; the plate rests settle_s before logging;
+    from the start of logging the rod rests rest_s, pushes (push_figures' ramps at the push's
+    speed, or its acceleration) at angle_rad from the inward normal, and rests final_rest_s.
     """
     p = params
+    figures = push_figures(push, p)
     contact, normal_out = geo.contact_and_normal(spec, push.side, push.s)
-    rod_obj = contact + (proto.ROD_RADIUS_M + p.approach_gap_m) * normal_out
+    # touching as the engine sees it: Bullet collides at the plate's collision shell
+    shell = p.collision_margin_m if p.engine == "pybullet" else 0.0
+    rod_obj = contact + (proto.ROD_RADIUS_M + shell + p.approach_gap_m) * normal_out
     start = np.array([push.x0_m, push.y0_m]) + np.array(rotate(rod_obj[0], rod_obj[1], push.yaw0_rad))
     inward = np.array(rotate(-normal_out[0], -normal_out[1], push.yaw0_rad + push.angle_rad))
-    info = {"acc_mmps2": push.acc_mmps2, "speed_mmps": push.speed_mmps}
-    duration = proto.REST_S + proto.push_duration_s(info) + p.end_rest_s
+    _, push_s = rod_path(push, figures, np.zeros(0))
+    duration = figures["rest_s"] + push_s + figures["final_rest_s"]
     n_steps = int(np.ceil(duration / p.timestep_s))
-    travel = proto.rod_travel_m(info, np.arange(1, n_steps + 1) * p.timestep_s - proto.REST_S)
+    travel, _ = rod_path(push, figures, np.arange(1, n_steps + 1) * p.timestep_s - figures["rest_s"])
     rod = Pusher(
         "cylinder",
         proto.ROD_RADIUS_M,
@@ -274,40 +339,73 @@ def simulate_plate_push(push, spec: geo.ObjectSpec, params: SynthParams) -> np.n
 # ----------------------------------------------------------------------------- as the sensors wrote it
 
 
+#: each raw array's record columns and the recorded protocol's name of its stream
+STREAMS = {
+    "tip_pose": ([1, 2, 3], "tip"),
+    "object_pose": ([4, 5, 6], "object"),
+    "ft_wrench": ([7, 8, 9], "ft"),
+}
+
+
 def to_streams(
-    record: np.ndarray, t0_s: float, params: SynthParams, rng: np.random.Generator, defect: str
+    record: np.ndarray, t0_s: float, params: SynthParams, rng: np.random.Generator, defect: str, rest_s: float
 ) -> dict:
     """The three raw arrays of a push file, as the authors' tools wrote them.
 
-    Own ~250 Hz clocks with jitter, repeated rows, sensor noise; yaw wrapped; the wrench turned
-    into ft_wrench (the object's on the rod: protocol of `streams`); a tracker flip or an
+    Each stream on its own clock, drawn from the recorded protocol: object_pose from the start
+    of logging, tip_pose and ft_wrench from a start that leaves them the drawn share of the rest
+    (rest_s, s: the rod's onset), each ending its own drawn time before the end, at the drawn
+    sample intervals; rows of object_pose out of time order; the tracker's and the F/T's noise
+    and the F/T's offset (in-plane, any direction, and τz) as drawn; yaw wrapped; the wrench
+    turned into ft_wrench (the object's on the rod: protocol of `streams`); a tracker flip or an
     irreparable yaw jump where `defect` says so.
     """
+    recorded = params.recorded
     t = record[:, 0]
     record = record.copy()
     record[:, 6] = np.unwrap(record[:, 6])  # interpolate yaw across ±π, then wrap it as a tracker does
-    streams = {}
+    tracker_m, tracker_rad = (recorded.draw(q, rng) for q in ("tracker_xy_std_m", "tracker_yaw_std_rad"))
+    force_n, torque_nm = (recorded.draw(q, rng) for q in ("force_std_n", "torque_std_nm"))
     noise = {
-        "tip_pose": (0.0, 0.0, 0.0),
-        "object_pose": (params.tracker_noise_m, params.tracker_noise_m, params.tracker_noise_rad),
-        "ft_wrench": (params.force_noise_n, params.force_noise_n, params.moment_noise_nm),
+        "tip_pose": (0.0, 0.0, 0.0),  # the robot's own state
+        "object_pose": (tracker_m, tracker_m, tracker_rad),
+        "ft_wrench": (force_n, force_n, torque_nm),
     }
-    for key, columns in (("tip_pose", [1, 2, 3]), ("object_pose", [4, 5, 6]), ("ft_wrench", [7, 8, 9])):
-        offset = rng.uniform(0, 1 / STREAM_RATE_HZ)
-        n = int((t[-1] - t[0] - offset) * STREAM_RATE_HZ)
-        times = t[0] + offset + np.arange(n) / STREAM_RATE_HZ + rng.normal(0, params.jitter_s, n)
-        times = np.sort(np.clip(times, t[0], t[-1]))
+    size, direction = recorded.draw("offset_inplane_n", rng), rng.uniform(-np.pi, np.pi)
+    offset = np.array(
+        [size * np.cos(direction), size * np.sin(direction), recorded.draw("offset_tz_nm", rng)]
+    )
+    u = rng.uniform()  # tip_pose and ft_wrench start together, as the recordings' do
+    streams = {}
+    for key, (columns, stream) in STREAMS.items():
+        begin = 0.0 if stream == "object" else rest_s - min(recorded.at(f"{stream}_rest_s", u), rest_s)
+        stop = t[-1] - recorded.draw(f"{stream}_end_s", rng)
+        mean = recorded.mean_interval_s(stream)
+        n_draw = int((stop - begin) / mean * 1.2) + 16
+        times = begin + np.concatenate([[0.0], np.cumsum(recorded.draw(f"{stream}_interval_s", rng, n_draw))])
+        times = times[times <= stop]
         values = np.column_stack([np.interp(times, t, record[:, c]) for c in columns])
         values += rng.normal(0, 1, values.shape) * noise[key]
         if key == "ft_wrench":
-            values = -values  # the object's wrench on the rod (streams.FT_TO_STORE_SIGN)
+            values = -(values + offset)  # the object's wrench on the rod (streams.FT_TO_STORE_SIGN)
         if key == "object_pose":
             values[:, 2] = _tracker_defect(values[:, 2], rng, defect)
             values[:, 2] = np.angle(np.exp(1j * values[:, 2]))
         rows = np.column_stack([t0_s + times, values])
+        if key == "object_pose":
+            rows = _out_of_order(rows, float(recorded.draw("object_out_of_order", rng)), rng)
+        n = len(rows)
         dupes = np.sort(rng.choice(n, size=int(params.duplicate_fraction * n), replace=False))
         streams[key] = np.insert(rows, dupes, rows[dupes], axis=0)
     return streams
+
+
+def _out_of_order(rows: np.ndarray, share: float, rng: np.random.Generator) -> np.ndarray:
+    """rows with `share` of them swapped with the next one, as the tracker's rows arrive."""
+    rows = rows.copy()
+    for k in rng.choice(max(len(rows) - 1, 1), size=int(share * len(rows)), replace=False):
+        rows[[k, k + 1]] = rows[[k + 1, k]]
+    return rows
 
 
 def _tracker_defect(yaw: np.ndarray, rng: np.random.Generator, defect: str) -> np.ndarray:
@@ -394,7 +492,8 @@ def _write_group(world: World, root: Path, surface, shape, group: pd.DataFrame, 
     for k, push in zip(group.index, group.itertuples(), strict=True):
         record = plate_push(world, push, spec, params)
         rng = np.random.default_rng([seed, int(k), 1])
-        data = h5_bytes(to_streams(record, EPOCH_START_S + 60.0 * int(k), params, rng, push.defect))
+        rest = push_figures(push, params)["rest_s"]
+        data = h5_bytes(to_streams(record, EPOCH_START_S + 60.0 * int(k), params, rng, push.defect, rest))
         if push.reptype:
             write_file(root / proto.REP_TREE / surface / shape / push.reptype / push.name, data)
         else:
