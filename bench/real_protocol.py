@@ -238,9 +238,10 @@ def measure(root: Path) -> tuple[pd.DataFrame, dict[str, np.ndarray]]:
 
 
 def write_csv(table: pd.DataFrame, path: Path, root: Path, n_files: int) -> None:
+    where = root.relative_to(ROOT) if root.is_relative_to(ROOT) else root
     header = (
         "# The recorded M-Cube protocol the stand-in draws (pushinertia.mcube.recorded): quantiles of\n"
-        f"# each figure over {n_files} real recordings ({root.relative_to(ROOT) if root.is_relative_to(ROOT) else root}),\n"
+        f"# each figure over {n_files} real recordings ({where}),\n"
         "# measured by bench/real_protocol.py --write (rerun it to regenerate; its docstring defines each\n"
         "# figure). <stream>_interval_s pools every sample interval of that stream.\n"
     )

@@ -2,9 +2,10 @@
 
 The data file (data/mcube_protocol.csv) holds, per quantity, its quantiles over the real sample's
 recordings as bench/real_protocol.py measured them: the rest before the rod moves, its time to
-speed and to stop, the final rest, each stream's sample intervals, its share of the rest and its end, the F/T offset
-and noise and the tracker noise in the rest. The stand-in draws each from its quantiles (inverse
-CDF, linear between them), so what it writes is distributed as the recordings are.
+speed and to stop, the final rest, each stream's sample intervals, its share of the rest and its
+end, the F/T offset and noise and the tracker noise in the rest. The stand-in draws each from
+its quantiles (inverse CDF, linear between them), so what it writes is distributed as the
+recordings are.
 """
 
 from __future__ import annotations

@@ -69,7 +69,8 @@ class SynthParams:
     The rod starts approach_gap_m off the face: 0, touching, as the recordings start. Bullet pads
     convex meshes with a ~1 mm collision margin: collision_margin_m shrinks it on both, and in
     Bullet the rod starts at that shell (inside it, it would kick the plate). duplicate_fraction: rows
-    repeated with their timestamp (none in the real sample, so none by default).
+    repeated with their timestamp (none in the real sample, so none by default). ft_offsets: the
+    F/T reads the drawn offset (off only for tests of something else).
     """
 
     engine: str = "pybullet"
@@ -83,6 +84,7 @@ class SynthParams:
     settle_s: float = 0.3
     protocol_csv: str = str(DEFAULT_PROTOCOL_CSV)
     duplicate_fraction: float = 0.0
+    ft_offsets: bool = True
     accelerating_fraction: float = 0.05
     repeat_fraction: float = 0.03
     flip_fraction: float = 0.04
@@ -282,9 +284,10 @@ def plate_plan(push, spec: geo.ObjectSpec, params: SynthParams) -> PushPlan:
     """One stand-in push as an engine-neutral plan, at the physics rate.
 
     The rod (protocol.ROD_RADIUS_M) starts approach_gap_m off the contact at side, s, outside
-    the plate (0: touching; in Bullet, its collision shell), at half its thickness; the plate rests settle_s before logging;
-    from the start of logging the rod rests rest_s, pushes (push_figures' ramps at the push's
-    speed, or its acceleration) at angle_rad from the inward normal, and rests final_rest_s.
+    the plate (0: touching; in Bullet, its collision shell), at half its thickness; the plate
+    rests settle_s before logging; from the start of logging the rod rests rest_s, pushes
+    (push_figures' ramps at the push's speed, or its acceleration) at angle_rad from the inward
+    normal, then rests final_rest_s.
     """
     p = params
     figures = push_figures(push, p)

@@ -11,13 +11,21 @@ from . import log, read_csv
 
 
 def mcube_synthesize(
-    out_dir: str, n_pushes: int, seed: int, objects_csv: str, surfaces_csv: str, engine: str = "pybullet"
+    out_dir: str,
+    n_pushes: int,
+    seed: int,
+    objects_csv: str,
+    surfaces_csv: str,
+    engine: str = "pybullet",
+    protocol_csv: str | None = None,
 ) -> None:
     """The M-Cube stand-in, in the real dataset's layout under out_dir, pushed in `engine`
-    (engines.ENGINES; pybullet unless the rule passes another)."""
-    plan = standin.synthesize(
-        out_dir, n_pushes, seed, objects_csv, surfaces_csv, standin.SynthParams(engine=engine)
-    )
+    (engines.ENGINES; pybullet unless the rule passes another), drawing the recorded protocol of
+    protocol_csv (mcube.recorded; the packaged measurement unless the rule passes another)."""
+    params = standin.SynthParams(engine=engine)
+    if protocol_csv:
+        params = standin.SynthParams(engine=engine, protocol_csv=str(protocol_csv))
+    plan = standin.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv, params)
     log.info("wrote %d stand-in push files under %s (%s)", len(plan), out_dir, engine)
 
 
