@@ -10,11 +10,12 @@ streams as the authors' tools wrote them:
 - **clocks**: each stream's sample intervals (sorted, positive), its start after the earliest
   stream's first sample and its end before the latest stream's last, its share of rows out of
   time order and of repeated timestamps;
-- **the rod** (tip_pose, the robot's own state): the rest from the recording's start to the rod's
-  onset (streams.push_phase), the time to reach the push speed and its acceleration (a ramp of
-  constant acceleration fitted to the travel), the peak acceleration over 16 ms windows, the
-  speed's overshoot over the plateau, the deceleration time, the push length and the final rest
-  (the rod stopped, still recording);
+- **the rod** (tip_pose, the robot's own state): the time to reach the push speed and its
+  acceleration (a ramp of uniform acceleration fitted to the travel), the rest from the
+  recording's start to that ramp's start (where the tip stream starts later, to the rod's first
+  0.1 mm, streams.push_phase), the peak acceleration over 16 ms windows, the speed's overshoot
+  over the plateau, the ramp down (fitted likewise), the push length and the final rest (the rod
+  stopped, still recording);
 - **the sensors in the rest** (before the onset, the rod at the face): the F/T reading's median
   (its offset: fx, fy in the store's sign and robot frame, the in-plane magnitude, τz) and std,
   the tracker's x, y and yaw std, and the share of the offset along the push (a pre-load presses
@@ -72,36 +73,40 @@ def _speed(t: np.ndarray, d: np.ndarray):
 
 
 def measure_rod(tip: np.ndarray, start_s: float, end_s: float) -> dict:
-    """The rod's profile from its cleaned tip_pose rows [t, x, y, yaw] (t s, epoch)."""
+    """The rod's profile from its cleaned tip_pose rows [t, x, y, yaw] (t s, epoch): the rest
+    from start_s (the recording's first sample) to the ramp's start, the ramps, the push, and the
+    final rest from the ramp down's end to end_s (the recording's last sample)."""
     t = tip[:, 0]
     d = np.hypot(tip[:, 1] - tip[0, 1], tip[:, 2] - tip[0, 2])
     phase = push_phase(tip[:, 1], tip[:, 2])
-    onset, stop = t[phase.start], t[phase.stop - 1]
+    moved, settled = t[phase.start], t[phase.stop - 1]  # 0.1 mm from the rests (streams.push_phase)
     length = float(d[-1])
     tv, v = _speed(t, d)
-    inside = (tv > onset + 0.1) & (tv < stop - 0.1)
-    plateau = float(np.median(v[inside]))
-    early = (t >= onset - 0.02) & (t <= onset + 0.15)
-    fit_onset, ramp = fit_ramp(t[early], d[early], plateau)
-    # the deceleration: the same ramp fitted backwards from the stop
-    late = (t >= stop - 0.15) & (t <= stop + 0.02)
-    back_t = (t[-1] - t[late])[::-1]
-    back_d = (length - d[late])[::-1]
-    _, decel = fit_ramp(back_t - back_t[0], back_d - back_d[0], plateau)
-    _, v_smooth = _speed(t, d)
-    acc = np.diff(v_smooth) / 0.001
-    acc = np.convolve(acc, np.ones(int(WINDOW_S / 0.001)) / int(WINDOW_S / 0.001), mode="same")
-    start_window = (tv[1:] > onset) & (tv[1:] < onset + 0.15)
-    first = (tv > fit_onset + ramp) & (tv < fit_onset + ramp + 0.1)
-    later = (tv > fit_onset + ramp + 0.2) & (tv < fit_onset + ramp + 0.3)
+    plateau = float(np.median(v[(tv > moved + 0.1) & (tv < settled - 0.1)]))
+    early = (t >= moved - 0.02) & (t <= moved + 0.15)
+    onset, ramp = fit_ramp(t[early], d[early], plateau)
+    # the ramp down: the same ramp fitted backwards in time from the rest at the end
+    late = (t >= settled - 0.15) & (t <= settled + 0.02)
+    last = t[late][-1]
+    back_onset, decel = fit_ramp((last - t[late])[::-1], (length - d[late])[::-1], plateau)
+    stop = last - back_onset
     # the ramp is seen only where the tip stream starts before the rod moves
-    seen = onset - t[0] >= MIN_TIP_REST_S
+    seen = moved - t[0] >= MIN_TIP_REST_S
+    onset = onset if seen else moved
+    resting = tip[t < onset - REST_MARGIN_S, 1:3]
+    k = int(round(WINDOW_S / 0.001))
+    acc = np.convolve(np.diff(v) / 0.001, np.ones(k) / k, mode="same")
+    at_start = (tv[1:] > onset) & (tv[1:] < onset + 0.15)
+    first = (tv > onset + ramp) & (tv < onset + ramp + 0.1)
+    later = (tv > onset + ramp + 0.2) & (tv < onset + ramp + 0.3)
     return {
         "rest_s": float(onset - start_s),
-        "tip_rest_s": float(onset - t[0]),
+        "tip_rest_s": float(max(onset - t[0], 0.0)),
         "time_to_speed_s": ramp if seen else math.nan,
         "ramp_acceleration_mps2": plateau / ramp if seen else math.nan,
-        "peak_acceleration_mps2": float(acc[start_window].max()) if seen else math.nan,
+        "peak_acceleration_mps2": float(acc[at_start].max()) if seen else math.nan,
+        # the speed's largest excess over the plateau just after the ramp, and later in the
+        # push: alike, it is the tip clock's jitter, not an overshoot
         "speed_overshoot": float(v[first].max() / plateau - 1.0) if first.any() and seen else math.nan,
         "speed_overshoot_later": float(v[later].max() / plateau - 1.0) if later.any() else math.nan,
         "plateau_speed_mps": plateau,
@@ -110,6 +115,7 @@ def measure_rod(tip: np.ndarray, start_s: float, end_s: float) -> dict:
         "push_length_m": length,
         "push_s": float(stop - onset),
         "final_rest_s": float(end_s - stop),
+        "tip_rest_xy_std_m": float(_robust_std(resting).mean()) if len(resting) >= 3 else math.nan,
     }
 
 

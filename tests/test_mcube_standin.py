@@ -3,7 +3,9 @@ fails when any one of the reader's conventions is flipped."""
 
 from __future__ import annotations
 
+import sys
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -13,6 +15,9 @@ import pytest
 from pushinertia import engines
 from pushinertia.mcube import files, geometry, ingest, protocol, recorded, standin
 from pushinertia.mcube import streams as st
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+import real_protocol  # noqa: E402  (bench/real_protocol.py measured the data file the stand-in draws)
 
 OBJECTS = geometry.load_objects()
 SURFACES = ingest.load_surfaces()
@@ -294,3 +299,16 @@ def test_a_table_with_rect3_turned_90_degrees_is_stopped(stand_in, tmp_path):
     )
     with pytest.raises(ingest.ConventionError, match=r"rect3: median first-contact gap"):
         ingest.build_store(stand_in[0], SETTINGS, objects_csv=path, shapes=["rect3"])
+
+
+def test_the_real_protocol_bench_measures_a_real_push_within_what_the_data_file_holds():
+    path = sorted((real_protocol.SAMPLE / "abs" / "rect1").glob("*.h5"))[0]
+    figures, intervals = real_protocol.measure_file(path)
+    assert figures["push_length_m"] == pytest.approx(protocol.PUSH_LENGTH_M, abs=2e-4)
+    assert figures["plateau_speed_mps"] == pytest.approx(0.075, rel=0.02)  # the name's v = 75 mm/s
+    assert 0.03 < figures["time_to_speed_s"] < 0.08  # the robot's ramp, far from 100 m/s²
+    assert figures["rest_s"] > 0.05 and figures["final_rest_s"] > 0.2  # rests before and after
+    for name in ("rest_s", "time_to_speed_s", "deceleration_s", "final_rest_s", "tip_rest_s", "ft_rest_s"):
+        low, high = RECORDED.quantiles[name][[0, -1]]
+        assert low - 1e-5 <= figures[name] <= high + 1e-5, name  # the file keeps 6 digits
+    assert np.median(intervals["ft_wrench"]) == pytest.approx(0.004, rel=0.01)  # the F/T's 250 Hz

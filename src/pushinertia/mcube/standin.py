@@ -15,11 +15,11 @@ one):
   and an F/T offset; yaw wrapped as a tracker reports it, rows out of time order, tracker flips
   (±π/2, π) in a few % of the files and, rarer, a jump no repair can undo; ft_wrench as the
   object's wrench on the rod;
+- ``<root>/<surface>/<shape>/<shape>_h5.zip`` archives (the pu surface's with an inner folder).
 
 The rest, the ramps, the final rest, each stream's sample intervals, start and end, the noise
-and the F/T offset are drawn as the real recordings show them (`recorded`, the figures
+and the F/T offset are drawn as the real recordings show them (`recorded`: the figures
 bench/real_protocol.py measured in resources/mcube_real_sample).
-- ``<root>/<surface>/<shape>/<shape>_h5.zip`` archives (the pu surface's with an inner folder).
 
 Because it follows the authors' conventions, not the reader's, reading it back is a test of the
 reader: a reader convention flipped makes the ingest's self-check fail (tests/test_mcube.py).
@@ -378,6 +378,7 @@ def to_streams(
     offset = np.array(
         [size * np.cos(direction), size * np.sin(direction), recorded.draw("offset_tz_nm", rng)]
     )
+    offset *= params.ft_offsets
     u = rng.uniform()  # tip_pose and ft_wrench start together, as the recordings' do
     streams = {}
     for key, (columns, stream) in STREAMS.items():
