@@ -19,7 +19,7 @@ import pandas as pd
 DEFAULT_PROTOCOL_CSV = Path(__file__).resolve().parents[1] / "data" / "mcube_protocol.csv"
 #: the quantile levels the data file holds (its columns q0 … q100), fine in the tails, where the
 #: tracker's rare dropouts lie
-QUANTILES = (0.0, 0.001, 0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.95, 0.99, 0.995, 0.999, 1.0)
+QUANTILES = (0.0, 0.001, 0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.95, 0.99, 0.995, 0.999, 0.9995, 0.9999, 1.0)
 #: what the stand-in draws; the data file must hold each
 QUANTITIES = (
     "tip_interval_s",
@@ -63,8 +63,8 @@ class RecordedProtocol:
 
     def mean_interval_s(self, stream: str) -> float:
         """The mean sample interval of a stream (tip, object, ft) as drawn, s: 1 / its rate."""
-        levels = np.linspace(0, 1, 2001)
-        return float(np.interp(levels, QUANTILES, self.quantiles[f"{stream}_interval_s"]).mean())
+        q, levels = self.quantiles[f"{stream}_interval_s"], np.asarray(QUANTILES)
+        return float(np.sum(np.diff(levels) * (q[1:] + q[:-1]) / 2))  # ∫ quantile d(level)
 
 
 def load_protocol(path: str | Path = DEFAULT_PROTOCOL_CSV) -> RecordedProtocol:
