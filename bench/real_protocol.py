@@ -3,6 +3,7 @@
     python bench/real_protocol.py                    # prints the figures
     python bench/real_protocol.py --write            # and rewrites src/pushinertia/data/mcube_protocol.csv
     python bench/real_protocol.py --root /data/mcube --per-file per_file.csv
+    python bench/real_protocol.py --root STANDIN_FILES     # loose files: the stand-in, measured alike
 
 Per file (resources/mcube_real_sample by default; constant-speed pushes only), from the raw
 streams as the authors' tools wrote them:
@@ -82,7 +83,8 @@ def measure_rod(tip: np.ndarray, start_s: float, end_s: float) -> dict:
     moved, settled = t[phase.start], t[phase.stop - 1]  # 0.1 mm from the rests (streams.push_phase)
     length = float(d[-1])
     tv, v = _speed(t, d)
-    plateau = float(np.median(v[(tv > moved + 0.1) & (tv < settled - 0.1)]))
+    edge = min(0.1, (settled - moved) / 3)  # clear of the ramps, also in a short, fast push
+    plateau = float(np.median(v[(tv > moved + edge) & (tv < settled - edge)]))
     early = (t >= moved - 0.02) & (t <= moved + 0.15)
     onset, ramp = fit_ramp(t[early], d[early], plateau)
     # the ramp down: the same ramp fitted backwards in time from the rest at the end
