@@ -10,6 +10,8 @@ rule mcube_synthesize:
         objects="src/pushinertia/data/mcube_objects.csv",
         outline="src/pushinertia/data/mcube_butter_outline.csv",
         surfaces="src/pushinertia/data/mcube_surfaces.csv",
+        # the recorded protocol it draws, measured from the real sample (bench/real_protocol.py)
+        protocol="src/pushinertia/data/mcube_protocol.csv",
     output:
         directory("results/{mset}/synthetic"),
     log:

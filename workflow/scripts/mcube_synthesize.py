@@ -12,4 +12,5 @@ if __name__ == "__main__":
         objects_csv=snakemake.input.objects,
         surfaces_csv=snakemake.input.surfaces,
         engine=snakemake.params.engine,
+        protocol_csv=snakemake.input.protocol,
     )
