@@ -95,18 +95,20 @@ def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_b
     # 36,000 pushes in 40 s of shard time, on 2 cores
     assert checks.at["simulation_rate", "measured"] == pytest.approx(1800.0)
     assert checks.at["simulation_rate", "met"] and checks.at["simulation_rate", "verdict"] == "yes"
+    # the host's rate: per simulate job, not times the cores
+    assert checks.at["host_rate", "measured"] == pytest.approx(900.0) and checks.at["host_rate", "met"]
     assert checks.at["cv_final_fit", "measured"] == pytest.approx(70.0)  # the slowest noise level
     assert not checks.at["cv_final_fit", "met"] and checks.at["cv_final_fit", "verdict"] == "no"
     # the files written together: the longest job's 900 s span them, and 1,560 s of jobs fit
     # in 15 min on 2 cores, so one run could have made them
     assert checks.at["whole_run", "measured"] == pytest.approx(900 / 60)
     assert checks.at["whole_run", "met"] == True  # noqa: E712
-    slow = bench + [benchmark(tmp_path, "evaluate", "long", 1200.0)]
+    slow = bench + [benchmark(tmp_path, "evaluate", "long", 1500.0)]
     bound = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(slow), statuses, cores=2)
     bound = bound.set_index("check")
-    # 2,760 s of jobs cannot fit in their 20-min span on 2 cores: the bound, 23 min, is shown
-    assert bound.at["whole_run", "measured"] == pytest.approx(2760 / 2 / 60)
-    assert bound.at["whole_run", "met"] == False  # noqa: E712 (False, not None: the bound is 23 min)
+    # 3,060 s of jobs cannot fit in their 25-min span on 2 cores: the bound, 25.5 min, is shown
+    assert bound.at["whole_run", "measured"] == pytest.approx(3060 / 2 / 60)
+    assert bound.at["whole_run", "met"] == False  # noqa: E712 (False, not None: the bound is 25.5 min)
 
 
 def test_the_whole_run_is_timed_from_its_first_jobs_start_to_its_last_jobs_end(tmp_path):
@@ -114,7 +116,7 @@ def test_the_whole_run_is_timed_from_its_first_jobs_start_to_its_last_jobs_end(t
     the run's length, whenever the checks run; a span shorter than the work over the cores
     cannot be one run's."""
     start = 1.8e9
-    layout = [("a", 0, 600.0), ("b", 0, 300.0), ("c", 300, 500.0), ("d", 800, 460.0)]
+    layout = [("a", 0, 600.0), ("b", 0, 300.0), ("c", 300, 500.0), ("d", 800, 760.0)]
 
     def whole_run(layout, moved=None):
         bench = []
@@ -128,8 +130,8 @@ def test_the_whole_run_is_timed_from_its_first_jobs_start_to_its_last_jobs_end(t
         checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), jobs, statuses, cores=2)
         return checks.set_index("check").loc["whole_run", ["measured", "met", "verdict"]]
 
-    # 1,860 s of jobs on 2 cores from 0 to 1,260 s: 21 min, one run's, over 20 (resumed?)
-    assert whole_run(layout).tolist() == [pytest.approx(21.0), None, "not known"]
+    # 2,160 s of jobs on 2 cores from 0 to 1,560 s: 26 min, one run's, over 25 (resumed?)
+    assert whole_run(layout).tolist() == [pytest.approx(26.0), None, "not known"]
     # without job d the jobs end at 800 s: 13.3 min, met
     assert whole_run(layout[:3]).tolist() == [pytest.approx(800 / 60), True, "yes"]
     # every file written at once (copied): a span shorter than the 11.7 min of work, the bound
@@ -141,9 +143,9 @@ def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_t
     for n_pushes, at_scale in ((35999, False), (36000, True)):
         statuses = pd.DataFrame({"dataset": ["sim"], "status": ["ok"], "n_pushes": [n_pushes]})
         checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, 2)
-        assert list(checks["check"]) == ["simulation_rate", "whole_run"]
-        assert checks["at_scale"].tolist() == [at_scale, at_scale], n_pushes
-    assert checks["verdict"].tolist() == ["yes", "yes"]
+        assert list(checks["check"]) == ["simulation_rate", "host_rate", "whole_run"]
+        assert checks["at_scale"].tolist() == [at_scale] * 3, n_pushes
+    assert checks["verdict"].tolist() == ["yes", "yes", "yes"]
     below = pd.DataFrame({"dataset": ["sim"], "status": ["ok"], "n_pushes": [1642]})
     checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), below, 2)
     assert set(checks["verdict"]) == {"not checked: 1,642 of 36,000 pushes"}
@@ -153,7 +155,8 @@ def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_t
     # the whole run counts every dataset's pushes: 30,000 simulated and 6,000 read are paper scale
     statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [30000, 6000]})
     checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, 2)
-    assert checks.set_index("check")["at_scale"].to_dict() == {"simulation_rate": False, "whole_run": True}
+    at_scale = checks.set_index("check")["at_scale"].to_dict()
+    assert at_scale == {"simulation_rate": False, "host_rate": False, "whole_run": True}
     # no benchmark: no check, with the columns the report reads
     none = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs([]), statuses, 2)
     assert not len(none) and list(none.columns) == speed.CHECK_COLUMNS

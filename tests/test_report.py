@@ -529,7 +529,8 @@ def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_pa
     assert "simulation_rate" in health and "82.1" in health  # 1,642 / 40 s × 2
     summary = page[: page.index('id="health"')]
     # the fixture is far below paper scale: measured in Run health, counted nowhere
-    assert "whole_run" in health and health.count("not checked: 1,642 of 36,000 pushes") == 2
+    assert "whole_run" in health and "host_rate" in health
+    assert health.count("not checked: 1,642 of 36,000 pushes") == 3
     assert "Speed targets: none checked, this run is smaller than paper scale" in summary
     paper_scale = tmp_path / "status_paper_scale.csv"
     pd.DataFrame({"dataset": "sim", "status": ["ok", "lost_contact"], "n_pushes": [35400, 600]}).to_csv(
@@ -538,7 +539,7 @@ def test_the_report_shows_the_speed_targets_in_its_summary_and_run_health(tmp_pa
     page = render(tmp_path / "b", **{**kwargs, "status": [str(paper_scale)]})
     summary, health = page[: page.index('id="health"')], page[page.index('id="health"') :]
     # 1,800 pushes/s; the two 20-s shards' files span one 20-s run
-    assert "Speed targets: 2 of 2 met" in summary
+    assert "Speed targets: 3 of 3 met" in summary
     assert "not checked:" not in health
     # a cluster run: no speed checks
     assert "Speed targets" not in render(tmp_path / "c", **{**kwargs, "cores": None})

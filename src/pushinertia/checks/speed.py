@@ -116,6 +116,9 @@ def speed_checks(
 
     simulation_rate : a simulated dataset's pushes (its status counts) over its shards' summed
         wall time, times `cores`: the rate with every core simulating.
+    host_rate : the same per simulate job (not times `cores`): how fast this host ran one job
+        while the run kept its cores busy, the figure the whole run's time is to be read
+        beside (a slow or shared host stretches every job alike).
     cv_final_fit : the slowest noise level's train job of the configured model (its benchmark:
         the paper protocol's cross-validation and final fit, with reading and writing).
     whole_run : the span from the first job's start (its benchmark file's time less its wall
@@ -143,11 +146,11 @@ def speed_checks(
     rows = []
     for t in targets.itertuples(index=False):
         met = None
-        if t.check == "simulation_rate":
+        if t.check in ("simulation_rate", "host_rate"):
             seconds = rule_seconds(jobs, "simulate", t.dataset)
             if not seconds > 0 or t.dataset not in counts.index:
                 continue
-            measured = float(counts[t.dataset]) / seconds * cores
+            measured = float(counts[t.dataset]) / seconds * (cores if t.check == "simulation_rate" else 1)
             met = measured >= t.target
         elif t.check == "cv_final_fit":
             pattern = rf"^{re.escape(str(t.dataset))}_model_noise[0-9.]+$"
