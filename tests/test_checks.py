@@ -355,3 +355,40 @@ def test_the_speed_checks_read_one_benchmark_of_every_job_the_run_plans(tmp_path
     report_stage |= {"configurations", "cv_summary", "sim_to_real", "known_surface", "report", "all"}
     assert timed == Counter({rule: n for rule, n in jobs.items() if rule not in report_stage})
     assert len(set(benchmarks)) == len(benchmarks)
+
+
+def test_a_coverage_target_without_bounds_is_met_inside_the_chance_band_of_its_test_pushes():
+    """Issue 30: coverage is held to the binomial band chance alone spans on a row's pushes."""
+    check_targets = targets.accuracy_targets
+    goal = pd.DataFrame(
+        [("sim", "paper", 0.05, "mass", "coverage_pct", np.nan, np.nan, "chance band")],
+        columns=[
+            "dataset",
+            "protocol",
+            "noise_level",
+            "parameter",
+            "metric",
+            "target",
+            "target_min",
+            "source",
+        ],
+    )
+    lo, hi = metrics.chance_band(400, 0.9)
+    rows = []
+    for measured in (lo - 1.0, (lo + hi) / 2, hi + 1.0):
+        protocols = pd.DataFrame(
+            [("sim", "paper", "best", 0.05, "mass", measured, 400)],
+            columns=[
+                "dataset",
+                "protocol",
+                "configuration",
+                "noise_level",
+                "parameter",
+                "coverage_pct",
+                "n_test",
+            ],
+        )
+        rows.append(check_targets(goal, protocols, pd.DataFrame(), 0.9).iloc[0])
+    assert [bool(r["met"]) for r in rows] == [False, True, False]
+    assert rows[1]["target"] == pytest.approx(hi) and rows[1]["target_min"] == pytest.approx(lo)
+    assert not any(bool(r["by_chance"]) for r in rows)

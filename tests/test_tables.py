@@ -166,7 +166,12 @@ def test_shipped_accuracy_targets_name_known_protocols_parameters_and_metrics():
     assert set(targets["parameter"]) <= {*metrics.PARAMETERS, "*"}
     assert set(targets["metric"]) <= {"mean_abs_apd_pct", "mae", "increase_pp", "coverage_pct"}
     band = targets.dropna(subset=["target_min"])
-    assert set(band["metric"]) == {"coverage_pct"} and (band["target_min"] < band["target"]).all()
+    assert set(band["metric"]) <= {"coverage_pct"} and (band["target_min"] < band["target"]).all()
+    # issue 30: the coverage targets are each row's chance band (no bounds of their own), and
+    # the noise-0.12 target is retired
+    coverage = targets[targets["metric"] == "coverage_pct"]
+    assert len(coverage) and coverage[["target", "target_min"]].isna().all().all()
+    assert "increase_pp" not in set(targets["metric"])
 
 
 def test_a_coverage_target_is_a_band_checked_for_every_output_of_the_protocol_table():

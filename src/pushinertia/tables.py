@@ -293,7 +293,10 @@ def target_check(
             if math.isnan(measured):  # no intervals (an uncalibrated variant): nothing to check
                 continue
             n_test = float(part["n_test"].iloc[0]) if "n_test" in part else math.nan
-        met = measured <= t.target and (pd.isna(t.target_min) or measured >= t.target_min)
+        # a bound left empty is no bound (a coverage target's chance band: checks.targets)
+        met = (pd.isna(t.target) or measured <= t.target) and (
+            pd.isna(t.target_min) or measured >= t.target_min
+        )
         rows.append(
             {
                 **t._asdict(),

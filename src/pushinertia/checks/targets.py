@@ -50,7 +50,9 @@ def accuracy_targets(
     coverage targets (metric coverage_pct) also carry their chance band (with_chance; NaN and
     by_chance False on the other rows).
 
-    targets : resources/accuracy_targets.csv.
+    targets : resources/accuracy_targets.csv. A coverage target without bounds (target and
+        target_min empty) is the chance band itself: met when the coverage lies inside the band
+        chance alone spans on that row's test pushes, which then are its target and target_min.
     protocols : the datasets' protocol tables; table : their Tables I / II (the rows with a
         configuration column), for the noise targets (increase_pp).
     coverage : the intervals' nominal coverage, a fraction (model.interval_coverage).
@@ -65,4 +67,9 @@ def accuracy_targets(
         checks.loc[is_coverage, ["chance_lo", "chance_hi", "by_chance"]] = banded[
             ["chance_lo", "chance_hi", "by_chance"]
         ]
+        band = is_coverage & checks["target"].isna() & checks["target_min"].isna()
+        checks.loc[band, "target"], checks.loc[band, "target_min"] = checks["chance_hi"], checks["chance_lo"]
+        inside = checks["measured"].between(checks["chance_lo"], checks["chance_hi"])
+        checks.loc[band, "met"] = inside[band]
+        checks.loc[band, "by_chance"] = False
     return checks[[c for c in COLUMNS if c in checks] + [c for c in checks if c not in COLUMNS]]
