@@ -2,7 +2,9 @@
 
 A card is JSON beside the bundle (<model>.json next to <model>.skops). `pushinertia predict`
 reads it to recompute features exactly as in training, to refuse a bundle this code cannot
-reproduce, and to warn when a new push lies outside the training domain.
+reproduce, and to warn when a new push lies outside the training domain: the coarse ranges of
+DOMAIN below, and the bundle's feature-space out-of-domain score (pushinertia.domain), whose
+threshold and how it was set the card records under "out_of_domain".
 """
 
 from __future__ import annotations
@@ -131,11 +133,14 @@ def model_card(
     n_train: int,
     seed: int,
     edges=(),
+    out_of_domain: dict | None = None,
 ) -> dict:
     """The card of a bundle trained on `dataset` under `protocol` at `noise_level`.
 
     widths, edges : the bundle's half-widths, one row per group of the pusher's measured speed
         (protocols.GROUP_FEATURE), and the groups' edges on it.
+    out_of_domain : the bundle's domain score as domain.DomainScore.describe gives it (method,
+        threshold, share, how it was set); None: the card says the model has none.
     """
     scores = {}
     if len(cv) and "parameter" in cv:
@@ -158,6 +163,7 @@ def model_card(
         },
         "cv_mean_abs_apd_pct": scores,
         "domain": domain,
+        "out_of_domain": out_of_domain,
         "versions": versions(),
     }
 

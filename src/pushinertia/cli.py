@@ -150,6 +150,10 @@ output columns, one row per push:
 {rows}
   <column>_lo, _hi  its conformal interval (the model's coverage, {coverage} by default)
   gt_<column>       the truth, where the input holds it (push stores, M-Cube files)
+  domain_score      how far the push's features lie from the training pushes' (a Mahalanobis
+                    distance; `pushinertia card MODEL` gives the threshold and how it was set)
+  out_of_domain     the score above that threshold: the estimate and its interval are not to be
+                    trusted (empty for a model saved without the score)
   warnings          where the push lies outside the model's training domain ('; '-separated)
 
 with --surface FILE or --friction MU, the known-surface estimates (pushinertia.physics: from the
@@ -614,6 +618,16 @@ def _card_text(card: dict) -> str:
     ]
     for key, (lo, hi) in card.get("domain", {}).items():
         lines.append(f"  {key:<15} {lo:.4g} .. {hi:.4g}   {cards.DOMAIN.get(key, '')}")
+    flag = card.get("out_of_domain")
+    lines.append(
+        "out of domain  "
+        + (
+            f"{flag['method']} distance over the {flag['n_features']} features above {flag['threshold']:.4g} "
+            f"({flag['calibration']})"
+            if flag
+            else "no feature-space score (a model saved before it): out_of_domain is empty"
+        )
+    )
     lines.append("versions       " + ", ".join(f"{k} {v}" for k, v in card.get("versions", {}).items()))
     return "\n".join(lines) + "\n"
 

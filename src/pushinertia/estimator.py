@@ -55,6 +55,15 @@ def known_surface_columns(pushes: list[Push], friction: float) -> pd.DataFrame:
     )
 
 
+def flag_message(score: float, domain) -> str:
+    """The warning of a push the out-of-domain score flags (domain: domain.DomainScore)."""
+    return (
+        f"out of domain: its features lie far from the training pushes' (domain score {score:.3g} "
+        f"above {domain.threshold:.3g}, which {domain.share:.0%} of in-domain pushes exceed), so "
+        "its estimate and interval are not to be trusted"
+    )
+
+
 class Estimator:
     """A fitted bundle (pushinertia.evaluation.Bundle) and its model card."""
 
@@ -63,6 +72,7 @@ class Estimator:
         self.card_ = card
         self.settings_ = cards.feature_settings(card)
         self.parameters_ = list(bundle.parameters)
+        self._noted = False  # whether the missing domain score was said
         if list(card["features"]["columns"]) != list(bundle.columns):
             raise cards.CardError("the model card's feature columns differ from the bundle's")
 
@@ -119,7 +129,8 @@ class Estimator:
         that speed whose widths the intervals take), <target> and <target>_lo / _hi (the
         card's conformal interval) per parameter in SI units (mass_kg, izz_kgm2,
         rx_m, ry_m, friction), gt_<target> where the truth is known, and warnings (outside
-        the training domain, ';'-separated).
+        the training domain, ';'-separated), beside domain_score and out_of_domain (the
+        bundle's feature-space flag: Bundle.out_of_domain; NA for a model saved without it).
 
         friction : the surface's μ, known (given, or `pushinertia calibrate`d): adds the
             known-surface estimates of pushinertia.physics (cli.SURFACE_OUTPUTS) before warnings.
@@ -145,7 +156,9 @@ class Estimator:
                 out[f"gt_{column}"] = truth
         if friction is not None:
             out = pd.concat([out, known_surface_columns(kept, friction)], axis=1)
-        out["warnings"] = self._domain(kept, frame)["warnings"].to_numpy()
+        domain = self._domain(kept, frame)
+        for column in ("domain_score", "out_of_domain", "warnings"):
+            out[column] = domain[column].array
         for push, text in zip(kept, out["warnings"], strict=True):
             if text:
                 log.warning("%s push %s: %s", push.source, push.name, text)
@@ -172,12 +185,28 @@ class Estimator:
         return kept, frame, failures
 
     def _domain(self, kept: list[Push], frame: pd.DataFrame) -> pd.DataFrame:
-        """The card's DOMAIN quantities of each push as the model measures them, and warnings
-        (those outside the training range, ';'-separated)."""
+        """The card's DOMAIN quantities of each push as the model measures them, its
+        domain_score and out_of_domain flag (the bundle's, over all the features it reads), and
+        warnings (quantities outside the training range, and the flag; ';'-separated)."""
         domain = cards.domain_values(frame, [len(p.recording["t_s"]) for p in kept], [p.size_m for p in kept])
-        domain["warnings"] = [
-            "; ".join(cards.outside_domain(self.card_, v)) for v in domain.to_dict("records")
-        ]
+        bundle = self.bundle_
+        if not bundle.has_domain and not self._noted:
+            log.warning(
+                "the model was saved without an out-of-domain score: domain_score and out_of_domain "
+                "are empty (retrain it with this version for the flag)"
+            )
+            self._noted = True
+        domain["domain_score"] = bundle.domain_score(frame)
+        domain["out_of_domain"] = bundle.out_of_domain(frame)
+        warnings = []
+        for values, score, flagged in zip(
+            domain.to_dict("records"), domain["domain_score"], domain["out_of_domain"], strict=True
+        ):
+            messages = cards.outside_domain(self.card_, values)
+            if pd.notna(flagged) and flagged:
+                messages.append(flag_message(score, bundle.domain))
+            warnings.append("; ".join(messages))
+        domain["warnings"] = warnings
         return domain
 
     def check_each(self, pushes, face_angle_rad: float | None = None) -> tuple[pd.DataFrame, list[Failure]]:

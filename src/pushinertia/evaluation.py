@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from . import feature_sets
+from .domain import DomainScore, fit_domain
 from .metrics import PARAMETERS, summarize
 from .model import Regressor, Variant
 from .protocols import (
@@ -44,6 +45,8 @@ class Bundle:
         of the pusher's measured speed; NaN if not calibrated. A bundle saved before the
         groups holds one row's worth (parameters,).
     edges : the groups' edges on protocols.GROUP_FEATURE (empty: one group).
+    domain : the out-of-domain score of the training features (domain.DomainScore); None in a
+        bundle saved before it, whose domain_score is NaN and out_of_domain NA.
     """
 
     estimator: Regressor
@@ -54,6 +57,7 @@ class Bundle:
     n_calibration: int = 0
     fits: list[dict] = field(default_factory=list)
     edges: tuple[float, ...] = ()
+    domain: DomainScore | None = None
 
     @property
     def parameters(self) -> list[str]:
@@ -67,13 +71,35 @@ class Bundle:
             raise ValueError(f"features lack {GROUP_FEATURE}, which sets the intervals' group")
         return assign_groups(features[GROUP_FEATURE].to_numpy(dtype=float), self.edges)
 
-    def predict(self, features: pd.DataFrame) -> np.ndarray:
-        """(n, parameters) estimates, in SI units, for each row of a feature frame holding
-        this bundle's columns."""
+    def _design(self, features: pd.DataFrame) -> np.ndarray:
         missing = [c for c in self.columns if c not in features]
         if missing:
             raise ValueError(f"features lack {len(missing)} column(s) the model needs: {missing[:5]}")
-        return self.estimator.predict(features[self.columns].to_numpy(dtype=float))
+        return features[self.columns].to_numpy(dtype=float)
+
+    def predict(self, features: pd.DataFrame) -> np.ndarray:
+        """(n, parameters) estimates, in SI units, for each row of a feature frame holding
+        this bundle's columns."""
+        return self.estimator.predict(self._design(features))
+
+    @property
+    def has_domain(self) -> bool:
+        """Whether the bundle holds an out-of-domain score (one saved before it does not)."""
+        return getattr(self, "domain", None) is not None
+
+    def domain_score(self, features: pd.DataFrame) -> np.ndarray:
+        """(n,) how far each row's features lie from the training pushes' (domain.DomainScore:
+        a Mahalanobis distance); NaN throughout for a bundle without the score."""
+        X = self._design(features)
+        return self.domain.score(X) if self.has_domain else np.full(len(X), np.nan)
+
+    def out_of_domain(self, features: pd.DataFrame) -> pd.arrays.BooleanArray:
+        """(n,) whether each row's domain score exceeds the threshold, which flags the share
+        domain.share of pushes drawn as the training pushes were; NA throughout for a bundle
+        without the score."""
+        if not self.has_domain:
+            return pd.array([pd.NA] * len(features), dtype="boolean")
+        return pd.array(self.domain.flag(self._design(features)), dtype="boolean")
 
     def predict_interval(self, features: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
         """(lo, hi), each (n, parameters): the conformal interval of each row's estimate (NaN
@@ -120,15 +146,20 @@ def _speed_groups(features: pd.DataFrame, ids, n_groups: int) -> tuple[np.ndarra
     return edges, assign_groups(speeds, edges)
 
 
-def prediction_frame(ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame, groups=None) -> pd.DataFrame:
+def prediction_frame(
+    ids, parameters, truth, pred, lo, hi, pushes: pd.DataFrame, groups=None, domain=None
+) -> pd.DataFrame:
     """One row per push: push id, grouping metadata, gt_/pred_/lo_/hi_<parameter> (SI units);
-    without lo_/hi_ if lo is None; with the interval group of each push if groups is given."""
+    without lo_/hi_ if lo is None; with the interval group of each push if groups is given, and
+    its domain_score and out_of_domain flag if domain (score, flag) is."""
     meta = pushes.set_index("push_id").loc[ids]
     out = pd.DataFrame({"push_id": np.asarray(ids)})
     for column in META_COLUMNS:
         out[column] = meta[column].to_numpy()
     if groups is not None:
         out["interval_group"] = np.asarray(groups, dtype=int)
+    if domain is not None:
+        out["domain_score"], out["out_of_domain"] = np.asarray(domain[0], dtype=float), domain[1]
     for j, name in enumerate(parameters):
         out[f"gt_{name}"] = truth[:, j]
         out[f"pred_{name}"] = pred[:, j]
@@ -250,18 +281,27 @@ def train_bundle(
     final = Regressor(variant, n_jobs, seed).fit(fit_rows, fit_targets)
     fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
     log.info("final fit on %d pushes (%d rows) in %.1f s", trainable.sum(), len(fit_rows), final.fit_seconds_)
+    # the pushes as they are, not their noise copies: the threshold counts pushes
+    domain = fit_domain(X[trainable], np.where(role[trainable] == "cv", fold[trainable], -1))
+    log.info(
+        "domain score: threshold %.3g (%s), in %.2f s", domain.threshold, domain.calibration, domain.fit_s
+    )
     edges = tuple(map(float, edges))
-    bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits, edges)
+    bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits, edges, domain)
     table = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
     return bundle, table
 
 
 def predict_test(bundle: Bundle, features: pd.DataFrame, pushes: pd.DataFrame, ids) -> pd.DataFrame:
-    """The bundle's predictions and intervals for the pushes `ids`, with their ground truth."""
+    """The bundle's predictions and intervals for the pushes `ids`, with their ground truth and
+    each push's domain_score and out_of_domain flag (NaN / NA for a bundle without the score)."""
     rows = feature_rows(features, ids)
     pred, lo, hi = bundle.predict_with_interval(rows)
     truth = targets(pushes, ids, bundle.parameters)
-    return prediction_frame(ids, bundle.parameters, truth, pred, lo, hi, pushes, bundle.groups(rows))
+    if not bundle.has_domain:
+        log.warning("the model holds no out-of-domain score (saved before it): out_of_domain is empty")
+    domain = bundle.domain_score(rows), bundle.out_of_domain(rows)
+    return prediction_frame(ids, bundle.parameters, truth, pred, lo, hi, pushes, bundle.groups(rows), domain)
 
 
 def heldout(

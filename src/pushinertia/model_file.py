@@ -8,7 +8,8 @@ refusing a file that names any other. LightGBM's booster is held as its own text
 `__getstate__` is `model_to_string`), which its parser reads back; no Python is run.
 
 The file holds {"format": FORMAT, "format_version": FORMAT_VERSION, "bundle": Bundle}; the model
-card (card.py) stays a JSON file beside it.
+card (card.py) stays a JSON file beside it. A bundle saved before the out-of-domain score
+(evaluation.Bundle.domain) loads as it was and predicts, its flag NA.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ TRUSTED_TYPES = (
     "pushinertia.model.Regressor",
     "pushinertia.model.LogColumns",
     "pushinertia.model.LinearBase",
+    # the out-of-domain score's numbers (numpy arrays and floats)
+    "pushinertia.domain.DomainScore",
     # random_forest, extra_trees: the fitted trees
     "sklearn.tree._tree.Tree",
     # hist_gradient_boosting: its fitted trees

@@ -27,6 +27,8 @@ COLUMNS = [
     "coverage_pct",
     "chance_lo",
     "chance_hi",
+    "flagged_pct",
+    "coverage_unflagged_pct",
     "metric",
     "target",
     "target_min",
@@ -43,6 +45,21 @@ def usable_files(status: pd.DataFrame, skipped: pd.DataFrame) -> tuple[int, int]
     n_store = int(status["n_pushes"].sum())
     n_ok = int(status.loc[status["status"] == "ok", "n_pushes"].sum())
     return n_store + int(skipped["n_files"].sum()) if len(skipped) else n_store, n_ok
+
+
+def flagged(frame: pd.DataFrame) -> pd.Series | None:
+    """Each push's out_of_domain flag (rule cross_test's column, True/False) as booleans, or
+    None where the frame has none (a model saved before the flag) or a push lacks it."""
+    if "out_of_domain" not in frame or frame["out_of_domain"].isna().any():
+        return None
+    return frame["out_of_domain"].astype(str).str.lower().map({"true": True, "false": False}).astype(bool)
+
+
+def _unflagged_coverage(frame: pd.DataFrame, flags: pd.Series | None) -> pd.Series:
+    """coverage_pct per parameter over the pushes the flag leaves (empty: none, or no flag)."""
+    if flags is None or flags.all():
+        return pd.Series(dtype=float)
+    return summarize(frame[~flags.to_numpy()], by=[]).set_index("parameter")["coverage_pct"]
 
 
 def _target_of(targets: pd.DataFrame, parameter: str) -> list[dict]:
@@ -88,6 +105,10 @@ def sim_to_real(
     coverage : the intervals' nominal coverage, a fraction: each row's chance band
         (metrics.chance_band of its test pushes) says how far chance alone moves coverage.
 
+    flagged_pct is the share of the frame's pushes its model flags out of domain (the
+    out_of_domain column; NaN for a model without the flag) and coverage_unflagged_pct the
+    coverage over the others; the targets count every usable push, flagged or not.
+
     One row per (frame, parameter), and per target that applies to it (none: NaN target,
     met NaN); the files' target (usable_pct) is a row with parameter "files".
     """
@@ -96,8 +117,12 @@ def sim_to_real(
     for frame, label in zip(predictions, labels, strict=True):
         n_files, n_usable = files[label["tests_on"]]
         summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
+        flags = flagged(frame) if len(frame) else None
+        unflagged = _unflagged_coverage(frame, flags)
         for parameter in METHOD_PARAMETERS:
             base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}
+            base["flagged_pct"] = 100.0 * flags.mean() if flags is not None else np.nan
+            base["coverage_unflagged_pct"] = unflagged.get(parameter, np.nan)
             if parameter in summary.index:
                 stats = summary.loc[parameter]
                 base |= {

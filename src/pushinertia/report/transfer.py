@@ -45,7 +45,7 @@ def transfer_section(
         return ""
     parts = []
     paper2 = paper[paper["table"] == "table2"].set_index("parameter")
-    header = ["estimator", "real pushes"] + [h for _, _, h in COLUMNS]
+    header = ["estimator", "real pushes", "flagged (%)"] + [h for _, _, h in COLUMNS]
     header[-1] = f"{nominal:.0%} interval covers mass (%)"
     for tests_on, sub in check.groupby("tests_on", sort=False):
         files = sub[sub["parameter"] == "files"]
@@ -57,6 +57,9 @@ def transfer_section(
         for key in order.itertuples(index=False, name=None):
             mine = rows[(rows[keys] == pd.Series(key, index=keys)).all(axis=1)]
             row, marks = [_label(key[0], key[1], labels, stand_ins), f"{int(mine['n_test'].max())}"], ["", ""]
+            # the share of the pushes the model flags out of domain (counted in every target)
+            row.append(_cell(mine["flagged_pct"].max() if "flagged_pct" in mine else float("nan")))
+            marks.append("")
             for parameter, metric, _ in COLUMNS:
                 cell = mine[(mine["parameter"] == parameter)]
                 judged = cell[cell["metric"] == metric]
@@ -70,10 +73,12 @@ def transfer_section(
             paper2.at[p, "mean_abs_apd_pct"] if p in paper2.index else float("nan") for p, _, _ in COLUMNS[:3]
         ]
         body.append(
-            ["the paper: its sim → real cross-test (text, §V.A)", "–"] + [PAPER_SIM_TO_REAL] * 3 + ["–", "–"]
+            ["the paper: its sim → real cross-test (text, §V.A)", "–", "–"]
+            + [PAPER_SIM_TO_REAL] * 3
+            + ["–", "–"]
         )
         body.append(
-            ["the paper: Table II, trained and tested on real M-Cube", "–"]
+            ["the paper: Table II, trained and tested on real M-Cube", "–", "–"]
             + [_cell(v) for v in ref]
             + ["–", "–"]
         )
@@ -87,7 +92,9 @@ def transfer_section(
             )
         parts.append(
             f"<h3>Sim → real: {esc(tests_on)}</h3><p>Every estimator trained on simulated pushes predicts "
-            f"each usable push of real recordings no model trained on.{esc(usable)} Marked: a figure "
+            f"each usable push of real recordings no model trained on.{esc(usable)} Flagged: the share "
+            "of those pushes the model flags out of domain (its features far from the training "
+            "pushes'); every figure counts them. Marked: a figure "
             "that misses its target (resources/transfer_targets.csv). The paper's CoM y is an APD, "
             "not comparable to a MAE.</p>"
         )

@@ -135,6 +135,7 @@ def train(
         domain=cards.training_domain(values),
         n_train=len(trained),
         seed=seed,
+        out_of_domain=bundle.domain.describe(),
     )
     cards.write_card(out_card, card)
     log.info(

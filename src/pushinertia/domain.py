@@ -1,0 +1,173 @@
+"""How unlike its training pushes a push is: the out-of-domain score and flag of a model.
+
+A model answers for any features it is given, also for a real plate whose start looks nothing
+like a simulated impact, and its conformal intervals hold only for pushes drawn like the pushes
+they were calibrated on. The domain score measures how far a push's features lie from the
+training cloud: each feature standardised robustly (median and MAD over the training pushes),
+its tails squashed (asinh: a feature spanning decades does not set the cloud's shape alone),
+then the Mahalanobis distance under a shrunk covariance (Ledoit–Wolf), so that a push is far
+when one feature is far or when it breaks a relation the training pushes hold tightly (a
+steady force and a start impulse that no mass explains together).
+
+The flag is the score above a threshold set so that a stated share of in-domain pushes is
+flagged: each training push is scored by the score fitted without its fold (out of fold, so
+the threshold is not optimistic in-sample), and the threshold is the ⌈(1 − share)(n + 1)⌉-th
+smallest of those n scores, the conformal rule: a new push drawn as the training pushes were
+is flagged with probability at most `share` (at least share − 1/(n + 1)). With fewer than
+1/share − 1 pushes that rank does not exist and the largest score is taken (then up to
+1/(n + 1) of in-domain pushes are flagged).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from sklearn.covariance import ledoit_wolf
+
+#: the share of in-domain pushes the flag fires on (config-free: a property of the method)
+FLAG_SHARE = 0.01
+
+#: MAD -> standard deviation of a normal distribution
+MAD_TO_SD = 1.4826
+
+METHOD = "mahalanobis"
+
+
+@dataclass
+class DomainScore:
+    """The domain score fitted on a model's training features, with its flag threshold.
+
+    center, scale : (p,) the features' medians and robust scales (robust_scale), in the
+        features' units.
+    precision : (p, p) the inverse of the shrunk covariance of the squashed standard scores.
+    threshold : a score above it flags the push.
+    share : the stated share of in-domain pushes flagged.
+    n_calibration, n_folds : the out-of-fold scores the threshold was set from and their folds
+        (n_folds 0: in-sample scores, for a fit without folds).
+    fit_s : seconds the fit took (out-of-fold scores included).
+    """
+
+    center: np.ndarray
+    scale: np.ndarray
+    precision: np.ndarray
+    threshold: float
+    share: float
+    n_calibration: int
+    n_folds: int
+    fit_s: float = 0.0
+    method: str = METHOD
+
+    def score(self, X) -> np.ndarray:
+        """(n,) the Mahalanobis distance of each row of X (n, p), features in the columns'
+        order of the fit; NaN for a row with a non-finite feature."""
+        return _distance(_squash(np.asarray(X, dtype=float), self.center, self.scale), self.precision)
+
+    def flag(self, X) -> np.ndarray:
+        """(n,) bool: the rows whose score exceeds the threshold (a non-finite row is flagged)."""
+        score = self.score(X)
+        return ~(score <= self.threshold)
+
+    @property
+    def calibration(self) -> str:
+        """How the threshold was set, in words (the model card states it)."""
+        where = f"out-of-fold over {self.n_folds} folds" if self.n_folds else "in-sample (no folds)"
+        return (
+            f"the {self.rank()}-th smallest of {self.n_calibration} training pushes' scores, {where}: "
+            f"flags {self.share:.0%} of pushes drawn as the training pushes were"
+        )
+
+    def rank(self) -> int:
+        return threshold_rank(self.n_calibration, self.share)
+
+    def describe(self) -> dict:
+        """The card's record of the score: method, threshold, share and how it was set."""
+        return {
+            "method": self.method,
+            "n_features": int(len(self.center)),
+            "threshold": float(self.threshold),
+            "share": float(self.share),
+            "n_calibration": int(self.n_calibration),
+            "n_folds": int(self.n_folds),
+            "calibration": self.calibration,
+        }
+
+
+#: the scale of a feature constant over the training pushes, relative to its value (and at
+#: least CONSTANT_FLOOR, in its SI unit): any other value is then far, as the model never saw
+#: the feature vary
+CONSTANT_SCALE = 1e-9
+CONSTANT_FLOOR = 1e-12
+
+
+def robust_scale(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(median, scale) of each column: MAD_TO_SD × MAD, the standard deviation where the MAD is 0
+    (a feature with a few distinct values), CONSTANT_SCALE of its value where that is 0 too (a
+    constant feature)."""
+    center = np.median(X, axis=0)
+    scale = MAD_TO_SD * np.median(np.abs(X - center), axis=0)
+    sd = X.std(axis=0)
+    constant = np.maximum(CONSTANT_SCALE * np.abs(center), CONSTANT_FLOOR)
+    scale = np.where(scale > 0, scale, np.where(sd > 0, sd, constant))
+    return center, scale
+
+
+def _squash(X: np.ndarray, center: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    return np.arcsinh((X - center) / scale)
+
+
+def _distance(Z: np.ndarray, precision: np.ndarray) -> np.ndarray:
+    with np.errstate(invalid="ignore", over="ignore"):
+        d2 = np.einsum("ij,jk,ik->i", Z, precision, Z)
+    return np.sqrt(np.maximum(d2, 0.0))
+
+
+def _fit(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    center, scale = robust_scale(X)
+    Z = _squash(X, center, scale)
+    covariance, _ = ledoit_wolf(Z)
+    return center, scale, np.linalg.pinv(covariance, hermitian=True)
+
+
+def _oof_scores(X: np.ndarray, held: np.ndarray) -> np.ndarray:
+    """The scores of the rows `held` by the score fitted on the others."""
+    center, scale, precision = _fit(X[~held])
+    return _distance(_squash(X[held], center, scale), precision)
+
+
+def threshold_rank(n: int, share: float) -> int:
+    """The rank (1-based) of the threshold among n calibration scores: ⌈(1 − share)(n + 1)⌉,
+    at most n."""
+    return max(1, min(n, math.ceil((1.0 - share) * (n + 1) - 1e-9)))
+
+
+def fit_domain(X, folds=None, share: float = FLAG_SHARE) -> DomainScore:
+    """The domain score of training features X (n, p), its threshold from out-of-fold scores.
+
+    folds : (n,) int, each row's fold; a row of fold < 0 is in every fit and scored by none
+        (None, or fewer than two folds: every row is scored in-sample by the final fit).
+    share : the share of in-domain pushes to flag, in (0, 1).
+    """
+    began = time.perf_counter()
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2 or len(X) < 2:
+        raise ValueError(f"the domain score needs two or more training pushes, got shape {X.shape}")
+    if not np.isfinite(X).all():
+        raise ValueError("the domain score needs finite training features")
+    if not 0.0 < share < 1.0:
+        raise ValueError(f"domain flag share {share}: must lie in (0, 1)")
+    folds = np.full(len(X), -1) if folds is None else np.asarray(folds, dtype=int)
+    ids = np.unique(folds[folds >= 0])
+    center, scale, precision = _fit(X)
+    if len(ids) >= 2:
+        scores = np.concatenate([_oof_scores(X, folds == k) for k in ids])
+    else:
+        ids = ()
+        scores = _distance(_squash(X, center, scale), precision)
+    rank = threshold_rank(len(scores), share)
+    threshold = float(np.sort(scores)[rank - 1])
+    return DomainScore(
+        center, scale, precision, threshold, float(share), len(scores), len(ids), time.perf_counter() - began
+    )
