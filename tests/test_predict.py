@@ -371,3 +371,56 @@ def test_the_model_card_holds_the_widths_of_every_speed_group_and_their_edges(tr
         edges=(0.015, 0.03),
     )["intervals"]
     assert grouped["group_edges"] == [0.015, 0.03] and np.shape(grouped["half_widths"]) == (3, 5)
+
+
+def test_predict_scores_every_push_and_flags_one_unlike_the_training_pushes(trained, capsys):
+    est = Estimator.load(trained["model"])
+    like = constant_velocity_recording(150, 0.02)
+    # forty times the push force of any training push, at the same motion: no cube of the
+    # training set is pushed like that, whatever the coarse ranges say of speed and duration
+    strong = dict(like, fx_n=40 * like["fx_n"], fy_n=40 * like["fy_n"], mz_nm=40 * like["mz_nm"])
+    table = est.predict([like, strong], face_angle_rad=0.0)
+    assert list(table.columns[-3:]) == ["domain_score", "out_of_domain", "warnings"]
+    threshold = load_bundle(trained["model"]).domain.threshold
+    assert table["domain_score"].iloc[1] > threshold and table["out_of_domain"].tolist() == [False, True]
+    assert "out of domain" in table["warnings"].iloc[1] and "out of domain" not in table["warnings"].iloc[0]
+    assert cli.main(["card", str(trained["model"])]) == 0
+    assert f"above {threshold:.4g}" in capsys.readouterr().out
+
+
+def test_the_card_records_the_flags_threshold_and_how_it_was_set(trained):
+    flag = json.loads(card_path(trained["model"]).read_text())["out_of_domain"]
+    bundle = load_bundle(trained["model"])
+    assert flag["threshold"] == bundle.domain.threshold and flag["share"] == 0.01
+    assert flag["n_features"] == len(bundle.columns) and flag["n_folds"] == 3
+    assert "out-of-fold" in flag["calibration"] and flag["method"] == "mahalanobis"
+
+
+def test_a_cross_test_carries_each_pushs_domain_score_and_flag(trained, tmp_path):
+    from pushinertia.stages import model as model_stages
+
+    out = tmp_path / "cross.csv"
+    model_stages.cross_test(
+        str(trained["model"]), str(trained["features"]), str(trained["store"]), str(out), NOISE, "sim", "best"
+    )
+    written = pd.read_csv(out)
+    frame = store.read_frame(trained["features"]).set_index("push_id").loc[written["push_id"]]
+    bundle = load_bundle(trained["model"])
+    np.testing.assert_allclose(written["domain_score"], bundle.domain_score(frame))
+    assert written["out_of_domain"].dtype == bool
+    assert written["out_of_domain"].tolist() == list(bundle.out_of_domain(frame))
+
+
+def test_a_model_saved_before_the_flag_predicts_with_it_empty_and_says_so(trained, tmp_path, caplog):
+    bundle = load_bundle(trained["model"])
+    vars(bundle).pop("domain")  # as an older version saved it
+    model = tmp_path / "old.skops"
+    save_bundle(bundle, model)
+    card = json.loads(card_path(trained["model"]).read_text())
+    card.pop("out_of_domain")
+    card_path(model).write_text(json.dumps(card))
+    with caplog.at_level("WARNING"):
+        table = Estimator.load(model).predict(constant_velocity_recording(150, 0.02), face_angle_rad=0.0)
+    assert "saved without an out-of-domain score" in caplog.text
+    assert table["domain_score"].isna().all() and table["out_of_domain"].isna().all()
+    assert np.isfinite(table[PARAMETERS["mass"][0]]).all()

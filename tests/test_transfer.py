@@ -143,3 +143,37 @@ def test_the_known_surface_table_is_judged_against_its_targets_and_rendered_with
     listed = html[html.index("μ as the dataset lists it") :]
     assert 'class="num worse">12.0<' in listed[: listed.index("</tr>")]
     assert "3 (3 / 0)" in listed
+
+
+def test_each_row_states_its_flagged_share_and_the_coverage_of_the_pushes_left():
+    """The model flags 30 of 40 pushes; the 10 it serves are covered, the 30 it flags are not: the
+    coverage over every push (the target's) is 25 %, over the unflagged 100 %."""
+    frame = _predictions(40, 0.1, cover=True)
+    flagged = np.arange(40) < 30
+    for name in ("mass", "inertia", "com_x", "com_y"):
+        frame.loc[flagged, f"hi_{name}"] = frame.loc[flagged, f"gt_{name}"] - 1.0  # misses the truth
+    # as rule cross_test writes and the check reads it back: True / False in a CSV
+    frame["out_of_domain"] = pd.Series(flagged).astype(str)
+    check = _check(
+        [(frame, _label("sim", "best")), (_predictions(40, 0.1, cover=True), _label("sim", "model"))]
+    )
+    best = check[(check["configuration"] == "best") & (check["parameter"] != "files")]
+    assert (best["flagged_pct"] == 75.0).all()
+    assert (best["coverage_pct"] == 25.0).all() and (best["coverage_unflagged_pct"] == 100.0).all()
+    coverage = best[(best["parameter"] == "mass") & (best["metric"] == "coverage_pct")].iloc[0]
+    assert coverage["measured"] == 25.0 and not coverage["met"]  # the target counts every push
+    unflagged = check[(check["configuration"] == "model") & (check["parameter"] != "files")]
+    assert unflagged["flagged_pct"].isna().all()  # a model without the flag: unknown, not 0
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    html = transfer_section(check, paper, {"best": "best configuration"}, set(), 0.9)
+    assert "flagged (%)" in html
+    row = html[html.index("best configuration trained on sim") :]
+    cells = row[: row.index("</tr>")].split("</td>")
+    assert cells[2].endswith('class="num">75.0')  # beside the real pushes' count
+
+
+def test_every_push_flagged_leaves_no_unflagged_coverage():
+    frame = _predictions(5, 0.1, cover=True).assign(out_of_domain=True)
+    check = _check([(frame, _label("sim", "best"))])
+    rows = check[check["parameter"] != "files"]
+    assert (rows["flagged_pct"] == 100.0).all() and rows["coverage_unflagged_pct"].isna().all()
