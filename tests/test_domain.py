@@ -46,7 +46,7 @@ def test_the_flag_fires_on_the_stated_share_of_pushes_drawn_like_the_training_on
     flagged = 0
     for seed in range(fits):
         fitted = fit_domain(_cloud(n, seed), np.arange(n) % 10)
-        assert fitted.n_folds == 10 and fitted.n_calibration == n and fitted.share == FLAG_SHARE
+        assert fitted.n_folds == domain.MAX_FOLDS and fitted.n_calibration == n and fitted.share == FLAG_SHARE
         flagged += int(fitted.flag(_cloud(m, 100 + seed)).sum())
     k = threshold_rank(n, FLAG_SHARE)
     a, b = n + 1 - k, k  # the realised share's Beta law
@@ -80,13 +80,17 @@ def test_pushes_far_from_the_cloud_or_breaking_its_physics_are_flagged():
 
 
 def test_the_threshold_is_set_out_of_fold_not_in_sample():
-    """Scored by the fit that saw them, training pushes look closer than new ones: the
-    out-of-fold threshold is the larger, so it does not flag more than the stated share."""
-    train = _cloud(400, 4)
+    """Scored by the fit that saw them, training pushes look closer than new ones, the more so
+    the more features per push: 200 pushes of 40 correlated features, the in-sample threshold
+    flags several times the stated share of new pushes, the out-of-fold one no more than it."""
+    rng = np.random.default_rng(0)
+    mixing = rng.standard_normal((40, 40))
+    train, fresh = rng.standard_normal((200, 40)) @ mixing, rng.standard_normal((20000, 40)) @ mixing
     in_sample = fit_domain(train)
-    out_of_fold = fit_domain(train, np.arange(400) % 10)
-    assert in_sample.n_folds == 0 and out_of_fold.n_folds == 10
-    assert out_of_fold.threshold > in_sample.threshold
+    out_of_fold = fit_domain(train, np.arange(200) % 5)
+    assert in_sample.n_folds == 0 and out_of_fold.n_folds == 5
+    assert in_sample.flag(fresh).mean() > 3 * FLAG_SHARE
+    assert out_of_fold.flag(fresh).mean() < 1.5 * FLAG_SHARE
 
 
 def test_bad_training_features_are_refused_naming_what_is_wrong():

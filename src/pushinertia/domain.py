@@ -25,10 +25,14 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from sklearn.covariance import ledoit_wolf
 
 #: the share of in-domain pushes the flag fires on (config-free: a property of the method)
 FLAG_SHARE = 0.01
+
+#: the most folds the out-of-fold scores are fitted in (a protocol's folds merged round-robin
+#: beyond it): each fit costs 0.7 s at paper scale (36,000 pushes, 133 features), and five
+#: fits on four fifths of the pushes set the threshold as well as ten on nine tenths
+MAX_FOLDS = 5
 
 #: MAD -> standard deviation of a normal distribution
 MAD_TO_SD = 1.4826
@@ -102,6 +106,12 @@ CONSTANT_SCALE = 1e-9
 CONSTANT_FLOOR = 1e-12
 
 
+#: the most pushes (every k-th) one fit reads: the medians, MADs and the covariance of 133
+#: features are settled long before, and at paper scale (32,400 training pushes) the fit of
+#: all of them took 1.1 s per fit on this project's shared machine, against 0.3 s
+FIT_PUSHES = 8192
+
+
 def robust_scale(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(median, scale) of each column: MAD_TO_SD × MAD, the standard deviation where the MAD is 0
     (a feature with a few distinct values), CONSTANT_SCALE of its value where that is 0 too (a
@@ -119,15 +129,32 @@ def _squash(X: np.ndarray, center: np.ndarray, scale: np.ndarray) -> np.ndarray:
 
 
 def _distance(Z: np.ndarray, precision: np.ndarray) -> np.ndarray:
+    # a matrix product, not einsum's three-operand loop: 0.09 s against 0.85 s at 36,000 pushes
     with np.errstate(invalid="ignore", over="ignore"):
-        d2 = np.einsum("ij,jk,ik->i", Z, precision, Z)
+        d2 = ((Z @ precision) * Z).sum(axis=1)
     return np.sqrt(np.maximum(d2, 0.0))
 
 
+def shrunk_covariance(Z: np.ndarray) -> np.ndarray:
+    """The Ledoit–Wolf shrunk covariance of Z's rows (sklearn.covariance.ledoit_wolf's, to
+    rounding), in closed form: its shrinkage's fourth moments are the rows' squared norms
+    squared, where scikit-learn forms them in blocks (half a fit's time)."""
+    n, p = Z.shape
+    Z = Z - Z.mean(axis=0)
+    S = Z.T @ Z / n
+    mu = np.trace(S) / p
+    delta = ((S - mu * np.eye(p)) ** 2).sum() / p
+    beta = ((Z**2).sum(axis=1) ** 2).sum() / n - (S**2).sum()
+    beta = min(beta / (p * n), delta)
+    shrinkage = 0.0 if beta == 0 else beta / delta
+    return (1.0 - shrinkage) * S + shrinkage * mu * np.eye(p)
+
+
 def _fit(X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    X = X[:: -(-len(X) // FIT_PUSHES)]  # at most FIT_PUSHES rows, evenly spaced
     center, scale = robust_scale(X)
     Z = _squash(X, center, scale)
-    covariance, _ = ledoit_wolf(Z)
+    covariance = shrunk_covariance(Z)
     return center, scale, np.linalg.pinv(covariance, hermitian=True)
 
 
@@ -147,7 +174,8 @@ def fit_domain(X, folds=None, share: float = FLAG_SHARE) -> DomainScore:
     """The domain score of training features X (n, p), its threshold from out-of-fold scores.
 
     folds : (n,) int, each row's fold; a row of fold < 0 is in every fit and scored by none
-        (None, or fewer than two folds: every row is scored in-sample by the final fit).
+        (None, or fewer than two folds: every row is scored in-sample by the final fit). More
+        than MAX_FOLDS folds are merged round-robin into MAX_FOLDS.
     share : the share of in-domain pushes to flag, in (0, 1).
     """
     began = time.perf_counter()
@@ -160,6 +188,10 @@ def fit_domain(X, folds=None, share: float = FLAG_SHARE) -> DomainScore:
         raise ValueError(f"domain flag share {share}: must lie in (0, 1)")
     folds = np.full(len(X), -1) if folds is None else np.asarray(folds, dtype=int)
     ids = np.unique(folds[folds >= 0])
+    if len(ids) > MAX_FOLDS:
+        merged = np.searchsorted(ids, folds) % MAX_FOLDS
+        folds = np.where(folds >= 0, merged, -1)
+        ids = np.unique(folds[folds >= 0])
     center, scale, precision = _fit(X)
     if len(ids) >= 2:
         scores = np.concatenate([_oof_scores(X, folds == k) for k in ids])
