@@ -78,9 +78,15 @@ class DomainScore:
     def calibration(self) -> str:
         """How the threshold was set, in words (the model card states it)."""
         where = f"out-of-fold over {self.n_folds} folds" if self.n_folds else "in-sample (no folds)"
+        n, rank = self.n_calibration, self.rank()
+        if (1.0 - self.share) * (n + 1) > n:  # too few scores for the rank: the largest
+            return (
+                f"the largest of {n} training pushes' scores, {where} (too few for the {self.share:.0%} "
+                f"rank): flags up to {1 / (n + 1):.0%} of pushes drawn as the training pushes were"
+            )
         return (
-            f"the {self.rank()}-th smallest of {self.n_calibration} training pushes' scores, {where}: "
-            f"flags {self.share:.0%} of pushes drawn as the training pushes were"
+            f"rank {rank} of {n} training pushes' scores, {where}: flags {self.share:.0%} of pushes "
+            "drawn as the training pushes were"
         )
 
     def rank(self) -> int:
