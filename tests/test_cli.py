@@ -163,10 +163,20 @@ def test_check_with_a_model_shows_its_view_and_warns_outside_its_domain(models, 
     rows = {r["push"]: r for r in json.loads(capsys.readouterr().out)}
     assert {f"model_{k}" for k in DOMAIN} <= set(rows["slow"])
     assert rows["slow"]["model_sample_rate_hz"] == pytest.approx(100, rel=1e-3)
-    assert rows["slow"]["warnings"] == ""
+    assert "outside the training range" not in rows["slow"]["warnings"]
     assert (
         "speed_mps" in rows["fast"]["warnings"] and "outside the training range" in rows["fast"]["warnings"]
     )
+    # a push the model was trained on is in its domain by every measure; the slow push above,
+    # noise-free like the training pushes but a speed and phase no training push combines, lies
+    # off their thin cloud (out_of_domain)
+    folds = pd.read_csv(models["work"] / "folds.csv")
+    trained = int(folds.loc[folds["role"] != "test", "push_id"].iloc[0])
+    speed = float(make_store([trained]).pushes["speed_mps"].iloc[0])
+    seen = _csv(tmp_path / "seen.csv", constant_velocity_recording(150, speed, phase=float(trained)))
+    assert cli.main(["check", str(seen), "--model", str(models["best"]), "--format", "json"]) == 0
+    (row,) = json.loads(capsys.readouterr().out)
+    assert row["warnings"] == "" and row["out_of_domain"] is False
 
 
 def test_predict_runs_on_the_shipped_example(models, capsys):

@@ -380,7 +380,7 @@ def test_predict_scores_every_push_and_flags_one_unlike_the_training_pushes(trai
     # training set is pushed like that, whatever the coarse ranges say of speed and duration
     strong = dict(like, fx_n=40 * like["fx_n"], fy_n=40 * like["fy_n"], mz_nm=40 * like["mz_nm"])
     table = est.predict([like, strong], face_angle_rad=0.0)
-    assert list(table.columns[-3:]) == ["domain_score", "out_of_domain", "warnings"]
+    assert list(table.columns[-3:]) == ["domain_score", "out_of_domain", "warnings"]  # no --friction
     threshold = load_bundle(trained["model"]).domain.threshold
     assert table["domain_score"].iloc[1] > threshold and table["out_of_domain"].tolist() == [False, True]
     assert "out of domain" in table["warnings"].iloc[1] and "out of domain" not in table["warnings"].iloc[0]

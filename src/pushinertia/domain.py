@@ -105,11 +105,12 @@ class DomainScore:
         }
 
 
-#: the scale of a feature constant over the training pushes, relative to its value (and at
-#: least CONSTANT_FLOOR, in its SI unit): any other value is then far, as the model never saw
-#: the feature vary
-CONSTANT_SCALE = 1e-9
-CONSTANT_FLOOR = 1e-12
+#: the least scale of a feature, relative to its value (and at least CONSTANT_FLOOR, in its SI
+#: unit): that of a feature constant over the training pushes, so that any other value is far
+#: (the model never saw it vary) but its rounding is not (a push store holds float32, 6e-8
+#: relative; noise-free pushes differ in the last bits)
+CONSTANT_SCALE = 1e-6
+CONSTANT_FLOOR = 1e-9
 
 
 #: the most pushes (every k-th) one fit reads: the medians, MADs and the covariance of 133
@@ -120,14 +121,13 @@ FIT_PUSHES = 8192
 
 def robust_scale(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(median, scale) of each column: MAD_TO_SD × MAD, the standard deviation where the MAD is 0
-    (a feature with a few distinct values), CONSTANT_SCALE of its value where that is 0 too (a
-    constant feature)."""
+    (a feature with a few distinct values), and never below CONSTANT_SCALE of its value (a
+    constant feature, whose spread is rounding)."""
     center = np.median(X, axis=0)
     scale = MAD_TO_SD * np.median(np.abs(X - center), axis=0)
     sd = X.std(axis=0)
     constant = np.maximum(CONSTANT_SCALE * np.abs(center), CONSTANT_FLOOR)
-    scale = np.where(scale > 0, scale, np.where(sd > 0, sd, constant))
-    return center, scale
+    return center, np.maximum(np.where(scale > 0, scale, sd), constant)
 
 
 def _squash(X: np.ndarray, center: np.ndarray, scale: np.ndarray) -> np.ndarray:

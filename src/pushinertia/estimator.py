@@ -154,11 +154,14 @@ class Estimator:
             truth = [p.truth.get(column, np.nan) for p in kept]
             if np.isfinite(truth).any():
                 out[f"gt_{column}"] = truth
+        domain = self._domain(kept, frame)
+        out["domain_score"], out["out_of_domain"] = (
+            domain["domain_score"].array,
+            domain["out_of_domain"].array,
+        )
         if friction is not None:
             out = pd.concat([out, known_surface_columns(kept, friction)], axis=1)
-        domain = self._domain(kept, frame)
-        for column in ("domain_score", "out_of_domain", "warnings"):
-            out[column] = domain[column].array
+        out["warnings"] = domain["warnings"].to_numpy()
         for push, text in zip(kept, out["warnings"], strict=True):
             if text:
                 log.warning("%s push %s: %s", push.source, push.name, text)
