@@ -22,7 +22,7 @@ learner blocks), split and folded as the workflow does:
 4. cost: fit_domain's time at paper scale (36,000 pushes, 10 folds) against the training's.
 
 With --run, the flagged share and coverage of every prediction file of a workflow run
-(results/evaluations/*/*/noise*.csv with an out_of_domain column): the paper protocol's test
+(results/evaluations/**/noise*.csv with an out_of_domain column): the paper protocol's test
 pushes and the cross-tests.
 """
 
@@ -204,7 +204,7 @@ def paper_scale_cost(X: np.ndarray, n: int = 36000) -> float:
 def run_predictions(run: Path) -> pd.DataFrame:
     """The flagged share and mass coverage of every prediction file of a workflow run."""
     rows = []
-    for path in sorted((run / "results" / "evaluations").glob("*/*/noise*.csv")):
+    for path in sorted((run / "results" / "evaluations").glob("**/noise*.csv")):
         frame = pd.read_csv(path)
         if "out_of_domain" not in frame or frame["out_of_domain"].isna().any():
             continue
