@@ -375,9 +375,7 @@ def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trai
     # with the surface's μ known: calibrated on rect1, tested on the other objects
     known = pd.read_csv(tiny_run / "results/checks/mcube_real_sample_known_surface.csv")
     calibrated = known[known["mode"] == "calibrated"]
-    assert set(calibrated["calibration_object"]) == {"rect1"} and "rect1" not in set(
-        calibrated["test_object"]
-    )
+    assert set(calibrated["calibration_object"]) == {"rect1"} and "rect1" not in set(calibrated["test_object"])
     assert summary.index("Known surface: mcube_real_sample") < summary.index("<h3>Dataset sim</h3>")
     assert "Table II (mcube, the M-Cube stand-in)" in page
 
