@@ -187,18 +187,10 @@ def test_rule_transfer_models_stage_copies_the_chosen_bundle_and_adds_its_real_a
         paths.append(str(path))
         labels.append({"trains_on": trains_on, "configuration": configuration, "noise_level": 0.05})
     # read_card checks the features a card names; these stand-in cards name none
-    original = cards.read_card
-    cards.read_card = lambda path: json.loads(open(path).read())
-    try:
-        model_stages.transfer_model(
-            str(tmp_path / "check.csv"),
-            paths,
-            labels,
-            str(tmp_path / "out.skops"),
-            str(tmp_path / "out.json"),
-        )
-    finally:
-        cards.read_card = original
+    monkeypatch.setattr(cards, "read_card", lambda path: json.loads(open(path).read()))
+    model_stages.transfer_model(
+        str(tmp_path / "check.csv"), paths, labels, str(tmp_path / "out.skops"), str(tmp_path / "out.json")
+    )
     assert (tmp_path / "out.skops").read_bytes() == b"bundle of mcube"
     card = json.loads((tmp_path / "out.json").read_text())
     assert card["dataset"] == "mcube" and card["real_transfer"]["configuration"] == "model"
@@ -206,3 +198,37 @@ def test_rule_transfer_models_stage_copies_the_chosen_bundle_and_adds_its_real_a
         card["real_transfer"]["model"] == paths[1]
         and "lowest mean |APD|" in card["real_transfer"]["chosen_by"]
     )
+
+
+def test_each_row_states_its_flagged_share_and_the_coverage_of_the_pushes_left():
+    """The model flags 30 of 40 pushes; the 10 it serves are covered, the 30 it flags are not: the
+    coverage over every push (the target's) is 25 %, over the unflagged 100 %."""
+    frame = _predictions(40, 0.1, cover=True)
+    flagged = np.arange(40) < 30
+    for name in ("mass", "inertia", "com_x", "com_y"):
+        frame.loc[flagged, f"hi_{name}"] = frame.loc[flagged, f"gt_{name}"] - 1.0  # misses the truth
+    # as rule cross_test writes and the check reads it back: True / False in a CSV
+    frame["out_of_domain"] = pd.Series(flagged).astype(str)
+    check = _check(
+        [(frame, _label("sim", "best")), (_predictions(40, 0.1, cover=True), _label("sim", "model"))]
+    )
+    best = check[(check["configuration"] == "best") & (check["parameter"] != "files")]
+    assert (best["flagged_pct"] == 75.0).all()
+    assert (best["coverage_pct"] == 25.0).all() and (best["coverage_unflagged_pct"] == 100.0).all()
+    coverage = best[(best["parameter"] == "mass") & (best["metric"] == "coverage_pct")].iloc[0]
+    assert coverage["measured"] == 25.0 and not coverage["met"]  # the target counts every push
+    unflagged = check[(check["configuration"] == "model") & (check["parameter"] != "files")]
+    assert unflagged["flagged_pct"].isna().all()  # a model without the flag: unknown, not 0
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    html = transfer_section(check, paper, {"best": "best configuration"}, set(), 0.9)
+    assert "flagged (%)" in html
+    row = html[html.index("best configuration trained on sim") :]
+    cells = row[: row.index("</tr>")].split("</td>")
+    assert cells[2].endswith('class="num">75.0')  # beside the real pushes' count
+
+
+def test_every_push_flagged_leaves_no_unflagged_coverage():
+    frame = _predictions(5, 0.1, cover=True).assign(out_of_domain=True)
+    check = _check([(frame, _label("sim", "best"))])
+    rows = check[check["parameter"] != "files"]
+    assert (rows["flagged_pct"] == 100.0).all() and rows["coverage_unflagged_pct"].isna().all()
