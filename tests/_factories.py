@@ -54,6 +54,7 @@ def push_rows(
         {
             "push_id": ids,
             "dataset": [dataset] * n,
+            "engine": [("pybullet", "mujoco")[int(i) % 2] for i in ids],
             "object": [f"cube{int(i) // 100:03d}" for i in ids],
             "shape": ["cube"] * n,
             "surface": [f"μ={0.2 + 0.08 * (int(i) % 6):.2f}" for i in ids],

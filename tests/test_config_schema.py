@@ -85,7 +85,9 @@ def test_schema_enums_name_the_package_registries():
     assert set(defs["learner"]["enum"]) | set(defs["baseline_learner"]["enum"]) == set(LEARNERS)
     assert defs["feature_set"]["enum"] == list(FEATURE_SETS)
     assert defs["protocol"]["enum"] == list(PROTOCOLS)
-    assert load(SCHEMA)["properties"]["compare"]["properties"]["protocols"]["default"] == list(PROTOCOLS)
+    assert load(SCHEMA)["properties"]["compare"]["properties"]["protocols"]["default"] == [
+        name for name, p in PROTOCOLS.items() if p.by_default
+    ]
     # the shipped learners' parameter blocks are required; a new learner's is optional
     assert set(load(SCHEMA)["properties"]["model"]["properties"]["learners"]["required"]) <= set(LEARNERS)
 

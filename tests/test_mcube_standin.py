@@ -73,6 +73,32 @@ def test_a_push_plan_does_not_depend_on_how_many_are_drawn():
     pd.testing.assert_frame_equal(five, ten.iloc[:5])
 
 
+def test_a_randomised_plan_draws_both_engines_and_contact_parameters_within_their_ranges():
+    plain = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams())
+    mixed = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams(randomise=True))
+    assert set(plain["engine"]) == {"pybullet"} and set(plain["rod_friction"]) == {standin.ROD_FRICTION}
+    assert 0.4 < (mixed["engine"] == "mujoco").mean() < 0.6  # evenly, of engines.ENGINES
+    lo, hi = standin.ROD_FRICTION_RANGE
+    assert mixed["rod_friction"].between(lo, hi).all() and mixed["rod_friction"].std() > (hi - lo) / 5
+    for surface, part in mixed.groupby("surface"):
+        assert part["friction"].between(*SURFACES[surface]).all()  # μ within the listed range
+    # the randomisation draws from its own stream: every other column of a push is the same
+    same = [c for c in plain.columns if c not in ("engine", "rod_friction")]
+    pd.testing.assert_frame_equal(plain[same], mixed[same])
+
+
+def test_the_reader_stores_each_stand_in_push_with_the_engine_that_simulated_it(tmp_path):
+    plan = standin.synthesize(tmp_path, 8, seed=5, params=standin.SynthParams(randomise=True))
+    assert set(plan["engine"]) == {"pybullet", "mujoco"}
+    pushes, _ = ingest.build_store(tmp_path, SETTINGS)
+    # a stored push's seed is its file name's (protocol.push_seed)
+    engine_of = {protocol.push_seed(n): e for n, e in zip(plan["name"], plan["engine"], strict=True)}
+    assert len(pushes.pushes) >= 6
+    assert pushes.pushes["engine"].tolist() == [engine_of[s] for s in pushes.pushes["seed"]]
+    (tmp_path / ingest.ENGINES_CSV).unlink()  # a real copy has no record: no engine
+    assert set(ingest.build_store(tmp_path, SETTINGS)[0].pushes["engine"]) == {""}
+
+
 def test_files_lie_in_the_datasets_layout(stand_in):
     root, plan = stand_in
     for row in plan.itertuples():
@@ -264,6 +290,7 @@ def test_the_reader_accepts_the_stand_in_with_millimetre_gaps_and_no_sign_failur
     flipped = set(plan.loc[plan["defect"] == "flip", "name"])
     assert flipped and not flipped & set(jumped)  # and the flips repaired, not skipped
     assert set(pushes.pushes["object"]) == set(protocol.SHAPES)
+    assert set(pushes.pushes["engine"]) == {"pybullet"}  # SynthParams' engine, from engines.csv
     for row in pushes.pushes.itertuples():
         spec = OBJECTS[row.object]
         assert (row.mass_kg, row.izz_kgm2) == (spec.mass_kg, spec.izz_kgm2)

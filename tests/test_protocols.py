@@ -86,6 +86,20 @@ def test_unknown_protocol_and_a_single_group_are_refused(split, pushes):
         _folds(split, one_mu, "heldout_friction")
 
 
+def test_heldout_engine_holds_out_exactly_one_engines_pushes_per_fold(split, pushes):
+    folds = _folds(split, pushes, "heldout_engine").merge(pushes[["push_id", "engine"]])
+    assert (folds["role"] == "cv").all() and len(folds) == len(pushes)
+    by_fold = folds.groupby("fold")["engine"].unique()
+    assert sorted(tuple(v) for v in by_fold) == [("mujoco",), ("pybullet",)]
+
+
+@pytest.mark.parametrize("engines", [["pybullet"], [""], ["pybullet", ""]])
+def test_heldout_engine_on_one_engine_or_on_real_pushes_is_refused_naming_the_engines(split, pushes, engines):
+    one = pushes.assign(engine=[engines[i % len(engines)] for i in range(len(pushes))])
+    with pytest.raises(protocols.ProtocolNotApplicable, match="heldout_engine needs pushes .* two or more"):
+        _folds(split, one, "heldout_engine")
+
+
 def test_conformal_half_width_is_the_finite_sample_quantile():
     res = np.arange(1, 20, dtype=float)[:, None]  # 19 residuals 1..19
     # ⌈(19 + 1) · 0.9⌉ = 18th smallest

@@ -158,3 +158,4 @@ def test_the_real_samples_store_writes_and_reads_back_with_every_status(sample, 
         store.write_store(path, pushes)
         back = store.read_store(path)
         assert back.pushes["status"].tolist() == pushes.pushes["status"].tolist()
+        assert set(back.pushes["engine"]) == {""}  # no engine simulated a real push

@@ -53,6 +53,14 @@ def test_round_trip_is_exact_for_every_column_dtype_and_attribute(written, small
     assert back.attrs == {**ATTRS, "schema_version": store.SCHEMA_VERSION}
 
 
+def test_the_engine_column_round_trips_and_a_store_written_before_it_reads_as_no_engine(written, small):
+    assert store.read_store(written).pushes["engine"].tolist() == small.pushes["engine"].tolist()
+    assert set(small.pushes["engine"]) == {"pybullet", "mujoco"}
+    with h5py.File(written, "a") as h5:  # a schema-2 store: no engine column
+        del h5["pushes/engine"]
+    assert store.read_store(written).pushes["engine"].tolist() == [""] * len(small)
+
+
 def test_metadata_only_read_skips_samples(written, small):
     back = store.read_store(written, samples=False)
     assert back.samples == {}

@@ -9,6 +9,11 @@ A protocol says which pushes a model may train on when it predicts a push:
     heldout_friction  leave one friction level out (sim: one μ; M-Cube: one surface).
     heldout_mass      whole mass levels held out, interior levels only (interpolation): the
                       lightest and heaviest level always train.
+    heldout_engine    leave one physics engine's pushes out (store column engine): the pushes
+                      of one engine are predicted by a model trained on the others' only. For
+                      a domain-randomised set (mcube.standin.SynthParams.randomise); a dataset
+                      of one engine (or real pushes, engine "") has nothing to hold out and
+                      raises ProtocolNotApplicable.
 
 Each push gets a role: "cv" (predicted out of fold, in fold `fold`), "test" (the paper's test
 set, predicted by the model fitted on every other push) or "train" (trains, never predicted).
@@ -51,11 +56,14 @@ class Protocol:
         tabled per held-out level (stages.results.coverage_by); None where they do not (the
         paper's random folds; cubes held out, too many to show one by one)
     level_name, level_unit : what the report calls that level, and its unit's suffix
+    by_default : in compare.protocols' default: every dataset can be split by it (not
+        heldout_engine, which only a domain-randomised set can)
     """
 
     held_out: str | None = None
     level_name: str = "level"
     level_unit: str = ""
+    by_default: bool = True
 
 
 #: protocol name -> Protocol, in the order the tables show them. The config schema's
@@ -65,7 +73,13 @@ PROTOCOLS: dict[str, Protocol] = {
     "heldout_objects": Protocol(),
     "heldout_friction": Protocol(held_out="friction", level_name="μ"),
     "heldout_mass": Protocol(held_out="mass_kg", level_name="mass", level_unit=" kg"),
+    "heldout_engine": Protocol(by_default=False),
 }
+
+
+class ProtocolNotApplicable(ValueError):
+    """A protocol that the dataset cannot be split by (heldout_engine on pushes of one engine)."""
+
 
 #: the feature the interval groups bin: the pusher's measured speed (feature_sets)
 GROUP_FEATURE = "phys_speed_mps"
@@ -112,6 +126,16 @@ def protocol_folds(
         levels = sorted(groups.unique(), key=lambda v: (str(type(v)), v))
         out["role"] = "cv"
         out["fold"] = groups.map({v: i for i, v in enumerate(levels)}).to_numpy(dtype=int)
+    elif protocol == "heldout_engine":
+        engines = meta["engine"].reset_index(drop=True)
+        names = sorted(set(engines) - {""})
+        if len(names) < 2 or (engines == "").any():
+            raise ProtocolNotApplicable(
+                f"heldout_engine needs pushes simulated in two or more engines (store column "
+                f"engine), found {sorted(set(engines))}: train it on a domain-randomised set"
+            )
+        out["role"] = "cv"
+        out["fold"] = engines.map({name: i for i, name in enumerate(names)}).to_numpy(dtype=int)
     elif protocol == "heldout_mass":
         mass = meta["mass_kg"].to_numpy()
         levels = np.unique(mass)

@@ -60,6 +60,7 @@ def simulate_pushes(plan: pd.DataFrame, params: SimParams, seed: int, dataset: s
         {
             "push_id": plan["push_id"].to_numpy(),
             "dataset": dataset,
+            "engine": params.engine,
             "object": [f"cube{int(c):03d}" for c in plan["cube_id"]],
             "shape": "cube",
             "surface": [f"μ={m:.2f}" for m in plan["friction"]],

@@ -27,7 +27,7 @@ import h5py
 import numpy as np
 import pandas as pd
 
-SCHEMA_VERSION = 2  # 2: acc_mps2 (0 for a constant-speed push)
+SCHEMA_VERSION = 3  # 2: acc_mps2 (0 for a constant-speed push); 3: engine ("" in older stores)
 
 SAMPLE_COLUMNS = (
     "t_s",
@@ -46,6 +46,7 @@ SAMPLE_COLUMNS = (
 PUSH_COLUMNS = {
     "push_id": "i",
     "dataset": "s",
+    "engine": "s",
     "object": "s",
     "shape": "s",
     "surface": "s",
@@ -67,6 +68,10 @@ PUSH_COLUMNS = {
     "offset": "i",
     "n_samples": "i",
 }
+
+#: columns a store of an older schema may lack, and the value its pushes read as: a push whose
+#: engine is unrecorded reads "" (as a real push's, which no engine simulated)
+OPTIONAL_COLUMNS = {"engine": ""}
 
 #: statuses a push can have; only "ok" pushes are used for training and testing. no_motion,
 #: contact_gap, force_sign, ft_frozen and no_rest are the M-Cube ingest's self-check (mcube.ingest).
@@ -258,6 +263,9 @@ def read_store(path: str | Path, samples: bool = True) -> PushStore:
                     raise StoreError(f"push store {path} has no /{group} group")
             table = {}
             for column, kind in PUSH_COLUMNS.items():
+                if column not in h5["pushes"] and column in OPTIONAL_COLUMNS:
+                    table[column] = None
+                    continue
                 if column not in h5["pushes"]:
                     raise StoreError(f"push store {path} lacks /pushes/{column}")
                 data = h5["pushes"][column]
@@ -274,6 +282,9 @@ def read_store(path: str | Path, samples: bool = True) -> PushStore:
     except (OSError, KeyError, ValueError) as err:
         raise StoreError(f"push store {path} is unreadable or corrupt: {err}") from err
     pushes = pd.DataFrame(table)
+    for column, value in OPTIONAL_COLUMNS.items():
+        if table[column] is None:
+            pushes[column] = value
     for column, kind in PUSH_COLUMNS.items():
         if kind == "s":
             pushes[column] = pushes[column].astype(object)

@@ -33,7 +33,7 @@ $defs:
   protocol:
     description: "An evaluation protocol (pushinertia.protocols.PROTOCOLS). Unit: none (name)."
     type: string
-    enum: [paper, heldout_objects, heldout_friction, heldout_mass]
+    enum: [paper, heldout_objects, heldout_friction, heldout_mass, heldout_engine]
   per_output:
     description: >-
       Per-output overrides of a one-model-per-output learner's block (output name ->

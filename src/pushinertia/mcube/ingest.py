@@ -77,6 +77,9 @@ SOURCE = (
     "Yu, Bauza, Fazeli, Rodriguez, More than a Million Ways to Be Pushed (IROS 2016), "
     "MIT M-Cube planar pushing dataset"
 )
+#: the stand-in's record of the engine each file was simulated in (file name, engine), at the
+#: copy's root: a real copy has none, and its pushes' engine is "" (store.PUSH_COLUMNS)
+ENGINES_CSV = "engines.csv"
 #: columns of the per-file check table
 CHECK_COLUMNS = [
     "push_id",
@@ -244,6 +247,19 @@ def _row(entry: PushFile, info: dict, spec: geo.ObjectSpec, friction: tuple[floa
         "face_angle_rad": geometry["face_angle_rad"],
         "seed": push_seed(entry.name),
     }
+
+
+def file_engines(root) -> dict[str, str]:
+    """File name -> the engine that simulated it, from ENGINES_CSV at root; {} where there is none
+    (a real copy)."""
+    path = Path(root) / ENGINES_CSV
+    if not path.is_file():
+        return {}
+    table = pd.read_csv(path, dtype=str, keep_default_na=False)
+    missing = [c for c in ("name", "engine") if c not in table]
+    if missing:
+        raise MCubeFormatError(f"{path}: lacks column(s) {missing}")
+    return dict(zip(table["name"], table["engine"], strict=True))
 
 
 def _empty_recording() -> dict[str, np.ndarray]:
@@ -430,6 +446,7 @@ def build_group(
     surface, shape = GROUPS[group]
     objects = geo.load_objects(objects_csv)
     frictions = load_surfaces(surfaces_csv)
+    engines = file_engines(root)
     found = find_push_files(root, [surface], [shape])
     kept, dropped = deduplicate(found)
     if len(kept) >= GROUP_ID_STRIDE:
@@ -446,6 +463,7 @@ def build_group(
             continue
         row["push_id"] = group * GROUP_ID_STRIDE + rank
         row["dataset"] = dataset
+        row["engine"] = engines.get(entry.name, "")
         rows.append(row)
         recordings.append({k: v.astype(np.float32) for k, v in recording.items()})  # as stored
         checks.append(

@@ -27,6 +27,8 @@ reader: a reader convention flipped makes the ingest's self-check fail (tests/te
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import functools
 import io
 import logging
@@ -43,12 +45,15 @@ from ..engines import ENGINES, Plate, Pusher, PushPlan, SimParams, World, open_w
 from ..signals import rotate
 from . import geometry as geo
 from . import protocol as proto
-from .ingest import load_surfaces
+from .ingest import ENGINES_CSV, load_surfaces
 from .recorded import DEFAULT_PROTOCOL_CSV, RecordedProtocol, load_protocol
 
 log = logging.getLogger(__name__)
 
 ROD_FRICTION = 0.25  # rod–plate friction of the stand-in
+#: the rod–plate friction a randomised stand-in draws from (uniform): the steel rod on plywood,
+#: ABS, delrin or pu plates is not recorded; dry steel on polymers and wood lies in about 0.15–0.35
+ROD_FRICTION_RANGE = (0.15, 0.35)
 ROD_LENGTH_M = 0.02  # the rod's simulated length, centred on the plate's mid-plane
 EPOCH_START_S = 1.47e9  # mid-2016, when the dataset was recorded
 #: what synth_plan draws per push from the recorded protocol (plan column -> its quantity)
@@ -71,6 +76,12 @@ class SynthParams:
     Bullet the rod starts at that shell (inside it, it would kick the plate). duplicate_fraction: rows
     repeated with their timestamp (none in the real sample, so none by default). ft_offsets: the
     F/T reads the drawn offset (off only for tests of something else).
+
+    randomise: domain randomisation, for a training set that no one engine's contact model
+    shapes: each push is simulated in an engine drawn from ENGINES (evenly) and with a rod–plate
+    friction drawn from ROD_FRICTION_RANGE (`engine` is then unused). The plate–table μ is always
+    drawn within the surface's listed range, and the sensors' rates, noise and offsets from the
+    recorded protocol; neither engine here exposes its contact softness per push, so it is not drawn.
     """
 
     engine: str = "pybullet"
@@ -89,6 +100,7 @@ class SynthParams:
     repeat_fraction: float = 0.03
     flip_fraction: float = 0.04
     jump_fraction: float = 0.005
+    randomise: bool = False
 
     def __post_init__(self):
         if self.engine not in ENGINES:
@@ -111,7 +123,9 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
     side, s, t and the speed or acceleration come from the dataset's grids. A drawn parameter set
     that already exists is drawn again, as the dataset holds each once; repeats are the nominal
     push (protocol.REP_NOMINAL), numbered from 0000 per surface × shape. The rod's rest, ramps
-    and final rest (PLAN_FIGURES, s) are drawn from the recorded protocol.
+    and final rest (PLAN_FIGURES, s) are drawn from the recorded protocol. The engine and the
+    rod's friction are params' (drawn per push if params.randomise, from their own stream, so the
+    rest of a push's draw is the same either way).
     """
     recorded = params.recorded
     rows, seen = [], set()
@@ -143,6 +157,7 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
             "defect": str(rng.choice(["none", "flip", "jump"], p=_defect_odds(params))),
         }
         row |= {column: float(recorded.draw(q, rng)) for column, q in PLAN_FIGURES.items()}
+        row |= _contact_draw(np.random.default_rng([seed, k, 2]), params)
         rows.append(row)
     plan = pd.DataFrame(rows)
     plan["name"] = [
@@ -154,6 +169,23 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
 
 def _rep(value):
     return None if value is None or pd.isna(value) else int(value)
+
+
+def _contact_draw(rng: np.random.Generator, params: SynthParams) -> dict:
+    """The push's engine and rod–plate friction: drawn if params.randomise, else params' own."""
+    if not params.randomise:
+        return {"engine": params.engine, "rod_friction": ROD_FRICTION}
+    return {
+        "engine": str(rng.choice(sorted(ENGINES))),
+        "rod_friction": float(rng.uniform(*ROD_FRICTION_RANGE)),
+    }
+
+
+def _value(push, column: str, default):
+    """A plan column of `push` (a plan row, or a push written by hand that may lack it)."""
+    get = getattr(push, "get", None)
+    value = get(column) if get else getattr(push, column, None)
+    return default if value is None or (isinstance(value, float) and np.isnan(value)) else value
 
 
 def _defect_odds(params: SynthParams) -> list[float]:
@@ -289,7 +321,7 @@ def plate_plan(push, spec: geo.ObjectSpec, params: SynthParams) -> PushPlan:
     (push_figures' ramps at the push's speed, or its acceleration) at angle_rad from the inward
     normal, then rests final_rest_s.
     """
-    p = params
+    p = dataclasses.replace(params, engine=_value(push, "engine", params.engine))
     figures = push_figures(push, p)
     contact, normal_out = geo.contact_and_normal(spec, push.side, push.s)
     # touching as the engine sees it: Bullet collides at the plate's collision shell
@@ -304,7 +336,7 @@ def plate_plan(push, spec: geo.ObjectSpec, params: SynthParams) -> PushPlan:
     rod = Pusher(
         "cylinder",
         proto.ROD_RADIUS_M,
-        ROD_FRICTION,
+        float(_value(push, "rod_friction", ROD_FRICTION)),
         p.max_force_n,
         mass_kg=p.tip_mass_kg,
         length_m=ROD_LENGTH_M,
@@ -334,7 +366,8 @@ def plate_push(world: World, push, spec: geo.ObjectSpec, params: SynthParams) ->
 
 
 def simulate_plate_push(push, spec: geo.ObjectSpec, params: SynthParams) -> np.ndarray:
-    """plate_push in a world of its own (params.engine)."""
+    """plate_push in a world of its own (the push's engine, else params.engine)."""
+    params = dataclasses.replace(params, engine=_value(push, "engine", params.engine))
     with open_world(world_params(params)) as world:
         return plate_push(world, push, spec, params)
 
@@ -483,18 +516,25 @@ def synthesize(
     plan = synth_plan(n_pushes, seed, objects, surfaces, params)
     root = Path(root)
     began = time.perf_counter()
-    with open_world(world_params(params)) as world:
+    with contextlib.ExitStack() as stack:
+        worlds = {
+            engine: stack.enter_context(open_world(world_params(dataclasses.replace(params, engine=engine))))
+            for engine in sorted(plan["engine"].unique())
+        }
         for (surface, shape), group in plan.groupby(["surface", "shape"], sort=True):
-            _write_group(world, root, surface, shape, group, objects[shape], params, seed)
+            _write_group(worlds, root, surface, shape, group, objects[shape], params, seed)
+    write_file(root / ENGINES_CSV, plan[["name", "engine"]].to_csv(index=False).encode())
     rate = len(plan) / max(time.perf_counter() - began, 1e-9)
     log.info("synthesised %d pushes, %.1f pushes/s", len(plan), rate)
     return plan
 
 
-def _write_group(world: World, root: Path, surface, shape, group: pd.DataFrame, spec, params, seed) -> None:
+def _write_group(
+    worlds: dict[str, World], root: Path, surface, shape, group: pd.DataFrame, spec, params, seed
+):
     members = {}
     for k, push in zip(group.index, group.itertuples(), strict=True):
-        record = plate_push(world, push, spec, params)
+        record = plate_push(worlds[push.engine], push, spec, params)
         rng = np.random.default_rng([seed, int(k), 1])
         rest = push_figures(push, params)["rest_s"]
         data = h5_bytes(to_streams(record, EPOCH_START_S + 60.0 * int(k), params, rng, push.defect, rest))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pandas as pd
 
 from .. import store
@@ -18,15 +20,18 @@ def mcube_synthesize(
     surfaces_csv: str,
     engine: str = "pybullet",
     protocol_csv: str | None = None,
+    randomise: bool = False,
 ) -> None:
     """The M-Cube stand-in, in the real dataset's layout under out_dir, pushed in `engine`
     (engines.ENGINES; pybullet unless the rule passes another), drawing the recorded protocol of
-    protocol_csv (mcube.recorded; the packaged measurement unless the rule passes another)."""
-    params = standin.SynthParams(engine=engine)
+    protocol_csv (mcube.recorded; the packaged measurement unless the rule passes another);
+    randomise: each push's engine and rod friction drawn (standin.SynthParams.randomise)."""
+    params = standin.SynthParams(engine=engine, randomise=bool(randomise))
     if protocol_csv:
-        params = standin.SynthParams(engine=engine, protocol_csv=str(protocol_csv))
+        params = dataclasses.replace(params, protocol_csv=str(protocol_csv))
     plan = standin.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv, params)
-    log.info("wrote %d stand-in push files under %s (%s)", len(plan), out_dir, engine)
+    engines = ", ".join(f"{e} {n}" for e, n in plan["engine"].value_counts().sort_index().items())
+    log.info("wrote %d stand-in push files under %s (%s)", len(plan), out_dir, engines)
 
 
 def mcube_ingest_shard(
