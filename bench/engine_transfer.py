@@ -11,6 +11,7 @@ and CoM x mean |APD| and the 90 % intervals' coverage of the pushes predicted:
                            the intervals from the training set's own out-of-fold residuals
     heldout_engine         the randomised mix, each engine's pushes predicted by a model trained
                            on the other's only (protocols.protocol_folds "heldout_engine")
+    the constant guess     heldout_engine's folds, the training pushes' mean (model "constant")
     within the mix         the randomised mix in random folds (both engines in training)
 
     python bench/engine_transfer.py [--pushes 500] [--out /tmp/engine_transfer]
@@ -121,6 +122,11 @@ def main(n_pushes: int, out: Path, seed: int) -> None:
     for engine, part in held.groupby("engine"):
         rows.append(row(f"randomised, heldout_engine: {engine} held out", part))
     rows.append(row("randomised, heldout_engine: both", held))
+    constant = Variant("constant", {}, variant.feature_set, variant.log_targets)
+    guess, _ = evaluation.heldout(
+        mix["features"], pushes, folds, constant, 1, seed, COVERAGE, interval_groups=groups
+    )
+    rows.append(row("randomised, heldout_engine: the constant guess", guess))
     within, _ = evaluation.heldout(
         mix["features"],
         pushes,
