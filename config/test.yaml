@@ -113,6 +113,10 @@ mcube:
   rod_friction: 0.25
   max_ft_repeat_fraction: 0.5
 
+# dataset sim_plates_dr (off by default): the plates as sim_plates, each push's engine (pybullet,
+# MuJoCo) and rod friction drawn (domain randomisation); protocol heldout_engine holds one out
+sim_plates_dr: {n_pushes: 132, randomise: true}
+
 # dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
 # a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or
 # another real copy in the dataset's layout; calibration_object: the object of known mass each

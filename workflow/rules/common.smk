@@ -507,6 +507,23 @@ def table_entries(table):
     ]
 
 
+def standin_randomise(wildcards):
+    """Whether a stand-in draws each push's engine and rod friction (its section's
+    randomise: domain randomisation, dataset sim_plates_dr)."""
+    return randomised(wildcards.mset)
+
+
+def randomised(dataset):
+    section = sheet(dataset, "standin_config")
+    return bool(section) and bool(config[section].get("randomise", False))
+
+
+def protocols_of(dataset):
+    """The compare.protocols a dataset is compared under: heldout_engine holds out one engine's
+    pushes, so only a domain-randomised dataset (pushes of both engines) has it."""
+    return [p for p in PROTOCOLS if p != "heldout_engine" or randomised(dataset)]
+
+
 def comparison_entries(dataset, comparison):
     """(predictions file, labels) of one comparison table of a dataset."""
     if comparison == "protocols":
@@ -515,7 +532,7 @@ def comparison_entries(dataset, comparison):
                 predictions(dataset, v, n, protocol),
                 {"protocol": protocol, "configuration": v},
             )
-            for protocol in PROTOCOLS
+            for protocol in protocols_of(dataset)
             for v in HEADLINE
             for n in COMPARE_NOISE
         ]
@@ -747,9 +764,12 @@ def benchmark_files():
         }
     )
     files += _benchmarks("split", dataset=TRAINED)
-    files += _benchmarks(
-        "protocol_folds", dataset=TRAINED, protocol=sorted(set(PROTOCOLS) | {"paper"})
-    )
+    for dataset in TRAINED:
+        files += _benchmarks(
+            "protocol_folds",
+            dataset=dataset,
+            protocol=sorted(set(protocols_of(dataset)) | {"paper"}),
+        )
     files += _benchmarks("push_status", dataset=DATASETS)
     files += _benchmarks("results_table", table=[sheet(d, "table") for d in PREDICTED])
     files += _benchmarks("comparison_table", dataset=TRAINED, comparison=COMPARISONS)
@@ -769,6 +789,8 @@ def benchmark_files():
         for name in ("figure_by_group", "figure_by_mass"):
             files += _benchmarks(name, figure=sheet(dataset, "figure"), noise=NOISE)
     files += _benchmarks("figure_summary")
+    if REAL_CROSS:
+        files += _benchmarks("transfer_model")
     return files
 
 

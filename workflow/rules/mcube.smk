@@ -28,6 +28,7 @@ rule mcube_synthesize:
         n_pushes=standin_pushes,
         seed=standin_seed,
         engine=standin_engine,
+        randomise=standin_randomise,
     script:
         "../scripts/mcube_synthesize.py"
 

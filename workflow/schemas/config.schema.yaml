@@ -46,7 +46,7 @@ $defs:
 
 type: object
 additionalProperties: false
-required: [datasets, seed, cube_grid, cube_insert, sim_plates, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, mcube_real_sample, predict, predict_model]
+required: [datasets, seed, cube_grid, cube_insert, sim_plates, sim_plates_dr, push_profiles, simulate, signals, noise, features, split, model, compare, mcube, mcube_real_sample, predict, predict_model]
 properties:
   predict:
     description: >-
@@ -742,6 +742,26 @@ properties:
         type: string
         enum: [pybullet, mujoco]
         default: pybullet
+
+  sim_plates_dr:
+    description: >-
+      Dataset sim_plates_dr (off by default): the M-Cube plates simulated as sim_plates, with
+      domain randomisation: each push's engine drawn evenly from pybullet and MuJoCo and its
+      rod-plate friction from 0.15-0.35 (mcube.standin.ROD_FRICTION_RANGE), so that protocol
+      heldout_engine can hold out one engine's pushes.
+    type: object
+    additionalProperties: false
+    required: [n_pushes, randomise]
+    properties:
+      n_pushes:
+        description: "Pushes simulated, both engines together; at least 11. Unit: none (count)."
+        type: integer
+        minimum: 11
+        default: 6000
+      randomise:
+        description: "Draw each push's engine and rod friction (domain randomisation). Unit: none (flag)."
+        type: boolean
+        default: true
 
   mcube_real_sample:
     description: >-

@@ -13,4 +13,5 @@ if __name__ == "__main__":
         surfaces_csv=snakemake.input.surfaces,
         engine=snakemake.params.engine,
         protocol_csv=snakemake.input.protocol,
+        randomise=snakemake.params.randomise,
     )
