@@ -88,7 +88,8 @@ def transfer_section(
             first = files.iloc[0]
             usable = (
                 f" {int(first['n_usable'])} of {int(first['n_files'])} real files usable "
-                f"({first['measured']:.0f} %; target ≥ {first['target_min']:.0f} %)."
+                f"({first['measured']:.0f} %; target ≥ {first['target_min']:.0f} % usable, or each "
+                "rejection justified: the reasons, per status, are under Data: pushes used and excluded)."
             )
         parts.append(
             f"<h3>Sim → real: {esc(tests_on)}</h3><p>Every estimator trained on simulated pushes predicts "
