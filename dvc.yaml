@@ -74,6 +74,7 @@ stages:
       - src/pushinertia/data/mcube_objects.csv
       - src/pushinertia/data/mcube_butter_outline.csv
       - src/pushinertia/data/mcube_surfaces.csv
+      - src/pushinertia/data/mcube_protocol.csv
     outs:
       - results/mcube/pushes.h5
       - results/mcube/checks.csv
