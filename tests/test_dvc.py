@@ -96,8 +96,14 @@ def round_trip(tmp_path_factory) -> dict:
             shutil.copy(source, work / name)
     (work / ".dvc").mkdir()
     shutil.copy(ROOT / ".dvc/config", work / ".dvc/config")
-    # the stages' params read config/config.yaml: make it the tiny config that actually ran
-    shutil.copy(work / "config/test.yaml", work / "config/config.yaml")
+    # the real sample's store is read from files in git in a second, so DVC caches none of it:
+    # without it the dry runs below plan only what a pull leaves to do. The stages' params read
+    # config/config.yaml: make it the tiny config that actually ran
+    tiny = work / "config/test.yaml"
+    text = tiny.read_text()
+    assert "datasets: [sim, mcube, mcube_real_sample]\n" in text
+    tiny.write_text(text.replace("datasets: [sim, mcube, mcube_real_sample]\n", "datasets: [sim, mcube]\n"))
+    shutil.copy(tiny, work / "config/config.yaml")
     _run("git", "init", "-q", cwd=work)
     state: dict = {"work": work, "remote": remote}
 

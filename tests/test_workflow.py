@@ -447,9 +447,11 @@ def test_tiny_run_snakemake_report_builds(tiny_run):
 
 
 def test_the_command_predicts_the_workflows_test_pushes_as_the_workflow_did(tiny_run):
-    """`pushinertia predict` on the store, with the workflow's default model (the best simulated
-    configuration at noise 0.05), equals results/evaluations for the paper's test pushes."""
-    command = [sys.executable, "-m", "pushinertia.cli", "predict", "results/sim/pushes.h5", "--format", "csv"]
+    """`pushinertia predict` on the store, with the best simulated configuration at noise 0.05,
+    equals results/evaluations for the paper's test pushes."""
+    model = "results/models/sim/best/noise0.05.skops"
+    command = [sys.executable, "-m", "pushinertia.cli", "predict", "results/sim/pushes.h5", "--model", model]
+    command += ["--format", "csv"]
     done = subprocess.run(command, cwd=tiny_run, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-3000:]
     got = pd.read_csv(io.StringIO(done.stdout)).set_index("push")
