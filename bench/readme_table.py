@@ -26,6 +26,7 @@ from pathlib import Path
 import pandas as pd
 from benchmarks import checked_out_commit
 
+from pushinertia.report.transfer import COLUMNS as TRANSFER_COLUMNS
 from pushinertia.report.transfer import PAPER_SIM_TO_REAL
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -98,16 +99,6 @@ def headline_table(results: Path, paper: pd.DataFrame, sheet: pd.DataFrame) -> t
     return lines, level
 
 
-#: the sim → real table's columns: (header, parameter, column of the sim_to_real check)
-TRANSFER_COLUMNS = [
-    ("Mass", "mass", "mean_abs_apd_pct"),
-    ("Inertia", "inertia", "mean_abs_apd_pct"),
-    ("CoM x", "com_x", "mean_abs_apd_pct"),
-    ("CoM y MAE (mm)", "com_y", "mae"),
-    ("interval covers mass (%)", "mass", "coverage_pct"),
-]
-
-
 def transfer_table(results: Path) -> list[str]:
     """The sim → real table's Markdown lines (none if the run tested on no real recordings):
     per real test set and training set, its configurations as in the headline table."""
@@ -119,12 +110,13 @@ def transfer_table(results: Path) -> list[str]:
         ["tests_on", "trains_on", "configuration", "parameter"]
     )
     lines = [
-        "| real test set | trained on | " + " | ".join(h for h, _, _ in TRANSFER_COLUMNS) + " |",
+        # the report's sim → real columns: (parameter, column of the sim_to_real check, header)
+        "| real test set | trained on | " + " | ".join(h for _, _, h in TRANSFER_COLUMNS) + " |",
         "|---|---|" + "---:|" * len(TRANSFER_COLUMNS),
     ]
     for (tests_on, trains_on), rows in check.groupby(["tests_on", "trains_on"], sort=False):
         by = rows.set_index(["configuration", "parameter"])
-        cells = [_cell([by[column].get((c, p)) for c in CONFIGURATIONS]) for _, p, column in TRANSFER_COLUMNS]
+        cells = [_cell([by[column].get((c, p)) for c in CONFIGURATIONS]) for p, column, _ in TRANSFER_COLUMNS]
         usable = f"{int(rows['n_test'].max())} of {int(rows['n_files'].max())} files"
         lines.append(f"| {tests_on} ({usable}) | {_label(results, trains_on)} | " + " | ".join(cells) + " |")
     return lines

@@ -463,9 +463,15 @@ def feature_draws_benchmarks(keys):
     return sorted(found)
 
 
+def model_file(dataset, variant, noise):
+    """The bundle rule train saves for a dataset's variant at a noise level."""
+    return f"results/models/{dataset}/{variant}/noise{noise}.skops"
+
+
 def cross_model(wildcards):
-    dataset = sheet(wildcards.cross, "trains_on")
-    return f"results/models/{dataset}/{wildcards.variant}/noise{wildcards.noise}.skops"
+    return model_file(
+        sheet(wildcards.cross, "trains_on"), wildcards.variant, wildcards.noise
+    )
 
 
 def cross_features(wildcards):
@@ -976,19 +982,21 @@ def sim_to_real_entries():
     """(predictions, labels) of the sim → real check: each real cross-test's configurations
     and constant guess at the comparisons' noise levels."""
     return [
-        (
-            predictions(cross, variant, noise),
-            {
-                "tests_on": sheet(cross, "tests_on"),
-                "trains_on": sheet(cross, "trains_on"),
-                "configuration": variant,
-                "noise_level": float(noise),
-            },
-        )
+        (predictions(cross, variant, noise), sim_to_real_label(cross, variant, noise))
         for cross in REAL_CROSS
         for variant, noise in cross_entries(cross)
         if noise in COMPARE_NOISE
     ]
+
+
+def sim_to_real_label(cross, variant, noise):
+    """How the sim → real check labels a real cross-test's predictions of one variant."""
+    return {
+        "tests_on": sheet(cross, "tests_on"),
+        "trains_on": sheet(cross, "trains_on"),
+        "configuration": variant,
+        "noise_level": float(noise),
+    }
 
 
 def transfer_candidates():
@@ -996,13 +1004,11 @@ def transfer_candidates():
     each real cross-test's training set's configurations at the comparisons' noise levels.
     """
     return [
-        (
-            f"results/models/{labels['trains_on']}/{labels['configuration']}/noise{noise}.skops",
-            labels,
-        )
-        for path, labels in sim_to_real_entries()
-        if labels["configuration"] in CONFIGURATIONS
-        for noise in [f"{labels['noise_level']:g}"]
+        (model_file(sheet(cross, "trains_on"), variant, noise), labels)
+        for cross in REAL_CROSS
+        for variant, noise in cross_entries(cross)
+        if variant in CONFIGURATIONS and noise in COMPARE_NOISE
+        for labels in [sim_to_real_label(cross, variant, noise)]
     ]
 
 
