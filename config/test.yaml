@@ -106,7 +106,13 @@ mcube:
   n_pushes: 66
   rate_hz: 100
   constant_speed_only: true
+  # lost_contact: the force at or below max(contact_level_n, contact_noise_factor × the rest's
+  # F/T noise) in more than max_contact_loss_fraction of the push proper (the rod's motion before
+  # its stop, which begins where its speed falls below stop_speed_share of its plateau)
   max_contact_loss_fraction: 0.05
+  contact_level_n: 0.15
+  contact_noise_factor: 3
+  stop_speed_share: 0.9
   max_contact_gap_m: 0.005
   # the F/T offset, measured in the rest before the rod moves and removed (a contact preload stays)
   ft_offset_min_rest_s: 0.01

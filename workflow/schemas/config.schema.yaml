@@ -814,6 +814,9 @@ properties:
       - rate_hz
       - constant_speed_only
       - max_contact_loss_fraction
+      - contact_level_n
+      - contact_noise_factor
+      - stop_speed_share
       - max_contact_gap_m
       - ft_offset_min_rest_s
       - rod_friction
@@ -866,12 +869,45 @@ properties:
         default: true
       max_contact_loss_fraction:
         description: >-
-          A push whose F/T force stays below signals.contact_force_n in more than this share of
-          the samples in which the rod moves is flagged "lost_contact". Unit: fraction.
+          A push whose F/T force stays at or below its contact level (mcube.contact_level_n, or
+          mcube.contact_noise_factor × its rest's F/T noise if higher) in more than this share of
+          its push proper (the rod's motion before its stop, mcube.stop_speed_share) is flagged
+          "lost_contact". Unit: fraction.
         type: number
         minimum: 0
         maximum: 1
         default: 0.05
+      contact_level_n:
+        description: >-
+          The F/T force at or below which a sample of the push proper counts as no contact (the
+          lowest contact level): the reading of the rig's F/T with the arm moving and no contact,
+          which the arm's motion, not the sensor's rest noise, sets (0.12-0.24 N median in the
+          real sample's pushes where the rod slid off the face, against 0.014-0.02 N of noise at
+          rest). A push whose mean force over its push proper stays at its level is "no_contact".
+          Unit: N.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 5
+        default: 0.15
+      contact_noise_factor:
+        description: >-
+          A push whose rest holds a noisier F/T (sample-to-sample noise sigma, fx and fy) is
+          judged at this many sigma where that exceeds mcube.contact_level_n: a zero force reads
+          below 3 sigma in 99 % of its samples. Unit: none (factor of the rest's noise std).
+        type: number
+        minimum: 0
+        maximum: 20
+        default: 3
+      stop_speed_share:
+        description: >-
+          The rod's stop begins at the last sample at which its speed is at least this share of
+          its plateau speed; the push proper, in which contact is judged, ends before it. In the
+          stop the robot can brake harder than friction decelerates the object, which slides on
+          off the rod: no lost contact. Unit: fraction of the plateau speed.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.9
       max_contact_gap_m:
         description: >-
           Self-check: a push whose rod starts farther than this from the contact its file name

@@ -62,10 +62,10 @@ from .streams import (
     ft_repeat_fraction,
     ft_rest,
     push_phase,
+    push_proper,
     remove_ft_offset,
     repair_yaw,
     resample,
-    rod_moving,
     store_wrench,
 )
 
@@ -94,6 +94,8 @@ CHECK_COLUMNS = [
     "ft_rest_n",
     "ft_offset_n",
     "ft_repeat_fraction",
+    "contact_level_n",
+    "contact_lost_fraction",
     "reason",
 ]
 SKIP_COLUMNS = ["path", "surface", "shape", "category", "reason"]
@@ -111,8 +113,14 @@ class IngestSettings:
     constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
     savgol_window_s : signals.savgol_window_s; a push phase of fewer samples than that window
         holds at rate_hz (min_samples) gets status "too_short".
-    contact_force_n, max_contact_loss_fraction : a push whose force stays below contact_force_n
-        (N) in more than this share of its push-phase samples gets status "lost_contact".
+    contact_force_n : the F/T force (N) at or below which a rest reads no force (streams.ft_offset)
+        and a push phase whose mean force stays at it gets status "no_contact".
+    contact_level_n, contact_noise_factor, stop_speed_share, max_contact_loss_fraction : a push
+        whose force stays at or below its contact level (`contact_level`: contact_level_n, N,
+        or contact_noise_factor × its rest's F/T noise if that is higher) in more than
+        max_contact_loss_fraction of its push proper (streams.push_proper: from the rod's motion
+        onset to its stop, which begins where its speed falls below stop_speed_share of its
+        plateau) gets status "lost_contact".
     max_contact_gap_m : a push whose first-contact gap exceeds this gets status "contact_gap";
         a surface × shape whose median gap exceeds it stops the ingest.
     rod_radius_m : the pusher rod's radius, m.
@@ -130,6 +138,9 @@ class IngestSettings:
     constant_speed_only: bool = True
     savgol_window_s: float = 0.1
     contact_force_n: float = 0.05
+    contact_level_n: float = 0.15
+    contact_noise_factor: float = 3.0
+    stop_speed_share: float = 0.9
     max_contact_loss_fraction: float = 0.05
     max_contact_gap_m: float = 0.005
     rod_radius_m: float = ROD_RADIUS_M
@@ -320,6 +331,8 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
         "ft_rest_n": math.nan if frozen else float(np.hypot(*rest.wrench[:2])),
         "ft_offset_n": float(np.hypot(*offset[:2])),
         "ft_repeat_fraction": repeats,
+        "contact_level_n": math.nan,
+        "contact_lost_fraction": math.nan,
         "reason": "",
     }
     try:
@@ -356,18 +369,23 @@ def judge_push(
     rest: FTRest | None = None,
     repeat_fraction: float = 0.0,
 ) -> dict:
-    """The self-check of one push phase: status, gap_m, force_along_n and reason.
+    """The self-check of one push phase: status, gap_m, force_along_n, contact_level_n,
+    contact_lost_fraction and reason.
 
     In order: an F/T stream frozen on one reading (ft_frozen, from repeat_fraction), the
     first-contact gap (contact_gap), a rest too short to measure the F/T offset (no_rest, from
     `rest`; not judged if None), a rod that never pushes (no_contact), the force's sign
-    (force_sign), contact lost while the rod moves (lost_contact); else ok.
+    (force_sign), contact lost in the push proper (lost_contact: the force at or below
+    `contact_level` in more than max_contact_loss_fraction of streams.push_proper); else ok.
     """
     gap = contact_gap_m(recording, spec, side, s, settings.rod_radius_m)
     along = force_along_motion_n(recording)
-    moving = rod_moving(recording["t_s"], recording["tip_x_m"], recording["tip_y_m"])
-    force = np.hypot(recording["fx_n"], recording["fy_n"])[moving]
-    lost = float(np.mean(force <= settings.contact_force_n)) if len(force) else 1.0
+    proper = push_proper(
+        recording["t_s"], recording["tip_x_m"], recording["tip_y_m"], settings.stop_speed_share
+    )
+    force = np.hypot(recording["fx_n"], recording["fy_n"])[proper]
+    level = contact_level(rest, settings)
+    lost = float(np.mean(force <= level)) if len(force) else 1.0
     status, reason = "ok", ""
     if repeat_fraction > settings.max_ft_repeat_fraction:
         status = "ft_frozen"
@@ -387,13 +405,39 @@ def judge_push(
             f"the rod moves {rest.duration_s:.3f} s after the F/T stream starts, shorter than the "
             f"{settings.ft_offset_min_rest_s:.3f} s rest the F/T offset is measured in"
         )
-    elif not (len(force) and force.mean() > settings.contact_force_n):
+    elif not (len(force) and force.mean() > level):
         status, reason = "no_contact", "the force stays at the contact level: the rod misses the object"
     elif not along > 0:
         status, reason = "force_sign", f"mean force along the rod's motion {along:.3f} N: it pulls the object"
     elif lost > settings.max_contact_loss_fraction:
-        status, reason = "lost_contact", f"force below contact level in {lost:.0%} of the rod's motion"
-    return {"status": status, "gap_m": gap, "force_along_n": along, "reason": reason}
+        status, reason = (
+            "lost_contact",
+            f"force below contact level ({level:.2f} N) in {lost:.0%} of the push proper, the rod's "
+            f"motion before its stop (limit {settings.max_contact_loss_fraction:.0%})",
+        )
+    return {
+        "status": status,
+        "gap_m": gap,
+        "force_along_n": along,
+        "contact_level_n": level,
+        "contact_lost_fraction": lost,
+        "reason": reason,
+    }
+
+
+def contact_level(rest: FTRest | None, settings: IngestSettings) -> float:
+    """The F/T force (N) at or below which a push-proper sample counts as no contact.
+
+    contact_level_n, the rig's reading with the arm moving and no contact (the robot's motion,
+    not the sensor's rest noise, sets it: config/README.md), or contact_noise_factor × the
+    rest's in-plane F/T noise (FTRest.noise_n) where that is higher: a zero force then reads
+    below it in 99 % of its samples (factor 3, the in-plane noise's Rayleigh magnitude). A
+    recording without a measurable rest is judged at contact_level_n.
+    """
+    noise = rest.noise_n if rest is not None else math.nan
+    if not math.isfinite(noise):
+        return settings.contact_level_n
+    return max(settings.contact_level_n, settings.contact_noise_factor * noise)
 
 
 def _failed(row: dict, check: dict, status: str, reason: str):

@@ -42,6 +42,11 @@ ONSET_M = 0.0001
 # The last rest measures the F/T offset only if it lasts this long (s): shorter, it can be the
 # recording's last samples with the rod still moving (a recording cut mid-push ends "at rest").
 LAST_REST_MIN_S = 0.05
+# The push proper starts once the rod moves faster than this share of its plateau speed.
+MOVING_SHARE = 0.2
+# The rest's F/T noise is measured only from this many live samples (~40 ms at 250 Hz): a robust
+# std of fewer says little.
+REST_NOISE_MIN_SAMPLES = 10
 
 
 class StreamTooShort(ValueError):
@@ -206,18 +211,39 @@ def push_phase(tip_x_m: np.ndarray, tip_y_m: np.ndarray) -> slice | None:
     return slice(begin, max(stop, begin + 1) + 1)
 
 
-def rod_moving(t_s: np.ndarray, tip_x_m: np.ndarray, tip_y_m: np.ndarray, share: float = 0.2) -> np.ndarray:
-    """Samples at which the rod moves faster than `share` of its median speed over the recording.
-
-    The contact-quality check judges these only: at the edges of a push phase the rod is still
-    closing the last fraction of a millimetre, or has stopped while the plate slides on, and a
-    zero force there is no loss of contact.
-    """
+def rod_speed_mps(t_s: np.ndarray, tip_x_m: np.ndarray, tip_y_m: np.ndarray) -> np.ndarray:
+    """The rod's speed at each sample of a recording, m/s (centred differences)."""
     t = np.asarray(t_s, float)
-    if len(t) < 3:
-        return np.ones(len(t), bool)
-    speed = np.hypot(np.gradient(np.asarray(tip_x_m, float), t), np.gradient(np.asarray(tip_y_m, float), t))
-    return speed > share * np.median(speed)
+    if len(t) < 2:
+        return np.zeros(len(t))
+    return np.hypot(np.gradient(np.asarray(tip_x_m, float), t), np.gradient(np.asarray(tip_y_m, float), t))
+
+
+def push_proper(
+    t_s: np.ndarray, tip_x_m: np.ndarray, tip_y_m: np.ndarray, stop_speed_share: float
+) -> np.ndarray:
+    """(n,) bool: the samples of a push phase in which the rod drives the push, judged from the
+    rod's own motion: from its motion onset to the last sample before its stop begins.
+
+    The rod's plateau speed is its median speed over the samples faster than half its fastest
+    (the ramps and rests left out). The push proper starts at the first sample faster than
+    MOVING_SHARE of the plateau (before it, the rod closes the last fraction of a millimetre) and
+    ends before the last sample at which the rod still moves at stop_speed_share of the plateau:
+    from that sample on the rod brakes (its centred speed there holds the next interval's
+    braking). In the stop the robot can brake harder than friction decelerates the object (μ g),
+    which then slides on, off the rod: a zero force there is the physics of a stop, no lost
+    contact. All samples if the rod never moves.
+    """
+    speed = rod_speed_mps(t_s, tip_x_m, tip_y_m)
+    inside = np.zeros(len(speed), bool)
+    if len(speed) < 3 or not speed.max() > 0:
+        inside[:] = True
+        return inside
+    plateau = float(np.median(speed[speed > 0.5 * speed.max()]))
+    start = int(np.flatnonzero(speed > MOVING_SHARE * plateau)[0])
+    stop = int(np.flatnonzero(speed >= stop_speed_share * plateau)[-1])
+    inside[start : max(stop, start + 1)] = True
+    return inside
 
 
 # ----------------------------------------------------------------------------- the F/T in the rests
@@ -234,6 +260,8 @@ class FTRest:
         neighbour's reading exactly is a held reading (`held_samples`), not a measurement.
     wrench, end_wrench : (3,) median [fx, fy, τz] over each rest, N and N·m, store sign, robot
         frame; NaN where the rest holds no sample.
+    noise_n : the F/T's in-plane noise in the first rest, N (`sample_noise` of fx and fy,
+        averaged); NaN where the rest holds fewer than REST_NOISE_MIN_SAMPLES live samples.
     inward_normal_rad : the pushed face's inward normal in the robot frame during the rest, rad.
     """
 
@@ -243,6 +271,7 @@ class FTRest:
     end_duration_s: float
     end_wrench: np.ndarray
     inward_normal_rad: float
+    noise_n: float = math.nan
 
 
 def _rest_wrench(ft: np.ndarray, rest: np.ndarray) -> tuple[float, np.ndarray]:
@@ -284,7 +313,19 @@ def ft_rest(streams: dict[str, np.ndarray], face_angle_rad: float) -> FTRest:
     duration = max(start - float(ft[first, 0][0]), 0.0) if first.any() else 0.0
     _, wrench = _rest_wrench(ft, first)
     end_duration, end_wrench = _rest_wrench(ft, live & (ft[:, 0] > stop))
-    return FTRest(duration, int(first.sum()), wrench, end_duration, end_wrench, face_angle_rad + yaw)
+    noise = sample_noise(ft[first, 1:3]).mean() if first.sum() >= REST_NOISE_MIN_SAMPLES else math.nan
+    return FTRest(
+        duration, int(first.sum()), wrench, end_duration, end_wrench, face_angle_rad + yaw, float(noise)
+    )
+
+
+def sample_noise(a: np.ndarray) -> np.ndarray:
+    """Per column, the std of a signal's sample-to-sample noise: 1.4826 × the median absolute
+    deviation of its first differences, / √2. Neither a step, a spike nor a slow rise (the force
+    building up as the rod starts, inside the rest's last 0.1 mm) inflates it, as they would a
+    plain or median-based std of the values."""
+    d = np.diff(np.asarray(a, float), axis=0)
+    return 1.4826 * np.median(np.abs(d - np.median(d, axis=0)), axis=0) / math.sqrt(2)
 
 
 def is_contact_force(force_xy, inward_normal_rad: float, rod_friction: float, contact_force_n: float) -> bool:
