@@ -23,7 +23,7 @@ from _mcube_files import (
 )
 
 from pushinertia import signals, store
-from pushinertia.mcube import files, geometry, ingest, protocol
+from pushinertia.mcube import files, geometry, ingest, protocol, standin
 from pushinertia.mcube import streams as st
 from pushinertia.signals import rotate
 
@@ -753,3 +753,120 @@ def test_a_last_rest_with_the_plate_stopped_against_the_rod_is_no_offset():
     residual = np.r_[rotate(0.4, 0.02, 0.4), 0.0]  # still pressing on the face after the push
     offset = st.ft_offset(_rest(preload, end=residual, normal_rad=0.4), 0.25, 0.05, 0.01)
     assert offset == pytest.approx(np.zeros(3))  # both are forces on the object: nothing removed
+
+
+# ----------------------------------------------------------------------------- the contact check
+
+SPEED_MPS = 0.1  # the real sample's push speed
+RAMP_S, STOP_S = 0.052, 0.053  # the robot's ramps to and from it, as recorded (docs/mcube.md)
+
+
+def pushed_plate(force_n, t_end_s: float = 0.62):
+    """A push phase of rect1 pushed straight in along side 0's normal by the recorded rod
+    profile (ramp, 100 mm/s, stop after 50 mm), the plate riding on the rod; the force along
+    the normal is force_n(t, travel) (N), t from the rod's onset. Returns (recording, spec)."""
+    spec = geometry.spec_of("rect1")
+    t = np.arange(0.0, t_end_s, 1.0 / RATE)
+    travel = standin.ramped_travel_m(SPEED_MPS, t, RAMP_S, STOP_S)
+    face = geometry.inward_normal_angle(spec, 0, 0.5)
+    nx, ny = np.cos(face), np.sin(face)
+    recording = {
+        "t_s": t,
+        "object_x_m": travel * nx,
+        "object_y_m": travel * ny,
+        "object_yaw_rad": np.zeros_like(t),
+    }
+    start = ingest.expected_rod_xy(recording, 0, spec, 0, 0.5, protocol.ROD_RADIUS_M)
+    force = np.asarray(force_n(t, travel), float)
+    recording |= {
+        "tip_x_m": start[0] + travel * nx,
+        "tip_y_m": start[1] + travel * ny,
+        "fx_n": force * nx,
+        "fy_n": force * ny,
+    }
+    return recording, spec
+
+
+def judge(recording, spec, rest=None, **settings):
+    return ingest.judge_push(recording, spec, 0, 0.5, ingest.IngestSettings(rate_hz=RATE, **settings), rest)
+
+
+def braking_s() -> float:
+    """When the rod's stop begins, s from its onset (standin.ramped_travel_m)."""
+    return (protocol.PUSH_LENGTH_M - SPEED_MPS * STOP_S / 2) / SPEED_MPS + RAMP_S / 2
+
+
+def test_the_push_proper_runs_from_the_rods_onset_to_the_start_of_its_stop():
+    recording, _ = pushed_plate(lambda t, d: np.ones_like(t))
+    t = recording["t_s"]
+    inside = st.push_proper(t, recording["tip_x_m"], recording["tip_y_m"], 0.9)
+    first, last = t[inside][0], t[inside][-1]
+    # the rod reaches 0.2 of its speed 0.2 × 52 ms after its onset
+    assert first == pytest.approx(0.2 * RAMP_S, abs=1.5 / RATE)
+    # and it ends within a sample before the stop begins, none of the stop inside
+    assert braking_s() - 1.5 / RATE <= last < braking_s()
+    assert inside[(t > 0.3) & (t < braking_s() - 0.02)].all()
+
+
+def test_a_force_that_drops_to_zero_only_in_the_rods_stop_is_ok():
+    """The robot brakes at 1.9 m/s² (100 mm/s in 53 ms), harder than friction stops a plate of
+    μ < 0.19: the plate slides on, off the rod, and the force is zero through the whole stop.
+    That is no lost contact."""
+    recording, spec = pushed_plate(lambda t, d: np.where(t < braking_s(), 1.2, 0.0))
+    t = recording["t_s"]
+    speed = st.rod_speed_mps(t, recording["tip_x_m"], recording["tip_y_m"])
+    moving = speed > 0.2 * SPEED_MPS
+    # the stop holds more than the tolerated share of the samples in which the rod moves
+    assert (moving & (t >= braking_s())).sum() > 0.05 * moving.sum()
+    check = judge(recording, spec)
+    assert check["status"] == "ok", check["reason"]
+    assert check["contact_lost_fraction"] == 0.0
+
+
+def test_a_force_that_drops_to_zero_half_way_through_the_push_is_lost_contact():
+    """The rod slides off the face's end half way and the plate stops: the force is zero while
+    the rod still moves at its push speed."""
+    recording, spec = pushed_plate(lambda t, d: np.where(d < 0.025, 1.2, 0.0))
+    check = judge(recording, spec)
+    assert check["status"] == "lost_contact"
+    # half the push proper at no force: the share the reason gives
+    assert check["contact_lost_fraction"] == pytest.approx(0.5, abs=0.06)
+    assert "force below contact level" in check["reason"]
+
+
+def test_a_noisy_zero_force_in_the_push_is_lost_contact():
+    """No contact as a moving rig's F/T reads it over the last 40 % of the push: a noise of
+    0.06-0.24 N in any direction (the real sample's pushes read 0.12-0.24 N median once the rod
+    slid off the face), never at the former 0.05 N level, yet no force."""
+    rng = np.random.default_rng(3)
+    recording, spec = pushed_plate(lambda t, d: np.where(d < 0.03, 1.2, 0.0))
+    n = len(recording["t_s"])
+    size, angle = rng.uniform(0.06, 0.24, n), rng.uniform(-np.pi, np.pi, n)
+    recording["fx_n"] = recording["fx_n"] + size * np.cos(angle)
+    recording["fy_n"] = recording["fy_n"] + size * np.sin(angle)
+    assert judge(recording, spec, contact_level_n=0.05)["status"] == "ok"  # the former level misses it
+    check = judge(recording, spec)
+    assert check["status"] == "lost_contact", check["reason"]
+    assert 0.05 < check["contact_lost_fraction"] < 0.4  # of the no-contact 40 %, those at the level
+
+
+def test_a_noisier_rest_raises_the_contact_level_to_its_noise_factor():
+    rng = np.random.default_rng(4)
+    quiet = st.FTRest(0.2, 50, np.zeros(3), 0.3, np.zeros(3), 0.0, noise_n=0.01)
+    noisy = replace(quiet, noise_n=0.2)
+    settings = ingest.IngestSettings()
+    assert ingest.contact_level(quiet, settings) == settings.contact_level_n
+    assert ingest.contact_level(noisy, settings) == pytest.approx(settings.contact_noise_factor * 0.2)
+    assert ingest.contact_level(None, settings) == settings.contact_level_n
+    # a zero force at that noise reads below 3 σ in 99 % of its samples
+    zero_force = np.hypot(*rng.normal(0.0, 0.2, (2, 20000)))
+    assert np.mean(zero_force <= ingest.contact_level(noisy, settings)) == pytest.approx(0.989, abs=0.005)
+
+
+def test_the_rest_noise_is_the_sample_noise_a_slow_rise_does_not_inflate():
+    rng = np.random.default_rng(5)
+    n = 60
+    rising = np.linspace(0.0, 1.5, n)[:, None]  # the force building up in the rest's last 0.1 mm
+    noise = rng.normal(0.0, 0.02, (n, 2))
+    assert st.sample_noise(noise + rising) == pytest.approx([0.02, 0.02], rel=0.35)
+    assert (1.4826 * np.median(np.abs(rising - np.median(rising)))) > 0.5  # a MAD of the values would not
