@@ -194,9 +194,9 @@ def test_a_mujoco_stand_in_is_read_back_by_the_mcube_reader(tmp_path):
     # without F/T offsets: until the reader removes them, one may turn a one-file group's sign
     params = standin.SynthParams(engine="mujoco", ft_offsets=False)
     plan = standin.synthesize(tmp_path, 6, seed=2, params=params)
-    # the recorded F/T noise (up to 0.26 N std) lies above the reader's 0.05 N contact level, where
-    # a rod that slides off a corner would read as pulling: judge contact above the noise here
-    settings = ingest.IngestSettings(rate_hz=100.0, contact_force_n=0.5)
+    # the recorded F/T noise (up to 0.26 N std) lies above the reader's 0.15 N contact level: the
+    # reader judges contact at 3 σ of each push's own rest noise there (ingest.contact_level)
+    settings = ingest.IngestSettings(rate_hz=100.0)
     pushes, result = ingest.build_store(tmp_path, settings)
     assert len(pushes.pushes) == len(plan) and result.skipped.empty  # every file read
     assert (result.checks["gap_m"] < 1e-3).all()  # the rod starts at the contact the name gives

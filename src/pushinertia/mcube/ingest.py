@@ -113,14 +113,15 @@ class IngestSettings:
     constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
     savgol_window_s : signals.savgol_window_s; a push phase of fewer samples than that window
         holds at rate_hz (min_samples) gets status "too_short".
-    contact_force_n : the F/T force (N) at or below which a rest reads no force (streams.ft_offset)
-        and a push phase whose mean force stays at it gets status "no_contact".
+    contact_force_n : the F/T force (N) at or below which a rest reads no force (streams.ft_offset;
+        config signals.contact_force_n).
     contact_level_n, contact_noise_factor, stop_speed_share, max_contact_loss_fraction : a push
         whose force stays at or below its contact level (`contact_level`: contact_level_n, N,
         or contact_noise_factor × its rest's F/T noise if that is higher) in more than
         max_contact_loss_fraction of its push proper (streams.push_proper: from the rod's motion
         onset to its stop, which begins where its speed falls below stop_speed_share of its
-        plateau) gets status "lost_contact".
+        plateau) gets status "lost_contact"; one whose mean force there stays at its contact
+        level, "no_contact".
     max_contact_gap_m : a push whose first-contact gap exceeds this gets status "contact_gap";
         a surface × shape whose median gap exceeds it stops the ingest.
     rod_radius_m : the pusher rod's radius, m.
