@@ -11,9 +11,10 @@ measured moment transferred there.
                      motion (on an ellipsoidal limit surface the force is parallel to the CoM's
                      velocity). So M = F_steady / (μ g).
     momentum         Over the start, ∫(F − F_steady) dt = M Δu with Δu the tracked object's
-                     change of speed along its motion, so M = J / Δu, without μ. It needs the
-                     start's force resolved in time: a push that starts at rest with a peak of a
-                     few milliseconds, sampled at 100 Hz, loses most of J (see docs/estimator.md).
+                     change of speed along its motion, so M = J / Δu, without μ. It assumes the
+                     plate moves from the first sample with the steady friction throughout, which
+                     neither engine's contact nor the real rig's compliant rod gives: it reads
+                     0.4–0.9 of M (docs/estimator.md; bench/momentum_mass.py).
     limit surface    With an ellipsoidal limit surface the twist (v, ω) about the CoM is parallel
                      to (f / f_max², m / m_max²), so ω |f| c² = m |v| with c = m_max / f_max.
                      For uniform pressure c is the mean distance of the support from the CoM,
