@@ -5,23 +5,30 @@
     python bench/momentum_mass.py --engines mujoco --sim-pushes 10 --per-file per_file.csv
 
 While the rod accelerates the plate, F(t) = F_friction + M a(t): the only μ-free mass information of
-a quasi-static push. Three ways to read it, each from the instruments only (the F/T wrench with the
-reader's offset removal, the rod's tip_pose, the tracked object pose), projected on the rod's
-direction of motion d:
+a quasi-static push. Each estimator reads only the instruments (the F/T wrench with the reader's
+offset removal, the rod's tip_pose, the tracked object pose); F is projected on the rod's direction
+of motion d, or kept as a vector (the *_vector estimators) against the tracked plate's steady
+velocity vector u (served where |u| is at least MIN_OBJECT_SPEED of the rod's speed):
 
 - the rod's profile: the uniform-acceleration ramps (real_protocol.fit_ramp) fitted to the tip's
   travel: onset t_on, time to speed T, plateau speed V, the ramp down (brake → stop); the steady
-  force c = mean F over [t_on + T + 50 ms, brake − 50 ms];
-- (a) impulse: J = ∫(F − c) dt over [t_on, t_on + 2T] (the ramp and as long again to settle),
-  M = J / Δu with Δu = V (the rod's, a sticking contact) or the tracked object's steady speed
-  along d (a line fitted to its travel over the steady window);
-- (b) Newton–Euler in integrated form: I(t) = ∫_{t_on}^t F dt = c (t − t_on) + M v_rod(t), least
-  squares over [t_on, brake] (v_rod the fitted ramp profile), with its OLS standard error; (b0)
-  the same fit started at the force's breakaway (the first F/T sample at which F reaches c: before
-  it the plate can be held by static friction, and static friction is whatever F is), where
-  I(t) = c (t − t_b) + M V over the steady part only (the intercept of the steady impulse);
-- (c) the stop: the same fit over [brake − 150 ms, stop + 100 ms], I = c · clip(t, ·, stop) + M v_rod
-  + const; and (b+c) the whole push [t_on, stop + 100 ms].
+  force c = mean F over [t_on + T + 50 ms, brake − 50 ms]; u a line fitted to the tracked travel
+  over the same window;
+- (a) impulse, a_rod / a_object / a_vector: J = ∫(F − c) dt over [t_on, t_on + 2T] (the ramp and
+  as long again to settle), M = J / Δu with Δu = V (a sticking contact), the plate's speed along
+  d, or J·u / |u|²;
+- (b) Newton–Euler in integrated form, b / b_vector: I(t) = ∫_{t_on}^t F dt = c (t − t_on) +
+  M v_rod(t) (v_rod the fitted profile; b_vector: M u v_rod(t) / V, one M for both components),
+  least squares over [t_on, brake], b with its OLS standard error b_se (residuals correlated:
+  a floor); b0 / b0_vector: from the force's breakaway t_b (the first F/T sample at which F
+  reaches c: before it static friction can hold the plate), I(t) − I(t_b) = c (t − t_b) + M V
+  over the steady part only (the steady impulse's intercept);
+- (c) the stop: the same fit over [brake − 150 ms, stop + 100 ms], I = const + c · (min(t, stop)
+  − t0) + M v_rod; bc: the whole push [t_on, stop + 100 ms].
+
+Beside them, per push: the steady force's drift (first half of its window against the second)
+times 2T and the F/T noise (the rest's std) over the window, N·s, against M V; and per engine
+the impulse theorem in the engine's own 500 Hz record (engine_momentum: no sensors, no offset).
 
 Run on the real sample (resources/mcube_real_sample, plywood rect1 and hex; frozen F/T streams
 skipped) at the streams' own rates and on the 100 Hz push phase the workflow stores (ingest
@@ -433,7 +440,12 @@ if __name__ == "__main__":
     parser.add_argument(
         "--engines", nargs="*", default=["pybullet", "mujoco"], help="engines of the simulated pushes"
     )
-    parser.add_argument("--sim-pushes", type=int, default=41, help="simulated pushes per engine (0: none)")
+    parser.add_argument(
+        "--sim-pushes",
+        type=int,
+        default=41,
+        help="simulated pushes per engine: the protocols of the first N real rect1 files (0: none)",
+    )
     parser.add_argument("--seed", type=int, default=30, help="seed of the simulated pushes' draws")
     parser.add_argument("--per-file", type=Path, default=None, help="also write the per-push table (CSV)")
     args = parser.parse_args()
