@@ -8,8 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 import skops.io as sio
+from _factories import push_rows
 
-from pushinertia import domain, model_file
+from pushinertia import domain, evaluation, model_file
 from pushinertia.domain import FLAG_SHARE, fit_domain, threshold_rank
 from pushinertia.evaluation import Bundle, predict_test
 from pushinertia.model import Regressor, Variant
@@ -181,3 +182,86 @@ def test_test_predictions_carry_each_pushs_score_and_flag():
     preds = predict_test(bundle, frame, pushes, frame["push_id"].to_numpy()[::-1])
     assert np.array_equal(preds["domain_score"], bundle.domain_score(rows)[::-1])
     assert preds["out_of_domain"].tolist() == list(bundle.out_of_domain(rows))[::-1]
+
+
+def test_a_split_threshold_flags_the_stated_share_of_new_pushes_at_one_fit():
+    """fit_domain_split: fitted on four fifths, thresholded on the scores of the fifth it did not
+    see, five training sets flag the stated share of new pushes within the band of the
+    threshold's own Beta law (from n_calibration scores) and of the binomial count."""
+    n, m, fits = 3000, 10000, 5
+    flagged = 0
+    for seed in range(fits):
+        calibration = domain.calibration_rows(n, seed)
+        fitted = domain.fit_domain_split(_cloud(n, seed), calibration)
+        assert fitted.n_folds == 1 and fitted.n_calibration == calibration.sum() == 600
+        assert "held out of the fit (split)" in fitted.calibration
+        flagged += int(fitted.flag(_cloud(m, 100 + seed)).sum())
+    k = threshold_rank(600, FLAG_SHARE)
+    a, b = 601 - k, k
+    p, var_p = a / (a + b), a * b / ((a + b) ** 2 * (a + b + 1))
+    sd = np.sqrt(fits * (m * p * (1 - p) + m**2 * var_p))
+    assert abs(flagged - fits * m * p) < 3.3 * sd, f"{flagged} of {fits * m} flagged, expected {fits * m * p:.0f}"
+
+
+def test_the_split_calibration_takes_a_fifth_or_every_push_beyond_the_fits_reach():
+    assert domain.calibration_rows(1000, 0).sum() == 200
+    assert domain.calibration_rows(domain.FIT_PUSHES + 5000, 0).sum() == 5000
+    assert domain.calibration_rows(3, 0).sum() == 1  # two left to fit
+    assert (domain.calibration_rows(1000, 1) != domain.calibration_rows(1000, 2)).any()
+    assert (domain.calibration_rows(1000, 1) == domain.calibration_rows(1000, 1)).all()
+    with pytest.raises(ValueError, match="three or more training pushes, got 2"):
+        domain.calibration_rows(2, 0)
+    with pytest.raises(ValueError, match="0 of 50 rows calibrating"):
+        domain.fit_domain_split(_cloud(50, 1), np.zeros(50, bool))
+
+
+def _heldout_problem(friction: np.ndarray, folds: np.ndarray, seed: int):
+    """Features (the cloud's physics: steady force μMg, impulse ∝ M) of pushes at the given μ,
+    their metadata and protocol folds (every push "cv")."""
+    n = len(friction)
+    rng = np.random.default_rng(seed)
+    mass = rng.lognormal(0.5, 0.6, n)
+    steady = friction * mass * 9.81 * (1 + 0.03 * rng.standard_normal(n))
+    impulse = 0.06 * mass * (1 + 0.05 * rng.standard_normal(n))
+    rest = 1e-3 * rng.standard_normal((n, P - 3))
+    X = np.column_stack([steady, impulse, steady / impulse, rest])
+    feats = pd.DataFrame(X, columns=COLUMNS).assign(push_id=np.arange(n))
+    pushes = push_rows(range(n), masses=mass).assign(friction=friction)
+    folds = pd.DataFrame({"push_id": np.arange(n), "role": "cv", "fold": folds})
+    return feats, pushes, folds
+
+
+VARIANT = Variant("random_forest", {"n_estimators": 3}, friction_output=False)
+
+
+def test_a_held_out_level_far_outside_the_training_levels_is_flagged_out_of_domain():
+    """heldout_friction's folds over μ 0.2, 0.25, 0.3 and 0.9: the model of the 0.9 fold saw
+    steady forces of μ ≤ 0.3 only, so its pushes (force thrice any seen for their impulse) are
+    flagged; the 0.25 fold lies between the training levels and is flagged about as rarely as
+    the stated share."""
+    levels = np.array([0.2, 0.25, 0.3, 0.9])
+    friction = np.repeat(levels, 500)
+    feats, pushes, folds = _heldout_problem(friction, np.repeat(np.arange(4), 500), 3)
+    preds, fits = evaluation.heldout(feats, pushes, folds, VARIANT, 1, 0, 0.9)
+    assert preds["out_of_domain"].dtype == "boolean" and preds["domain_score"].notna().all()
+    share = preds.groupby("friction")["out_of_domain"].mean()
+    assert share[0.9] > 0.99, share.to_dict()
+    assert share[0.25] < 0.05, share.to_dict()
+    assert all(f["domain_fit_s"] > 0 for f in fits)
+
+
+def test_an_in_distribution_held_out_fold_is_flagged_at_about_the_stated_share():
+    """Folds drawn at random (every push like every other): each fold's held-out pushes are
+    flagged at the stated share, within the band of the split threshold (600 calibration scores
+    per fold) and the binomial count of 4000 pushes."""
+    rng = np.random.default_rng(8)
+    n = 4000
+    friction = rng.choice([0.2, 0.3, 0.4, 0.5, 0.6], n)
+    feats, pushes, folds = _heldout_problem(friction, rng.permutation(np.arange(n) % 4), 9)
+    preds, _ = evaluation.heldout(feats, pushes, folds, VARIANT, 1, 0, 0.9)
+    flagged = int(preds["out_of_domain"].sum())
+    k = threshold_rank(600, FLAG_SHARE)
+    p, var_p = (601 - k) / 601, (601 - k) * k / (601**2 * 602)
+    # the four folds' thresholds are nearly independent draws (their training sets overlap)
+    sd = np.sqrt(n * p * (1 - p) + n**2 * var_p / 4)
+    assert abs(flagged - n * p) < 3.3 * sd, f"{flagged} of {n} flagged, expected {n * p:.0f} ± {sd:.0f}"

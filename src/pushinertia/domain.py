@@ -16,6 +16,11 @@ smallest of those n scores, the conformal rule: a new push drawn as the training
 is flagged with probability at most `share` (at least share − 1/(n + 1)). With fewer than
 1/share − 1 pushes that rank does not exist and the largest score is taken (then up to
 1/(n + 1) of in-domain pushes are flagged).
+
+A held-out fold's score (evaluation.heldout: one per fold, on that fold's training pushes) is
+set split-conformally instead (fit_domain_split): fitted on most of the training pushes, its
+threshold from the scores of the rest, which that fit did not see. One fit per fold, where
+fit_domain makes one per inner fold besides, and the rule above holds exactly.
 """
 
 from __future__ import annotations
@@ -50,7 +55,7 @@ class DomainScore:
     threshold : a score above it flags the push.
     share : the stated share of in-domain pushes flagged.
     n_calibration, n_folds : the out-of-fold scores the threshold was set from and their folds
-        (n_folds 0: in-sample scores, for a fit without folds).
+        (n_folds 0: in-sample scores, for a fit without folds; 1: a split, fit_domain_split).
     fit_s : seconds the fit took (out-of-fold scores included).
     """
 
@@ -77,7 +82,9 @@ class DomainScore:
     @property
     def calibration(self) -> str:
         """How the threshold was set, in words (the model card states it)."""
-        where = f"out-of-fold over {self.n_folds} folds" if self.n_folds else "in-sample (no folds)"
+        where = {0: "in-sample (no folds)", 1: "held out of the fit (split)"}.get(
+            self.n_folds, f"out-of-fold over {self.n_folds} folds"
+        )
         n, rank = self.n_calibration, self.rank()
         if (1.0 - self.share) * (n + 1) > n:  # too few scores for the rank: the largest
             return (
@@ -176,6 +183,17 @@ def threshold_rank(n: int, share: float) -> int:
     return max(1, min(n, math.ceil((1.0 - share) * (n + 1) - 1e-9)))
 
 
+def _checked(X, share: float) -> np.ndarray:
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2 or len(X) < 2:
+        raise ValueError(f"the domain score needs two or more training pushes, got shape {X.shape}")
+    if not np.isfinite(X).all():
+        raise ValueError("the domain score needs finite training features")
+    if not 0.0 < share < 1.0:
+        raise ValueError(f"domain flag share {share}: must lie in (0, 1)")
+    return X
+
+
 def fit_domain(X, folds=None, share: float = FLAG_SHARE) -> DomainScore:
     """The domain score of training features X (n, p), its threshold from out-of-fold scores.
 
@@ -185,13 +203,7 @@ def fit_domain(X, folds=None, share: float = FLAG_SHARE) -> DomainScore:
     share : the share of in-domain pushes to flag, in (0, 1).
     """
     began = time.perf_counter()
-    X = np.asarray(X, dtype=float)
-    if X.ndim != 2 or len(X) < 2:
-        raise ValueError(f"the domain score needs two or more training pushes, got shape {X.shape}")
-    if not np.isfinite(X).all():
-        raise ValueError("the domain score needs finite training features")
-    if not 0.0 < share < 1.0:
-        raise ValueError(f"domain flag share {share}: must lie in (0, 1)")
+    X = _checked(X, share)
     folds = np.full(len(X), -1) if folds is None else np.asarray(folds, dtype=int)
     ids = np.unique(folds[folds >= 0])
     if len(ids) > MAX_FOLDS:
@@ -208,4 +220,42 @@ def fit_domain(X, folds=None, share: float = FLAG_SHARE) -> DomainScore:
     threshold = float(np.sort(scores)[rank - 1])
     return DomainScore(
         center, scale, precision, threshold, float(share), len(scores), len(ids), time.perf_counter() - began
+    )
+
+
+#: the share of a split fit's training pushes that set its threshold (fit_domain_split), where
+#: more than FIT_PUSHES are left for the fit: a fifth keeps most of a small set in the fit
+CALIBRATION_SHARE = 0.2
+
+
+def calibration_rows(n: int, seed) -> np.ndarray:
+    """(n,) bool: the rows of n training pushes that calibrate a split fit, a seeded random
+    choice of max(⌈CALIBRATION_SHARE n⌉, n − FIT_PUSHES) of them (at least one, and one left to
+    fit: the fit reads no more than FIT_PUSHES rows, so the rest only sharpen the threshold)."""
+    if n < 3:
+        raise ValueError(f"a split domain score needs three or more training pushes, got {n}")
+    m = min(n - 2, max(math.ceil(CALIBRATION_SHARE * n), n - FIT_PUSHES))
+    out = np.zeros(n, bool)
+    out[np.random.default_rng(seed).permutation(n)[:m]] = True
+    return out
+
+
+def fit_domain_split(X, calibration, share: float = FLAG_SHARE) -> DomainScore:
+    """The domain score fitted on the rows of X (n, p) outside `calibration` ((n,) bool), its
+    threshold the conformal rank of the calibration rows' scores by that same fit: a new push
+    drawn as the training pushes were is flagged with probability at most `share`, exactly (the
+    calibration rows and it are exchangeable under the fit), at one fit's cost."""
+    began = time.perf_counter()
+    X = _checked(X, share)
+    calibration = np.asarray(calibration, dtype=bool)
+    if calibration.shape != (len(X),) or calibration.sum() < 1 or (~calibration).sum() < 2:
+        raise ValueError(
+            f"a split domain score needs one or more calibration rows and two to fit, got "
+            f"{int(calibration.sum())} of {len(X)} rows calibrating"
+        )
+    center, scale, precision = _fit(X[~calibration])
+    scores = _distance(_squash(X[calibration], center, scale), precision)
+    threshold = float(np.sort(scores)[threshold_rank(len(scores), share) - 1])
+    return DomainScore(
+        center, scale, precision, threshold, float(share), len(scores), 1, time.perf_counter() - began
     )

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from . import feature_sets
-from .domain import DomainScore, fit_domain
+from .domain import DomainScore, calibration_rows, fit_domain, fit_domain_split
 from .metrics import PARAMETERS, summarize
 from .model import Regressor, Variant
 from .protocols import (
@@ -194,13 +194,17 @@ def _training(X, Y, train: np.ndarray, copies):
     return np.vstack([X[train], rows[keep]]), np.vstack([Y[train], Y[of[keep]]])
 
 
+def _fold_rows(role: np.ndarray, fold: np.ndarray, k) -> tuple[np.ndarray, np.ndarray]:
+    """(the pushes fold k's model trains on, the pushes it predicts), as bool masks."""
+    return (role == "train") | ((role == "cv") & (fold != k)), (role == "cv") & (fold == k)
+
+
 def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None):
     """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records."""
     oof = np.full(Y.shape, np.nan)
     fits = []
     for k in use_folds:
-        train = (role == "train") | ((role == "cv") & (fold != k))
-        held = (role == "cv") & (fold == k)
+        train, held = _fold_rows(role, fold, k)
         rows, targets = _training(X, Y, train, copies)
         est = Regressor(variant, n_jobs, seed).fit(rows, targets)
         oof[held] = est.predict(X[held])
@@ -318,14 +322,51 @@ def heldout(
     """Every "cv" push predicted by a model that did not see its fold; intervals from the other
     folds' residuals of the push's own speed group (the groups binned over all the predicted
     pushes). Returns the prediction frame (with a fold column) and the fit records.
-    copies, interval_groups: as for train_bundle."""
+    copies, interval_groups: as for train_bundle. Each push's domain_score and out_of_domain
+    flag are its fold's (fold_domains)."""
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     cv_folds = np.unique(fold[role == "cv"])
     oof, fits = _cross_fit(X, Y, role, fold, variant, cv_folds, n_jobs, seed, _copies(copies, ids, columns))
+    score, flag, seconds = fold_domains(X, role, fold, cv_folds, seed)
+    for record in fits:
+        record["domain_fit_s"] = seconds[record["fold"]]
     tested = role == "cv"
     res = residuals(variant.parameters, Y[tested], oof[tested])
     _, groups = _speed_groups(features, ids[tested], interval_groups)
     lo, hi = fold_intervals(variant.parameters, oof[tested], res, fold[tested], coverage, groups)
-    out = prediction_frame(ids[tested], variant.parameters, Y[tested], oof[tested], lo, hi, pushes, groups)
+    domain = score[tested], pd.array(flag[tested], dtype="boolean")
+    out = prediction_frame(
+        ids[tested], variant.parameters, Y[tested], oof[tested], lo, hi, pushes, groups, domain
+    )
     out.insert(1, "fold", fold[tested])
     return out, fits
+
+
+def fold_domains(X, role, fold, cv_folds, seed: int) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Each held-out push's domain score and out-of-domain flag by the score of its fold's
+    training pushes (as they are, not their noise copies, as train_bundle's), NaN / False on
+    the rows no fold predicts; and each fold's fit seconds.
+
+    The threshold is split-conformal within the training pushes (domain.fit_domain_split, the
+    calibration rows a seeded random draw of them): it flags the stated share of pushes drawn
+    as the training pushes were, as the bundle's flag, at one fit per fold. Not train_bundle's
+    out-of-fold rule over the training pushes' own folds: under a held-out protocol those are
+    the other held-out levels, and a threshold set on scores of whole unseen levels would call
+    level-to-level extrapolation in domain, the very thing the flag is to tell.
+    """
+    score, flag, seconds = np.full(len(X), np.nan), np.zeros(len(X), bool), {}
+    for k in cv_folds:
+        train, held = _fold_rows(role, fold, k)
+        fitted = fit_domain_split(X[train], calibration_rows(int(train.sum()), [seed, int(k)]))
+        score[held], flag[held] = fitted.score(X[held]), fitted.flag(X[held])
+        seconds[int(k)] = fitted.fit_s
+        log.info(
+            "fold %s: domain threshold %.3g (%s), %d of %d held-out pushes flagged, in %.2f s",
+            k,
+            fitted.threshold,
+            fitted.calibration,
+            flag[held].sum(),
+            held.sum(),
+            fitted.fit_s,
+        )
+    return score, flag, seconds
