@@ -317,6 +317,29 @@ def test_coverage_by_level_counts_each_held_out_levels_pushes_and_leaves_the_oth
         results_stages.coverage_by([str(path)], labels[:1], str(out), "surface")
 
 
+def test_coverage_by_level_states_each_levels_flagged_share_and_the_unflagged_pushes_coverage(tmp_path):
+    frame = pd.read_csv(_prediction_csv(tmp_path / "p.csv", 0.05, [0.0] * 6, [0.0] * 6))
+    frame["friction"] = [0.2, 0.2, 0.2, 0.2, 0.4, 0.6]
+    frame["lo_mass"], frame["hi_mass"] = [1.05, 1.05, 0.9, 0.9, 0.9, 0.9], 1.2  # truth 1.0
+    # μ 0.2: both uncovered pushes and one covered flagged; μ 0.6: its one push flagged
+    frame["out_of_domain"] = [True, True, True, False, False, True]
+    path = tmp_path / "best.csv"
+    frame.to_csv(path, index=False)
+    out = tmp_path / "coverage.csv"
+    label = [{"protocol": "heldout_friction", "configuration": "best"}]
+    results_stages.coverage_by([str(path)], label, str(out), "level")
+    table = pd.read_csv(out).query("parameter == 'mass'").set_index("held_out")
+    assert table["coverage_pct"].to_dict() == {0.2: 50.0, 0.4: 100.0, 0.6: 100.0}
+    assert table["flagged_pct"].to_dict() == {0.2: 75.0, 0.4: 0.0, 0.6: 100.0}
+    assert table["coverage_unflagged_pct"].iloc[:2].to_dict() == {0.2: 100.0, 0.4: 100.0}
+    assert np.isnan(table.at[0.6, "coverage_unflagged_pct"])  # no unflagged push to cover
+    # predictions without the flag (a model saved before it): the columns stay, empty
+    frame.drop(columns="out_of_domain").to_csv(path, index=False)
+    results_stages.coverage_by([str(path)], label, str(out), "level")
+    table = pd.read_csv(out)
+    assert table["flagged_pct"].isna().all() and table["coverage_unflagged_pct"].isna().all()
+
+
 def test_coverage_by_mass_counts_the_paper_splits_pushes_per_mass_level_only(tmp_path):
     frame = pd.read_csv(_prediction_csv(tmp_path / "p.csv", 0.05, [0.0] * 6, [0.0] * 6))
     frame["mass_kg"] = [0.5, 0.5, 0.5, 2.0, 5.0, 5.0]

@@ -126,3 +126,32 @@ def summarize(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
         mean_width=("width", "mean"),
     ).reset_index()
     return table
+
+
+def domain_flags(predictions: pd.DataFrame) -> pd.Series | None:
+    """Each push's out_of_domain flag (evaluation.prediction_frame's column, True/False, also as
+    read back from a CSV) as booleans, or None where the frame has none (a model saved before
+    the flag) or a push lacks it."""
+    if "out_of_domain" not in predictions or predictions["out_of_domain"].isna().any():
+        return None
+    flags = predictions["out_of_domain"].astype(str).str.lower().map({"true": True, "false": False})
+    return flags.astype(bool)
+
+
+def flagged_summary(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
+    """Per group of `by` (at least one column) and parameter, as summarize's rows: flagged_pct,
+    the share (%) of its pushes flagged out of domain (domain_flags), and
+    coverage_unflagged_pct, the intervals' coverage over the others (NaN where every push is
+    flagged); both NaN for a frame without the flag."""
+    keys = [*by, "parameter"]
+    table = summarize(predictions, by)[[*keys, "n_test"]]
+    flags = domain_flags(predictions)
+    if flags is None:
+        return table[keys].assign(flagged_pct=np.nan, coverage_unflagged_pct=np.nan)
+    unflagged = predictions[~flags.to_numpy()]
+    columns = [*keys, "n_test", "coverage_pct"]
+    kept = summarize(unflagged, by)[columns] if len(unflagged) else pd.DataFrame(columns=columns)
+    table = table.merge(kept, on=keys, how="left", suffixes=("", "_unflagged"))
+    table["flagged_pct"] = 100.0 * (1.0 - table["n_test_unflagged"].fillna(0) / table["n_test"])
+    table = table.rename(columns={"coverage_pct": "coverage_unflagged_pct"})
+    return table[[*keys, "flagged_pct", "coverage_unflagged_pct"]]

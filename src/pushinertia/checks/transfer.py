@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from pushinertia.metrics import METHOD_PARAMETERS, chance_band, summarize
+from pushinertia.metrics import METHOD_PARAMETERS, chance_band, domain_flags, summarize
 
 #: the columns of the sim → real check, also when no real set was run
 COLUMNS = [
@@ -45,14 +45,6 @@ def usable_files(status: pd.DataFrame, skipped: pd.DataFrame) -> tuple[int, int]
     n_store = int(status["n_pushes"].sum())
     n_ok = int(status.loc[status["status"] == "ok", "n_pushes"].sum())
     return n_store + int(skipped["n_files"].sum()) if len(skipped) else n_store, n_ok
-
-
-def flagged(frame: pd.DataFrame) -> pd.Series | None:
-    """Each push's out_of_domain flag (rule cross_test's column, True/False) as booleans, or
-    None where the frame has none (a model saved before the flag) or a push lacks it."""
-    if "out_of_domain" not in frame or frame["out_of_domain"].isna().any():
-        return None
-    return frame["out_of_domain"].astype(str).str.lower().map({"true": True, "false": False}).astype(bool)
 
 
 def _unflagged_coverage(frame: pd.DataFrame, flags: pd.Series | None) -> pd.Series:
@@ -117,7 +109,7 @@ def sim_to_real(
     for frame, label in zip(predictions, labels, strict=True):
         n_files, n_usable = files[label["tests_on"]]
         summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
-        flags = flagged(frame) if len(frame) else None
+        flags = domain_flags(frame) if len(frame) else None
         unflagged = _unflagged_coverage(frame, flags)
         for parameter in METHOD_PARAMETERS:
             base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pandas as pd
 
 from .. import tables
-from ..metrics import summarize
+from ..metrics import flagged_summary, summarize
 from ..protocols import PROTOCOLS
 from . import read_csv
 
@@ -53,10 +53,13 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
     fold's widths come from the other levels' residuals, mostly interpolations, which can
     understate an extrapolated level's), or per mass level of the paper protocol's test pushes
     (by "mass": split.split_pushes over-represents the extreme levels in them, while the
-    calibration pushes hold the levels as the data do, less the test set)."""
+    calibration pushes hold the levels as the data do, less the test set). With each group's
+    flagged_pct and coverage_unflagged_pct (metrics.flagged_summary: the pushes its model flags
+    out of domain, the coverage of the others; NaN for predictions without the flag)."""
     if by not in COVERAGE_BY:
         raise ValueError(f"coverage by {by!r}: known {sorted(COVERAGE_BY)}")
-    frames, kept = [], []
+    group = ["dataset", "noise_level", COVERAGE_BY[by]]
+    parts, keys = [], set()
     for path, label in zip(prediction_csvs, labels, strict=True):
         if by == "mass" and label.get("protocol") != "paper":
             continue
@@ -66,16 +69,15 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
             if column is None:
                 continue
             frame = frame.assign(held_out=frame[column])
-        frames.append(frame)
-        kept.append(label)
-    keys = [k for k in ("protocol", "configuration") if any(k in label for label in kept)]
-    columns = [*keys, "dataset", "noise_level", COVERAGE_BY[by], "parameter", "n_test", "coverage_pct"]
-    columns += ["mean_width"]
-    if not frames:  # no held-out level (or no paper protocol) among this run's protocols
+        table = tables.labelled_summary([frame], [label], by=group)
+        parts.append(table.merge(flagged_summary(frame, group), on=[*group, "parameter"], how="left"))
+        keys |= set(label)
+    columns = [k for k in ("protocol", "configuration") if k in keys] + group
+    columns += ["parameter", "n_test", "coverage_pct", "mean_width", "flagged_pct", "coverage_unflagged_pct"]
+    if not parts:  # no held-out level (or no paper protocol) among this run's protocols
         pd.DataFrame(columns=columns).to_csv(out_csv, index=False)
         return
-    table = tables.labelled_summary(frames, kept, by=["dataset", "noise_level", COVERAGE_BY[by]])
-    table[columns].to_csv(out_csv, index=False)
+    pd.concat(parts, ignore_index=True)[columns].to_csv(out_csv, index=False)
 
 
 def figure_summary(protocol_csvs: list[str], out_png: str, out_pdf: str) -> None:
