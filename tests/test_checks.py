@@ -240,6 +240,76 @@ def test_the_coverage_per_held_out_level_marks_each_datasets_extremes():
     assert summary.loc[summary["highest"], "coverage_pct"].tolist() == [97.3, 70.0]
 
 
+SHIPPED_TARGETS = ROOT / "resources" / "accuracy_targets.csv"
+
+
+def _levels(rows) -> pd.DataFrame:
+    """A coverage-by-level table of (protocol, level, parameter, n_test, coverage, flagged,
+    unflagged coverage) rows, sim's best configuration at noise 0.05."""
+    columns = ["protocol", "held_out", "parameter", "n_test", "coverage_pct", "flagged_pct"]
+    frame = pd.DataFrame(rows, columns=[*columns, "coverage_unflagged_pct"])
+    return frame.assign(dataset="sim", configuration="best", noise_level=0.05, mean_width=1.0)
+
+
+def test_a_held_out_level_passes_covered_or_flagged_and_fails_when_its_misses_go_unflagged():
+    """The shipped per-level target (80 %): a level covered 80 % passes on coverage; one covered
+    54 % whose uncovered pushes its model flags passes on the flags (its unflagged pushes are
+    covered 90 %); one covered 54 % with 5 % flagged, its unflagged pushes covered 56 %, fails;
+    a level every push of which is flagged passes; a model without the flag, only coverage."""
+    frame = _levels(
+        [
+            ("heldout_friction", 0.36, "mass", 6000, 80.0, 0.0, 80.0),
+            ("heldout_friction", 0.2, "mass", 6000, 54.0, 40.0, 90.0),
+            ("heldout_friction", 0.6, "mass", 6000, 54.0, 5.0, 56.0),
+            ("heldout_friction", 0.6, "inertia", 6000, 79.9, 0.0, 79.9),
+            ("heldout_mass", 5.0, "mass", 300, 20.0, 100.0, np.nan),
+            ("heldout_mass", 1.5, "mass", 300, 85.0, np.nan, np.nan),
+            ("heldout_mass", 2.5, "mass", 300, 75.0, np.nan, np.nan),
+        ]
+    )
+    summary = coverage.level_summary(frame, pd.read_csv(SHIPPED_TARGETS)).set_index(["held_out", "parameter"])
+    assert (summary["target_min"] == 80.0).all()
+    assert summary["met"].to_dict() == {
+        (0.36, "mass"): True,
+        (0.2, "mass"): True,
+        (0.6, "mass"): False,
+        (0.6, "inertia"): False,
+        (5.0, "mass"): True,
+        (1.5, "mass"): True,
+        (2.5, "mass"): False,
+    }
+    assert summary["met_by"].tolist() == ["coverage", "flags", "", "", "flags", "coverage", ""]
+    # without a target (no row of its dataset): no verdict at all, not a pass
+    other = coverage.level_summary(frame.assign(dataset="sim_plates"), pd.read_csv(SHIPPED_TARGETS))
+    assert other["met"].isna().all() and other["target_min"].isna().all()
+
+
+def test_the_per_level_verdict_follows_its_target_row_and_can_fail():
+    """Mutation-style: the verdict reads the target row, not a constant. The same level covered
+    85 % passes at the shipped 80 and fails once the row says 90; flags that no longer cover the
+    misses (the unflagged coverage lowered to the coverage) turn the flagged pass into a fail."""
+    frame = _levels(
+        [
+            ("heldout_friction", 0.36, "mass", 6000, 85.0, 0.0, 85.0),
+            ("heldout_friction", 0.2, "mass", 6000, 54.0, 40.0, 90.0),
+        ]
+    )
+    shipped = pd.read_csv(SHIPPED_TARGETS)
+    assert coverage.level_summary(frame, shipped)["met"].tolist() == [True, True]
+    stricter = shipped.assign(
+        target_min=np.where(shipped["metric"] == coverage.LEVEL_METRIC, 90.0, shipped["target_min"])
+    )
+    assert coverage.level_summary(frame, stricter)["met"].tolist() == [False, True]
+    unflagging = frame.assign(coverage_unflagged_pct=frame["coverage_pct"])
+    assert coverage.level_summary(unflagging, shipped)["met"].tolist() == [True, False]
+
+
+def test_the_accuracy_targets_check_leaves_the_per_level_targets_to_the_coverage_check():
+    table = protocol_table([("heldout_friction", "best", "mass", 3.0, 88.0, 600)])
+    checks = targets.accuracy_targets(pd.read_csv(SHIPPED_TARGETS), table, pd.DataFrame(), 0.9)
+    assert len(checks) and coverage.LEVEL_METRIC not in set(checks["metric"])
+
+
 def test_the_paper_splits_coverage_is_pooled_over_its_extreme_and_other_mass_levels():
     # 7 levels, the 2 lightest and 2 heaviest extreme: CoM x 80 % over 100 + 300 pushes there
     # (85 % pooled), 90 % over the 100 at the others; mass even

@@ -164,9 +164,19 @@ def test_shipped_accuracy_targets_name_known_protocols_parameters_and_metrics():
     targets = pd.read_csv(PAPER_CSV.parent / "accuracy_targets.csv")
     assert set(targets["protocol"]) <= set(PROTOCOLS)
     assert set(targets["parameter"]) <= {*metrics.PARAMETERS, "*"}
-    assert set(targets["metric"]) <= {"mean_abs_apd_pct", "mae", "increase_pp", "coverage_pct"}
+    assert set(targets["metric"]) <= {
+        "mean_abs_apd_pct",
+        "mae",
+        "increase_pp",
+        "coverage_pct",
+        "level_coverage_pct",
+    }
     band = targets.dropna(subset=["target_min"])
-    assert set(band["metric"]) <= {"coverage_pct"} and (band["target_min"] < band["target"]).all()
+    assert set(band["metric"]) <= {"coverage_pct", "level_coverage_pct"}
+    assert (band["target_min"] < band["target"].fillna(100.0)).all()
+    # issue 30: every held-out level at least 80 % (checks.coverage.level_verdicts), a floor
+    levels = targets[targets["metric"] == "level_coverage_pct"]
+    assert len(levels) and (levels["target_min"] == 80.0).all() and levels["target"].isna().all()
     # issue 30: the coverage targets are each row's chance band (no bounds of their own), and
     # the noise-0.12 target is retired
     coverage = targets[targets["metric"] == "coverage_pct"]

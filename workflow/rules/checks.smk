@@ -94,7 +94,8 @@ rule accuracy_targets:
 
 rule coverage_summary:
     input:
-        coverage_tables,
+        tables=coverage_tables,
+        targets="resources/accuracy_targets.csv",
     output:
         report(
             "results/checks/coverage_by_{by}.csv",

@@ -1,7 +1,8 @@
 """The intervals' coverage per commanded speed, held-out level and mass level, as the report
 shows it: the best configuration's rows at the lowest noise level of the coverage-by tables
-(stages.results.coverage_by), with the extremes the report names and the paper split's mass
-levels pooled into its extreme and other levels."""
+(stages.results.coverage_by), with the extremes the report names, each held-out level's
+verdict against its target, and the paper split's mass levels pooled into its extreme and
+other levels."""
 
 from __future__ import annotations
 
@@ -11,6 +12,10 @@ import pandas as pd
 #: the fewest tested pushes a speed's or held-out level's coverage must rest on to be named
 #: as the lowest or highest (the sentence under the coverage targets)
 MIN_NAMED_PUSHES = 100
+
+#: the metric of the per-held-out-level targets (resources/accuracy_targets.csv, target_min:
+#: the least coverage, %), which level_summary checks and checks.targets leaves to it
+LEVEL_METRIC = "level_coverage_pct"
 
 #: the columns of the pooled mass-level coverage (mass_summary)
 MASS_COLUMNS = [
@@ -53,9 +58,12 @@ def speed_summary(frame: pd.DataFrame, min_named: int = MIN_NAMED_PUSHES) -> pd.
     return _mark_extremes(frame, frame[frame["n_test"] >= min_named]) if len(frame) else frame
 
 
-def level_summary(frame: pd.DataFrame, min_named: int = MIN_NAMED_PUSHES) -> pd.DataFrame:
+def level_summary(
+    frame: pd.DataFrame, targets: pd.DataFrame | None = None, min_named: int = MIN_NAMED_PUSHES
+) -> pd.DataFrame:
     """The best configuration's coverage per held-out level (best_coverage), lowest / highest
-    marking each dataset's extremes over its levels with at least `min_named` tested pushes."""
+    marking each dataset's extremes over its levels with at least `min_named` tested pushes,
+    and each row's verdict (level_verdicts) against the targets of metric LEVEL_METRIC."""
     frame = best_coverage(frame).reset_index(drop=True)
     if not len(frame):
         return frame
@@ -64,7 +72,40 @@ def level_summary(frame: pd.DataFrame, min_named: int = MIN_NAMED_PUSHES) -> pd.
     for _, part in named.groupby("dataset", sort=False):
         frame.loc[part["coverage_pct"].idxmin(), "lowest"] = True
         frame.loc[part["coverage_pct"].idxmax(), "highest"] = True
-    return frame
+    return level_verdicts(frame, targets)
+
+
+def level_verdicts(frame: pd.DataFrame, targets: pd.DataFrame | None) -> pd.DataFrame:
+    """Rows of a coverage-by-level table with target_min (the target row of their dataset,
+    protocol, noise level and output, or "*"; NaN where none applies), met and met_by.
+
+    A held-out level's output meets its target when the intervals cover at least target_min %
+    of the level's pushes (met_by "coverage"), or of those its model does not flag out of
+    domain, the flagged ones set aside as the model's own "I cannot serve these" (met_by
+    "flags"; also where every push is flagged). So a level whose uncovered pushes go unflagged
+    fails, and flagging covered pushes helps nothing. Without the flag (flagged_pct NaN: a
+    model saved before it) only the coverage counts. met is NA where no target applies.
+    """
+    out = frame.assign(target_min=np.nan, met=pd.NA, met_by="")
+    if targets is None or not len(out):
+        return out
+    rows = targets[targets["metric"] == LEVEL_METRIC]
+    for t in rows.itertuples(index=False):
+        hit = (
+            (out["dataset"] == t.dataset)
+            & (out["protocol"] == t.protocol)
+            & (out["noise_level"].round(6) == round(float(t.noise_level), 6))
+            & ((out["parameter"] == t.parameter) | (t.parameter == "*"))
+        )
+        out.loc[hit, "target_min"] = float(t.target_min)
+    judged = out["target_min"].notna()
+    by_coverage = out["coverage_pct"] >= out["target_min"]
+    flagged = out.get("flagged_pct", pd.Series(np.nan, index=out.index))
+    unflagged = out.get("coverage_unflagged_pct", pd.Series(np.nan, index=out.index))
+    by_flags = ~by_coverage & ((unflagged >= out["target_min"]) | (flagged >= 100.0))
+    out["met"] = (by_coverage | by_flags).astype(object).where(judged, pd.NA)
+    out["met_by"] = np.where(judged & by_coverage, "coverage", np.where(judged & by_flags, "flags", ""))
+    return out
 
 
 def pooled(rows: pd.DataFrame) -> tuple[float, int]:

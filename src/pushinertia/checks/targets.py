@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from pushinertia.checks.coverage import LEVEL_METRIC
 from pushinertia.metrics import chance_band
 from pushinertia.tables import target_check
 
@@ -56,8 +57,10 @@ def accuracy_targets(
     protocols : the datasets' protocol tables; table : their Tables I / II (the rows with a
         configuration column), for the noise targets (increase_pp).
     coverage : the intervals' nominal coverage, a fraction (model.interval_coverage).
+    The per-held-out-level targets (checks.coverage.LEVEL_METRIC) are the coverage_summary
+    check's, not these.
     """
-    checks = target_check(targets, protocols, table, configuration)
+    checks = target_check(targets[targets["metric"] != LEVEL_METRIC], protocols, table, configuration)
     if not len(checks):
         return pd.DataFrame(columns=COLUMNS)
     is_coverage = checks["metric"] == "coverage_pct"

@@ -69,16 +69,20 @@ def accuracy_targets(
     checks.to_csv(out_csv, index=False)
 
 
-def coverage_summary(coverage_csvs: list[str], by: str, extreme_levels: int, out_csv: str) -> None:
+def coverage_summary(
+    coverage_csvs: list[str], by: str, extreme_levels: int, out_csv: str, targets_csv: str | None = None
+) -> None:
     """The coverage-by tables of every dataset summarised as the report shows them
-    (checks.coverage: per speed, per held-out level, pooled over the mass levels)."""
+    (checks.coverage: per speed, per held-out level with its verdict against targets_csv's
+    per-level targets, pooled over the mass levels)."""
     from ..checks import coverage
 
     frame = _concat(coverage_csvs, "coverage table")
     if by == "speed":
         out = coverage.speed_summary(frame)
     elif by == "level":
-        out = coverage.level_summary(frame)
+        targets = read_csv(targets_csv, "accuracy targets") if targets_csv else None
+        out = coverage.level_summary(frame, targets)
     elif by == "mass":
         out = coverage.mass_summary(frame, extreme_levels)
     else:
