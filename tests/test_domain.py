@@ -200,7 +200,9 @@ def test_a_split_threshold_flags_the_stated_share_of_new_pushes_at_one_fit():
     a, b = 601 - k, k
     p, var_p = a / (a + b), a * b / ((a + b) ** 2 * (a + b + 1))
     sd = np.sqrt(fits * (m * p * (1 - p) + m**2 * var_p))
-    assert abs(flagged - fits * m * p) < 3.3 * sd, f"{flagged} of {fits * m} flagged, expected {fits * m * p:.0f}"
+    assert abs(flagged - fits * m * p) < 3.3 * sd, (
+        f"{flagged} of {fits * m} flagged, expected {fits * m * p:.0f}"
+    )
 
 
 def test_the_split_calibration_takes_a_fifth_or_every_push_beyond_the_fits_reach():

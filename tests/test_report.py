@@ -192,7 +192,7 @@ def render(
         pd.DataFrame(columns=["dataset", "metric", "met"]).to_csv(files["targets"], index=False)
     for by in ("speed", "level", "mass"):
         paths = list((coverage_by or {}).get(by, []))
-        check_stages.coverage_summary(paths, by, extreme_levels, files[f"coverage_{by}"])
+        check_stages.coverage_summary(paths, by, extreme_levels, files[f"coverage_{by}"], targets)
     check_stages.configurations(variants or VARIANTS, files["configurations"])
     check_stages.cv_summary(cv, files["cv"])
     rate = None
@@ -627,10 +627,56 @@ def test_the_coverage_per_held_out_level_names_its_extremes(tmp_path, inputs):
     section = page[page.index('id="targets"') : page.index('id="table-0"')]
     low, high = "53.6% (heldout_friction, Mass at μ 0.2)", "97.3% (heldout_friction, Mass at μ 0.36)"
     assert f"it ranges, on sim from {low} to {high}." in section
-    assert "<th>mass 1.5 kg</th>" in section and '<td class="num">88.0 (4000)</td>' in section
-    assert "<th>mass 1.2 kg</th>" in section and '<td class="num">14.8 (61)</td>' in section
+    assert "<th>Held-out mass</th>" in section and "<td>1.5 kg</td>" in section
+    assert '<td class="num">4000</td>' in section and '<td class="num">88.0</td>' in section
+    assert "<td>1.2 kg</td>" in section and '<td class="num">14.8</td>' in section
     assert "10.0" not in section
+    # no target given: no verdict, nothing counted
+    assert "levels met" not in page and "missed" not in section
     assert report.coverage.level_coverage(pd.DataFrame()) == ""
+
+
+def test_the_report_shows_each_held_out_levels_flagged_share_verdict_and_counts_them(tmp_path, inputs):
+    """The shipped 80 % per-level target: μ 0.2 covered 53.6 %, its misses flagged (unflagged
+    pushes covered 91.2 %), passes by its flags; μ 0.6 covered 54.0 % with 5 % flagged fails;
+    μ 0.36 passes on coverage. The table shows the measured flagged shares, the verdicts, and
+    the summary's coverage sentence counts the levels."""
+    rows = [
+        ("heldout_friction", 0.2, "mass", 6000, 53.6, 41.2, 91.2),
+        ("heldout_friction", 0.2, "inertia", 6000, 85.0, 41.2, 88.0),
+        ("heldout_friction", 0.36, "mass", 6000, 97.3, 0.0, 97.3),
+        ("heldout_friction", 0.36, "inertia", 6000, 90.1, 0.0, 90.1),
+        ("heldout_friction", 0.6, "mass", 6000, 54.0, 5.0, 55.9),
+        ("heldout_friction", 0.6, "inertia", 6000, 81.0, 5.0, 81.3),
+    ]
+    columns = ["protocol", "held_out", "parameter", "n_test", "coverage_pct", "flagged_pct"]
+    frame = pd.DataFrame(rows, columns=[*columns, "coverage_unflagged_pct"])
+    frame = frame.assign(dataset="sim", configuration="best", noise_level=0.05, mean_width=1.0)
+    path = tmp_path / "sim_coverage_by_level.csv"
+    frame.to_csv(path, index=False)
+    protocols_csv = _protocol_table(tmp_path, inputs["preds"])
+    page = render(
+        tmp_path,
+        **{
+            **inputs["kwargs"],
+            "comparisons": _comparison_tables(tmp_path, protocols_csv),
+            "targets": str(TARGETS_CSV),
+        },
+        coverage_by={"level": [str(path)]},
+    )
+    section = page[page.index('id="targets"') : page.index('id="table-0"')]
+    assert "<th>Flagged (%)</th>" in section and "<th>Verdict</th>" in section
+    assert '<td class="num">41.2</td>' in section and '<td class="num">5.0</td>' in section
+    assert (
+        '<td class="num">53.6 (91.2)</td><td class="num">85.0 (88.0)</td><td>met by its flags</td>' in section
+    )
+    assert '<td class="num worse">54.0 (55.9)</td>' in section
+    assert '<td class="worse">missed: Mass</td>' in section
+    assert '<td class="num">97.3</td><td class="num">90.1</td><td>met</td>' in section
+    assert "cover at least 80% of its pushes" in section  # read from the target row
+    assert "2 of 3 levels met, 1 of them by their flags." in section
+    summary = page[page.index('id="summary"') : page.index('id="targets"')]
+    assert "per held-out level, 2 of 3 levels met (1 by their out-of-domain flags)" in summary
 
 
 def test_the_paper_splits_coverage_is_pooled_over_its_extreme_and_other_mass_levels(tmp_path, inputs):

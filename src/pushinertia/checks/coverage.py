@@ -156,3 +156,29 @@ def mass_summary(frame: pd.DataFrame, extreme_levels: int) -> pd.DataFrame:
         for i, row in enumerate(of_dataset):
             rows.append({**row, "extreme_share_pct": share, "largest_shortfall": i == worst})
     return pd.DataFrame(rows, columns=MASS_COLUMNS)
+
+
+def judged_levels(frame: pd.DataFrame) -> pd.DataFrame:
+    """One row per judged held-out level (dataset, protocol, held_out) of a level_summary:
+    n_test, flagged_pct, met (every judged output met), by_flags (met, one or more outputs
+    only by the flags) and missed (the outputs that miss, in the frame's order)."""
+    columns = ["dataset", "protocol", "held_out", "n_test", "flagged_pct", "met", "by_flags", "missed"]
+    if not len(frame) or "met" not in frame:
+        return pd.DataFrame(columns=columns)
+    judged = frame[frame["met"].notna()]
+    rows = []
+    for (dataset, protocol, level), part in judged.groupby(["dataset", "protocol", "held_out"], sort=False):
+        met = part["met"].astype(str).str.lower() == "true"
+        rows.append(
+            {
+                "dataset": dataset,
+                "protocol": protocol,
+                "held_out": level,
+                "n_test": int(part["n_test"].max()),
+                "flagged_pct": float(part["flagged_pct"].iloc[0]) if "flagged_pct" in part else np.nan,
+                "met": bool(met.all()),
+                "by_flags": bool(met.all() and (part["met_by"] == "flags").any()),
+                "missed": list(part.loc[~met.to_numpy(), "parameter"]),
+            }
+        )
+    return pd.DataFrame(rows, columns=columns)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from pushinertia.checks.coverage import MIN_NAMED_PUSHES
+from pushinertia.checks.coverage import LEVEL_METRIC, MIN_NAMED_PUSHES, judged_levels
 from pushinertia.metrics import LABELS, PARAMETERS
 from pushinertia.protocols import PROTOCOLS
 
@@ -177,24 +177,61 @@ def speed_coverage(frame: pd.DataFrame, groups: int = 1) -> str:
     )
 
 
+def _level_cell(row) -> tuple[str, str]:
+    """(text, class) of one output's coverage at a level: its coverage, and where the model flags
+    some of the level's pushes out of domain, that of the others; red where its target is missed."""
+    text = f"{row['coverage_pct']:.1f}"
+    if row.get("flagged_pct", 0) > 0 and pd.notna(row.get("coverage_unflagged_pct")):
+        text += f" ({row['coverage_unflagged_pct']:.1f})"
+    return text, "worse" if str(row.get("met")).lower() == "false" else ""
+
+
+def _verdict(level) -> str:
+    if level is None:
+        return ""
+    if not level.met:
+        return "missed: " + ", ".join(LABELS[p] for p in level.missed)
+    return "met by its flags" if level.by_flags else "met"
+
+
 def level_coverage(frame: pd.DataFrame) -> str:
     """The best configuration's coverage per held-out level (checks.coverage.level_summary;
-    heldout_friction, heldout_mass; a table per dataset and protocol), with the sentence naming
-    each dataset's extremes."""
+    heldout_friction, heldout_mass; a table per dataset and protocol, one row per level with
+    its flagged share and verdict), with the sentences naming each dataset's extremes and
+    counting the levels that meet their target."""
     if not len(frame):
         return ""
+    judged = {(r.dataset, r.protocol, r.held_out): r for r in judged_levels(frame).itertuples(index=False)}
     blocks = []
     for (dataset, protocol), part in frame.groupby(["dataset", "protocol"], sort=False):
         name, unit = LEVEL_NAMES.get(protocol, ("level", ""))
-        levels = sorted(part["held_out"].unique())
-        body = []
-        for parameter, rows in part.groupby("parameter", sort=False):
-            body.append([LABELS[parameter], *_coverage_cells(rows, "held_out", levels)])
-        header = ["Output"] + [f"{name} {v:.3g}{unit}" for v in levels]
+        parameters = list(dict.fromkeys(part["parameter"]))
+        body, classes = [], []
+        for level, rows in part.groupby("held_out", sort=True):
+            by = rows.set_index("parameter")
+            cells = [_level_cell(by.loc[p]) if p in by.index else ("", "") for p in parameters]
+            flagged = rows["flagged_pct"].iloc[0] if "flagged_pct" in rows else float("nan")
+            verdict = _verdict(judged.get((dataset, protocol, level)))
+            body.append(
+                [
+                    f"{level:.3g}{unit}",
+                    f"{int(rows['n_test'].max())}",
+                    "" if pd.isna(flagged) else f"{flagged:.1f}",
+                    *[c[0] for c in cells],
+                    verdict,
+                ]
+            )
+            classes.append(
+                ["", "", "", *[c[1] for c in cells], "worse" if verdict.startswith("missed") else ""]
+            )
+        header = [f"Held-out {name}", "Pushes", "Flagged (%)"]
+        header += [f"{LABELS[p]} (%)" for p in parameters] + ["Verdict"]
         blocks.append(
             f"<details><summary>Coverage (%) per held-out level, {esc(dataset)}, {esc(protocol)}, "
-            "best configuration (tested pushes)</summary>"
-            + table(header, body, numeric=[False] + [True] * len(levels))
+            "best configuration</summary>"
+            + table(
+                header, body, numeric=[False] + [True] * (2 + len(parameters)) + [False], cell_classes=classes
+            )
             + "</details>"
         )
 
@@ -222,8 +259,28 @@ def level_coverage(frame: pd.DataFrame) -> str:
         "level (the lowest or highest), or on M-Cube an object unlike the others (each of its "
         "mass levels is one object), can be covered far less than the nominal share."
         + sentence
+        + " "
+        + level_targets_text(frame)
         + "</p>"
         + "".join(blocks)
+    )
+
+
+def level_targets_text(frame: pd.DataFrame) -> str:
+    """The per-level target and how many levels meet it (checks.coverage.judged_levels), "" where
+    none is judged."""
+    levels = judged_levels(frame)
+    if not len(levels):
+        return ""
+    floor = frame["target_min"].dropna()
+    floors = "–".join(f"{v:g}" for v in sorted(set(floor)))
+    return (
+        f"A level meets its target (resources/accuracy_targets.csv, {LEVEL_METRIC}) where every "
+        f"output's intervals cover at least {floors}% of its pushes, or of those its fold's model "
+        "does not flag out of domain (the flagged share and, in brackets, the coverage of the "
+        "others stand in the tables; the domain score is fitted on the fold's training pushes): "
+        f"{int(levels['met'].sum())} of {len(levels)} levels met, "
+        f"{int(levels['by_flags'].sum())} of them by their flags."
     )
 
 

@@ -134,6 +134,7 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
             speed,
             transfer,
             stand_ins,
+            checks["coverage_level"],
         )
     )
     body.append(f"<nav><h2>Contents</h2><ol>{items}</ol></nav>")

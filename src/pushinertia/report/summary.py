@@ -6,6 +6,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
+from pushinertia.checks.coverage import judged_levels
 from pushinertia.metrics import LABELS, PARAMETERS
 
 from .accuracy import pivot
@@ -94,9 +95,12 @@ def summary_section(
     speed: pd.DataFrame | None = None,
     transfer: str = "",
     stand_ins: frozenset[str] = frozenset(),
+    levels: pd.DataFrame | None = None,
 ) -> str:
     """protocols : the datasets' protocol tables, concatenated (empty: none was run).
     configurations, checks, speed : the configurations, accuracy-target and speed checks.
+    levels : the coverage per held-out level (its check), whose verdicts the coverage
+        sentence counts.
     headline_tables : dataset -> the paper table its headline sits beside.
     transfer : the sim → real section (report.transfer), which opens the summary.
     stand_ins : the datasets simulated in a real dataset's format (their headings say so)."""
@@ -105,6 +109,12 @@ def summary_section(
         return "".join(parts) + "<p>No protocol comparison was run.</p></section>"
     level = float(protocols["noise_level"].min())
     parts.append(f"<p>{esc(_configurations_text(configurations, level))}</p>")
+    levels = judged_levels(levels if levels is not None else pd.DataFrame())
+    counted = (
+        f"{int(levels['met'].sum())} of {len(levels)} levels met "
+        f"({int(levels['by_flags'].sum())} by their out-of-domain flags)"
+    )
+    told = False
     for label, part in target_kinds(checks):
         met = int(part["met"].sum())
         coverage = (part["metric"] == "coverage_pct").all()
@@ -115,9 +125,17 @@ def summary_section(
             if len(missed)
             else ""
         )
+        of_levels = f"; per held-out level, {counted}" if coverage and len(levels) else ""
+        ok = met == len(part) and (not of_levels or levels["met"].all())
+        told |= bool(of_levels)
         parts.append(
-            f'<p class="{"" if met == len(part) else "warn"}">{label}: {met} of {len(part)} met{chance} '
+            f'<p class="{"" if ok else "warn"}">{label}: {met} of {len(part)} met{chance}{of_levels} '
             '(see <a href="#targets">Accuracy targets</a>).</p>'
+        )
+    if len(levels) and not told:
+        parts.append(
+            f'<p class="{"" if levels["met"].all() else "warn"}">Interval coverage per held-out level: '
+            f'{counted} (see <a href="#targets">Accuracy targets</a>).</p>'
         )
     speed_text = _speed_text(speed)
     if speed_text:
