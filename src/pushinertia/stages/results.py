@@ -58,7 +58,6 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
     out of domain, the coverage of the others; NaN for predictions without the flag)."""
     if by not in COVERAGE_BY:
         raise ValueError(f"coverage by {by!r}: known {sorted(COVERAGE_BY)}")
-    group = ["dataset", "noise_level", COVERAGE_BY[by]]
     parts, keys = [], set()
     for path, label in zip(prediction_csvs, labels, strict=True):
         if by == "mass" and label.get("protocol") != "paper":
@@ -69,15 +68,22 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
             if column is None:
                 continue
             frame = frame.assign(held_out=frame[column])
-        table = tables.labelled_summary([frame], [label], by=group)
-        parts.append(table.merge(flagged_summary(frame, group), on=[*group, "parameter"], how="left"))
+        parts.append(coverage_rows(frame, label, by))
         keys |= set(label)
-    columns = [k for k in ("protocol", "configuration") if k in keys] + group
+    columns = [k for k in ("protocol", "configuration") if k in keys]
+    columns += ["dataset", "noise_level", COVERAGE_BY[by]]
     columns += ["parameter", "n_test", "coverage_pct", "mean_width", "flagged_pct", "coverage_unflagged_pct"]
     if not parts:  # no held-out level (or no paper protocol) among this run's protocols
         pd.DataFrame(columns=columns).to_csv(out_csv, index=False)
         return
     pd.concat(parts, ignore_index=True)[columns].to_csv(out_csv, index=False)
+
+
+def coverage_rows(frame: pd.DataFrame, label: dict, by: str) -> pd.DataFrame:
+    """coverage_by's rows of one prediction frame (with its held_out column for by "level")."""
+    group = ["dataset", "noise_level", COVERAGE_BY[by]]
+    table = tables.labelled_summary([frame], [label], by=group)
+    return table.merge(flagged_summary(frame, group), on=[*group, "parameter"], how="left")
 
 
 def figure_summary(protocol_csvs: list[str], out_png: str, out_pdf: str) -> None:

@@ -1,0 +1,100 @@
+"""The coverage per held-out level beside its out-of-domain flags, from a workflow run's files.
+
+    python bench/level_flags.py --run /path/to/run [--config config/config.yaml] [--noise 0.05]
+
+For every dataset of the run with heldout_friction or heldout_mass predictions of the best
+configuration (results/evaluations/<dataset>/<protocol>/best/noise<noise>.csv): each push's
+flag as rule evaluate sets it (evaluation.fold_domains on the run's features and
+protocol folds, with the config's seed and the best configuration's feature set), or the
+predictions' own out_of_domain column where the run wrote one; then per held-out level and
+output the coverage, the flagged share, the coverage of the unflagged pushes and the verdict
+against resources/accuracy_targets.csv (checks.coverage.level_summary, as the report shows it).
+Reads the run's files only, fits no model: the domain score's fits are the whole cost.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from pushinertia import evaluation, feature_sets, store
+from pushinertia.checks import coverage
+from pushinertia.stages.results import HELD_OUT_LEVEL, coverage_rows
+
+TARGETS = Path(__file__).resolve().parents[1] / "resources" / "accuracy_targets.csv"
+
+
+def flagged_predictions(run: Path, dataset: str, protocol: str, noise: float, config: dict) -> pd.DataFrame:
+    """The best configuration's held-out predictions with each push's domain score and flag."""
+    root = run / "results"
+    preds = pd.read_csv(root / "evaluations" / dataset / protocol / "best" / f"noise{noise}.csv")
+    if "out_of_domain" in preds:
+        return preds
+    frame = store.read_frame(str(root / "features" / dataset / f"noise{noise}.h5"))
+    folds = pd.read_csv(root / dataset / "folds" / f"{protocol}.csv")
+    columns = feature_sets.select(list(frame.columns), config["compare"]["best"]["features"])
+    ids = folds["push_id"].to_numpy()
+    X = evaluation.design(frame, ids, columns)
+    role, fold = folds["role"].to_numpy(), folds["fold"].to_numpy(dtype=int)
+    began = time.perf_counter()
+    score, flag, seconds = evaluation.fold_domains(
+        X, role, fold, np.unique(fold[role == "cv"]), config["seed"]
+    )
+    print(
+        f"{dataset} {protocol}: {len(seconds)} folds' domain scores in {time.perf_counter() - began:.1f} s "
+        f"({X.shape[0]} pushes × {X.shape[1]} features)"
+    )
+    flags = pd.DataFrame({"push_id": ids, "domain_score": score, "out_of_domain": flag})
+    return preds.merge(flags[role == "cv"], on="push_id", how="left", validate="one_to_one")
+
+
+def level_table(preds: pd.DataFrame, protocol: str) -> pd.DataFrame:
+    """coverage_by's rows of one prediction frame (by level), as the rule writes them."""
+    frame = preds.assign(held_out=preds[HELD_OUT_LEVEL[protocol]])
+    return coverage_rows(frame, {"protocol": protocol, "configuration": "best"}, "level")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--run", type=Path, required=True, help="a workflow run's folder (holding results/)")
+    parser.add_argument("--config", type=Path, help="its config (default: <run>/config/config.yaml)")
+    parser.add_argument("--noise", type=float, default=0.05)
+    args = parser.parse_args()
+    config = yaml.safe_load((args.config or args.run / "config" / "config.yaml").read_text())
+    rows = []
+    for dataset in config["datasets"]:
+        for protocol in HELD_OUT_LEVEL:
+            path = (
+                args.run / "results" / "evaluations" / dataset / protocol / "best" / f"noise{args.noise}.csv"
+            )
+            if path.exists():
+                rows.append(
+                    level_table(
+                        flagged_predictions(args.run, dataset, protocol, args.noise, config), protocol
+                    )
+                )
+    if not rows:
+        raise SystemExit(f"no held-out-level predictions of the best configuration under {args.run}/results")
+    summary = coverage.level_summary(pd.concat(rows, ignore_index=True), pd.read_csv(TARGETS))
+    shown = ["dataset", "protocol", "held_out", "parameter", "n_test", "coverage_pct", "flagged_pct"]
+    shown += ["coverage_unflagged_pct", "met", "met_by"]
+    with pd.option_context("display.width", 200, "display.max_rows", 500):
+        print(summary[shown].round(1).to_string(index=False))
+    levels = coverage.judged_levels(summary)
+    print(
+        f"\n{int(levels['met'].sum())} of {len(levels)} levels met for every output, "
+        f"{int(levels['by_flags'].sum())} of them by their flags"
+    )
+    for r in levels[~levels["met"]].itertuples(index=False):
+        print(
+            f"  missed: {r.dataset} {r.protocol} {r.held_out:g} ({r.flagged_pct:.1f} % flagged): {r.missed}"
+        )
+
+
+if __name__ == "__main__":
+    main()
