@@ -6,7 +6,8 @@ For every dataset of the run with heldout_friction or heldout_mass predictions o
 configuration (results/evaluations/<dataset>/<protocol>/best/noise<noise>.csv): each push's
 flag as rule evaluate sets it (evaluation.fold_domains on the run's features and
 protocol folds, with the config's seed and the best configuration's feature set), or the
-predictions' own out_of_domain column where the run wrote one; then per held-out level and
+predictions' own out_of_domain column where the run wrote one (where the run has its folds and
+features but no predictions yet, the flagged share per level alone); then per held-out level and
 output the coverage, the flagged share, the coverage of the unflagged pushes and the verdict
 against resources/accuracy_targets.csv (checks.coverage.level_summary, as the report shows it).
 Reads the run's files only, fits no model: the domain score's fits are the whole cost.
@@ -29,12 +30,10 @@ from pushinertia.stages.results import HELD_OUT_LEVEL, coverage_rows
 TARGETS = Path(__file__).resolve().parents[1] / "resources" / "accuracy_targets.csv"
 
 
-def flagged_predictions(run: Path, dataset: str, protocol: str, noise: float, config: dict) -> pd.DataFrame:
-    """The best configuration's held-out predictions with each push's domain score and flag."""
+def fold_flags(run: Path, dataset: str, protocol: str, noise: float, config: dict) -> pd.DataFrame:
+    """push_id, the held-out level, domain_score and out_of_domain of each held-out push, as rule
+    evaluate sets them (evaluation.fold_domains), from the run's features and protocol folds."""
     root = run / "results"
-    preds = pd.read_csv(root / "evaluations" / dataset / protocol / "best" / f"noise{noise}.csv")
-    if "out_of_domain" in preds:
-        return preds
     frame = store.read_frame(str(root / "features" / dataset / f"noise{noise}.h5"))
     folds = pd.read_csv(root / dataset / "folds" / f"{protocol}.csv")
     columns = feature_sets.select(list(frame.columns), config["compare"]["best"]["features"])
@@ -49,8 +48,20 @@ def flagged_predictions(run: Path, dataset: str, protocol: str, noise: float, co
         f"{dataset} {protocol}: {len(seconds)} folds' domain scores in {time.perf_counter() - began:.1f} s "
         f"({X.shape[0]} pushes × {X.shape[1]} features)"
     )
-    flags = pd.DataFrame({"push_id": ids, "domain_score": score, "out_of_domain": flag})
-    return preds.merge(flags[role == "cv"], on="push_id", how="left", validate="one_to_one")
+    flags = pd.DataFrame({"push_id": ids, "domain_score": score, "out_of_domain": flag})[role == "cv"]
+    pushes = store.read_store(str(root / dataset / "pushes.h5"), samples=False).pushes
+    level = pushes.set_index("push_id").loc[flags["push_id"], HELD_OUT_LEVEL[protocol]].to_numpy()
+    return flags.assign(held_out=level)
+
+
+def flagged_predictions(run: Path, dataset: str, protocol: str, noise: float, config: dict) -> pd.DataFrame:
+    """The best configuration's held-out predictions with each push's domain score and flag."""
+    path = run / "results" / "evaluations" / dataset / protocol / "best" / f"noise{noise}.csv"
+    preds = pd.read_csv(path)
+    if "out_of_domain" in preds:
+        return preds
+    flags = fold_flags(run, dataset, protocol, noise, config).drop(columns="held_out")
+    return preds.merge(flags, on="push_id", how="left", validate="one_to_one")
 
 
 def level_table(preds: pd.DataFrame, protocol: str) -> pd.DataFrame:
@@ -69,15 +80,20 @@ def main() -> None:
     rows = []
     for dataset in config["datasets"]:
         for protocol in HELD_OUT_LEVEL:
-            path = (
-                args.run / "results" / "evaluations" / dataset / protocol / "best" / f"noise{args.noise}.csv"
-            )
-            if path.exists():
+            root = args.run / "results"
+            if (root / "evaluations" / dataset / protocol / "best" / f"noise{args.noise}.csv").exists():
                 rows.append(
                     level_table(
                         flagged_predictions(args.run, dataset, protocol, args.noise, config), protocol
                     )
                 )
+            elif (root / dataset / "folds" / f"{protocol}.csv").exists() and (
+                root / "features" / dataset / f"noise{args.noise}.h5"
+            ).exists():  # no predictions yet: the flags alone
+                flags = fold_flags(args.run, dataset, protocol, args.noise, config)
+                shares = flags.groupby("held_out")["out_of_domain"].agg(pushes="size", flagged_pct="mean")
+                print(f"{dataset} {protocol} (no predictions yet), flagged per held-out level:")
+                print(shares.assign(flagged_pct=100 * shares["flagged_pct"]).round(1).to_string())
     if not rows:
         raise SystemExit(f"no held-out-level predictions of the best configuration under {args.run}/results")
     summary = coverage.level_summary(pd.concat(rows, ignore_index=True), pd.read_csv(TARGETS))
