@@ -677,6 +677,20 @@ def test_the_report_shows_each_held_out_levels_flagged_share_verdict_and_counts_
     assert "2 of 3 levels met, 1 of them by their flags." in section
     summary = page[page.index('id="summary"') : page.index('id="targets"')]
     assert "per held-out level, 2 of 3 levels met (1 by their out-of-domain flags)" in summary
+    # targets of the levels alone: the summary still counts them, in a sentence of their own
+    only = pd.read_csv(TARGETS_CSV).query("metric == 'level_coverage_pct'")
+    only.to_csv(tmp_path / "level_targets.csv", index=False)
+    alone = render(
+        tmp_path / "alone",
+        **{
+            **inputs["kwargs"],
+            "comparisons": _comparison_tables(tmp_path, protocols_csv),
+            "targets": str(tmp_path / "level_targets.csv"),
+        },
+        coverage_by={"level": [str(path)]},
+    )
+    summary = alone[alone.index('id="summary"') : alone.index('id="targets"')]
+    assert 'class="warn">Interval coverage per held-out level: 2 of 3 levels met' in summary
 
 
 def test_the_paper_splits_coverage_is_pooled_over_its_extreme_and_other_mass_levels(tmp_path, inputs):
