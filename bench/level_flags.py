@@ -1,6 +1,7 @@
 """The coverage per held-out level beside its out-of-domain flags, from a workflow run's files.
 
     python bench/level_flags.py --run /path/to/run [--config config/config.yaml] [--noise 0.05]
+    python bench/level_flags.py --sample /tmp/domain-bench    # bench/domain_flags.py's cache
 
 For every dataset of the run with heldout_friction or heldout_mass predictions of the best
 configuration (results/evaluations/<dataset>/<protocol>/best/noise<noise>.csv): each push's
@@ -11,6 +12,10 @@ features but no predictions yet, the flagged share per level alone); then per he
 output the coverage, the flagged share, the coverage of the unflagged pushes and the verdict
 against resources/accuracy_targets.csv (checks.coverage.level_summary, as the report shows it).
 Reads the run's files only, fits no model: the domain score's fits are the whole cost.
+
+With --sample, no run: bench/domain_flags.py's pybullet sample of the default plan (its cache,
+noise 0.05 features) under heldout_friction and heldout_mass, the best configuration of the
+config fitted fold by fold by evaluation.heldout as rule evaluate fits it (one job's thread).
 """
 
 from __future__ import annotations
@@ -23,11 +28,14 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from pushinertia import evaluation, feature_sets, store
+from pushinertia import evaluation, feature_sets, protocols, split, store
 from pushinertia.checks import coverage
+from pushinertia.model import Variant
 from pushinertia.stages.results import HELD_OUT_LEVEL, coverage_rows
 
-TARGETS = Path(__file__).resolve().parents[1] / "resources" / "accuracy_targets.csv"
+ROOT = Path(__file__).resolve().parents[1]
+TARGETS = ROOT / "resources" / "accuracy_targets.csv"
+CONFIG = ROOT / "config" / "config.yaml"
 
 
 def fold_flags(run: Path, dataset: str, protocol: str, noise: float, config: dict) -> pd.DataFrame:
@@ -70,15 +78,62 @@ def level_table(preds: pd.DataFrame, protocol: str) -> pd.DataFrame:
     return coverage_rows(frame, {"protocol": protocol, "configuration": "best"}, "level")
 
 
+def sample_tables(cache: Path, config: dict) -> list[pd.DataFrame]:
+    """coverage_by's level rows of the best configuration on the cached pybullet sample."""
+    pushes = store.read_store(str(cache / "sim_pybullet.h5"), samples=False).pushes
+    frame = store.read_frame(str(cache / "sim_pybullet_features.h5"))
+    pushes = pushes[pushes["push_id"].isin(frame["push_id"]) & (pushes["status"] == "ok")]
+    pushes = pushes.assign(dataset="sim")  # the default plan's cubes, as dataset sim: its targets
+    s, model, best = config["split"], config["model"], config["compare"]["best"]
+    splits = split.split_pushes(
+        pushes,
+        s["test_fraction"],
+        s["extreme_levels"],
+        s["extreme_fraction_per_level"],
+        s["folds"],
+        config["seed"],
+    )
+    variant = Variant(
+        best["learner"],
+        model["learners"][best["learner"]],
+        best["features"],
+        best["log_targets"],
+        model["friction_output"],
+    )
+    tables = []
+    for protocol in HELD_OUT_LEVEL:
+        folds = protocols.protocol_folds(
+            splits, pushes, protocol, config["compare"]["heldout_folds"], config["seed"]
+        )
+        began = time.perf_counter()
+        preds, _ = evaluation.heldout(
+            frame,
+            pushes,
+            folds,
+            variant,
+            1,
+            config["seed"],
+            model["interval_coverage"],
+            None,
+            model["interval_groups"],
+        )
+        print(f"sample {protocol}: {len(preds)} pushes predicted in {time.perf_counter() - began:.0f} s")
+        tables.append(level_table(preds.assign(noise_level=0.05), protocol))
+    return tables
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--run", type=Path, required=True, help="a workflow run's folder (holding results/)")
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--run", type=Path, help="a workflow run's folder (holding results/)")
+    source.add_argument("--sample", type=Path, help="bench/domain_flags.py's cache folder")
     parser.add_argument("--config", type=Path, help="its config (default: <run>/config/config.yaml)")
     parser.add_argument("--noise", type=float, default=0.05)
     args = parser.parse_args()
-    config = yaml.safe_load((args.config or args.run / "config" / "config.yaml").read_text())
-    rows = []
-    for dataset in config["datasets"]:
+    default = args.run / "config" / "config.yaml" if args.run else CONFIG
+    config = yaml.safe_load((args.config or default).read_text())
+    rows = sample_tables(args.sample, config) if args.sample else []
+    for dataset in config["datasets"] if args.run else []:
         for protocol in HELD_OUT_LEVEL:
             root = args.run / "results"
             if (root / "evaluations" / dataset / protocol / "best" / f"noise{args.noise}.csv").exists():
@@ -95,12 +150,13 @@ def main() -> None:
                 print(f"{dataset} {protocol} (no predictions yet), flagged per held-out level:")
                 print(shares.assign(flagged_pct=100 * shares["flagged_pct"]).round(1).to_string())
     if not rows:
-        raise SystemExit(f"no held-out-level predictions of the best configuration under {args.run}/results")
+        raise SystemExit(f"no held-out-level predictions of the best configuration under {args.run}")
     summary = coverage.level_summary(pd.concat(rows, ignore_index=True), pd.read_csv(TARGETS))
     shown = ["dataset", "protocol", "held_out", "parameter", "n_test", "coverage_pct", "flagged_pct"]
     shown += ["coverage_unflagged_pct", "met", "met_by"]
     with pd.option_context("display.width", 200, "display.max_rows", 500):
-        print(summary[shown].round(1).to_string(index=False))
+        pct = ["coverage_pct", "flagged_pct", "coverage_unflagged_pct"]
+        print(summary[shown].round({c: 1 for c in pct} | {"held_out": 4}).to_string(index=False))
     levels = coverage.judged_levels(summary)
     print(
         f"\n{int(levels['met'].sum())} of {len(levels)} levels met for every output, "
