@@ -15,7 +15,8 @@ Reads the run's files only, fits no model: the domain score's fits are the whole
 
 With --sample, no run: bench/domain_flags.py's pybullet sample of the default plan (its cache,
 noise 0.05 features) under heldout_friction and heldout_mass, the best configuration of the
-config fitted fold by fold by evaluation.heldout as rule evaluate fits it (one job's thread).
+config fitted fold by fold by evaluation.heldout as rule evaluate fits it (one job's thread),
+with each level's median domain score and median predicted / true mass.
 """
 
 from __future__ import annotations
@@ -118,6 +119,11 @@ def sample_tables(cache: Path, config: dict) -> list[pd.DataFrame]:
             model["interval_groups"],
         )
         print(f"sample {protocol}: {len(preds)} pushes predicted in {time.perf_counter() - began:.0f} s")
+        # whether a level's features or its answer moved: its median score, its mass reading
+        level = preds.assign(mass_ratio=preds["pred_mass"] / preds["gt_mass"]).groupby(
+            HELD_OUT_LEVEL[protocol]
+        )
+        print(level[["domain_score", "mass_ratio"]].median().round(3).to_string())
         tables.append(level_table(preds.assign(noise_level=0.05), protocol))
     return tables
 
