@@ -368,6 +368,7 @@ def mcube_ingest_settings():
         "ft_offset_min_rest_s": MCUBE["ft_offset_min_rest_s"],
         "rod_friction": MCUBE["rod_friction"],
         "max_ft_repeat_fraction": MCUBE["max_ft_repeat_fraction"],
+        "tool_mass_kg": MCUBE["tool_mass_kg"],
     }
 
 

@@ -821,6 +821,7 @@ properties:
       - ft_offset_min_rest_s
       - rod_friction
       - max_ft_repeat_fraction
+      - tool_mass_kg
     properties:
       source:
         description: >-
@@ -944,3 +945,13 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.5
+      tool_mass_kg:
+        description: >-
+          Mass of the tool hanging below the F/T sensor (the rod and its mount): its inertial
+          force, this mass times the rod's acceleration from tip_pose, is removed from the F/T's
+          in-plane force before the push is read (pushinertia.mcube.tool). 0 removes nothing.
+          Unit: kg.
+        type: number
+        minimum: 0
+        maximum: 5
+        default: 0.0

@@ -14,4 +14,5 @@ if __name__ == "__main__":
         engine=snakemake.params.engine,
         protocol_csv=snakemake.input.protocol,
         randomise=snakemake.params.randomise,
+        tool_mass_kg=snakemake.params.tool_mass_kg,
     )

@@ -11,7 +11,8 @@ and check the push against the conventions it was read with:
 (b) the **sign**: the force on the object must, on average over the push, have a positive
     component along the rod's motion.
 
-Before resampling, the F/T reading in the rest before the rod moves is measured (streams.ft_rest):
+Before resampling, the inertial force of the tool below the F/T sensor is removed (tool.py,
+IngestSettings.tool_mass_kg), then the F/T reading in the rest before the rod moves is measured (streams.ft_rest):
 a sensor offset is subtracted from the whole recording, a contact preload (the rod pressing on the
 face) is kept as the real force it is (streams.ft_offset). A recording whose rest is too short to
 measure it (no_rest) or whose F/T stream is frozen on one held reading (ft_frozen) is flagged.
@@ -52,6 +53,7 @@ from .protocol import (
     push_seed,
     shard_groups,
 )
+from .tool import remove_tool_inertia
 from .streams import (
     ARRAYS,
     FTRest,
@@ -133,6 +135,9 @@ class IngestSettings:
         removed as the sensor's offset (streams.is_preload).
     max_ft_repeat_fraction : a push whose F/T samples repeat their predecessor exactly in more
         than this share gets status "ft_frozen" (streams.ft_repeat_fraction).
+    tool_mass_kg : the mass of the tool hanging below the F/T sensor (the rod and its mount),
+        kg: its inertial force tool_mass_kg × a_rod is removed from the F/T's fx, fy before
+        anything else reads them (tool.remove_tool_inertia); 0 removes nothing.
     """
 
     rate_hz: float = 100.0
@@ -148,6 +153,7 @@ class IngestSettings:
     ft_offset_min_rest_s: float = 0.01
     rod_friction: float = 0.25
     max_ft_repeat_fraction: float = 0.5
+    tool_mass_kg: float = 0.0
 
     @property
     def min_samples(self) -> int:
@@ -315,6 +321,10 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
     except TrackerJump as err:
         raise _Skip("tracker_jump", f"{entry.label}: {err}") from None
     row = _row(entry, info, spec, frictions[info["surface"]])
+    # the tool's inertia first: a rig calibration like the offset, and the rests (a ≈ 0) keep theirs
+    streams["ft_wrench"] = remove_tool_inertia(
+        streams["ft_wrench"], streams["tip_pose"], settings.tool_mass_kg
+    )
     rest = ft_rest(streams, row["face_angle_rad"])
     repeats = ft_repeat_fraction(streams["ft_wrench"])
     offset = ft_offset(rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s)

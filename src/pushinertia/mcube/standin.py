@@ -75,7 +75,9 @@ class SynthParams:
     convex meshes with a ~1 mm collision margin: collision_margin_m shrinks it on both, and in
     Bullet the rod starts at that shell (inside it, it would kick the plate). duplicate_fraction: rows
     repeated with their timestamp (none in the real sample, so none by default). ft_offsets: the
-    F/T reads the drawn offset (off only for tests of something else).
+    F/T reads the drawn offset (off only for tests of something else). tool_mass_kg: the F/T
+    reads the inertial force of that much tool below it, as the rig's does (mcube.tool: the
+    reader removes it with the same config value, mcube.tool_mass_kg); 0, none.
 
     randomise: domain randomisation, for a training set that no one engine's contact model
     shapes: each push is simulated in an engine drawn from ENGINES (evenly) and with a rod–plate
@@ -101,6 +103,7 @@ class SynthParams:
     flip_fraction: float = 0.04
     jump_fraction: float = 0.005
     randomise: bool = False
+    tool_mass_kg: float = 0.0
 
     def __post_init__(self):
         if self.engine not in ENGINES:
@@ -393,13 +396,17 @@ def to_streams(
     (rest_s, s: the rod's onset), each ending its own drawn time before the end, at the drawn
     sample intervals; rows of object_pose out of time order; the tracker's and the F/T's noise
     and the F/T's offset (in-plane, any direction, and τz) as drawn; yaw wrapped; the wrench
-    turned into ft_wrench (the object's on the rod: protocol of `streams`); a tracker flip or an
+    turned into ft_wrench (the object's on the rod: protocol of `streams`), with the tool's inertia
+    (params.tool_mass_kg) added to it; a tracker flip or an
     irreparable yaw jump where `defect` says so.
     """
     recorded = params.recorded
     t = record[:, 0]
     record = record.copy()
     record[:, 6] = np.unwrap(record[:, 6])  # interpolate yaw across ±π, then wrap it as a tracker does
+    if params.tool_mass_kg:  # the F/T reads the contact plus the tool's m · a_rod (mcube.tool)
+        a_rod = np.gradient(np.gradient(record[:, 1:3], t, axis=0), t, axis=0)
+        record[:, 7:9] += params.tool_mass_kg * a_rod
     tracker_m, tracker_rad = (recorded.draw(q, rng) for q in ("tracker_xy_std_m", "tracker_yaw_std_rad"))
     force_n, torque_nm = (recorded.draw(q, rng) for q in ("force_std_n", "torque_std_nm"))
     noise = {

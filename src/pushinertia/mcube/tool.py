@@ -54,7 +54,7 @@ def rod_acceleration(tip: np.ndarray, t_s: np.ndarray, window_s: float = ACCELER
     if len(grid) <= window:
         return out
     xy = np.c_[np.interp(grid, tip[:, 0], tip[:, 1]), np.interp(grid, tip[:, 0], tip[:, 2])]
-    acc = savgol_filter(xy, window, 2, deriv=2, delta=GRID_S, axis=0, mode="nearest")
+    acc = savgol_filter(xy, window, 2, deriv=2, delta=GRID_S, axis=0, mode="interp")
     inside = (t_s >= grid[0]) & (t_s <= grid[-1])
     for k in (0, 1):
         out[inside, k] = np.interp(t_s[inside], grid, acc[:, k])
