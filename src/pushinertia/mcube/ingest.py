@@ -11,11 +11,12 @@ and check the push against the conventions it was read with:
 (b) the **sign**: the force on the object must, on average over the push, have a positive
     component along the rod's motion.
 
-Before resampling, the inertial force of the tool below the F/T sensor is removed (tool.py,
-IngestSettings.tool_mass_kg), then the F/T reading in the rest before the rod moves is measured (streams.ft_rest):
+Before resampling, the F/T reading in the rest before the rod moves is measured (streams.ft_rest):
 a sensor offset is subtracted from the whole recording, a contact preload (the rod pressing on the
 face) is kept as the real force it is (streams.ft_offset). A recording whose rest is too short to
 measure it (no_rest) or whose F/T stream is frozen on one held reading (ft_frozen) is flagged.
+Then the inertial force of the tool below the F/T sensor is removed (tool.py,
+IngestSettings.tool_mass_kg).
 
 A file that fails gets its own status (contact_gap, force_sign) and a reason. If the median gap
 of a surface × shape exceeds the limit, or most of its files fail the sign check, the ingest
@@ -53,7 +54,6 @@ from .protocol import (
     push_seed,
     shard_groups,
 )
-from .tool import remove_tool_inertia
 from .streams import (
     ARRAYS,
     FTRest,
@@ -70,6 +70,7 @@ from .streams import (
     resample,
     store_wrench,
 )
+from .tool import remove_tool_inertia
 
 log = logging.getLogger(__name__)
 
@@ -321,10 +322,6 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
     except TrackerJump as err:
         raise _Skip("tracker_jump", f"{entry.label}: {err}") from None
     row = _row(entry, info, spec, frictions[info["surface"]])
-    # the tool's inertia first: a rig calibration like the offset, and the rests (a ≈ 0) keep theirs
-    streams["ft_wrench"] = remove_tool_inertia(
-        streams["ft_wrench"], streams["tip_pose"], settings.tool_mass_kg
-    )
     rest = ft_rest(streams, row["face_angle_rad"])
     repeats = ft_repeat_fraction(streams["ft_wrench"])
     offset = ft_offset(rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s)
@@ -333,6 +330,11 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
         offset = np.full(3, np.nan)
     if np.isfinite(offset).all():
         streams["ft_wrench"] = remove_ft_offset(streams["ft_wrench"], offset)
+    # after the rests and the held readings are judged (a removal would break a held reading's
+    # exact repeats; in the rests a_rod ≈ 0) and before anything reads the push
+    streams["ft_wrench"] = remove_tool_inertia(
+        streams["ft_wrench"], streams["tip_pose"], settings.tool_mass_kg
+    )
     check = {
         "status": "ok",
         "gap_m": math.nan,
