@@ -106,3 +106,27 @@ def test_on_a_real_free_stop_the_pull_goes_once_the_tool_is_removed():
 def test_the_reader_takes_the_tool_mass_from_its_settings():
     assert IngestSettings().tool_mass_kg == 0.0
     assert IngestSettings(tool_mass_kg=TOOL_KG).tool_mass_kg == TOOL_KG
+
+
+def test_the_standins_ft_reads_the_tool_and_the_reader_removes_it_with_the_same_value():
+    """The stand-in's F/T with the tool's term, read back with the same mcube.tool_mass_kg, is the
+    F/T without it (the same draws of noise, offset and clocks)."""
+    from pushinertia.mcube import standin
+    from pushinertia.mcube.streams import clean_stream, store_wrench
+
+    t = np.arange(0.0, 1.0, 0.002)  # the engine's 500 Hz record
+    travel, _, acc = _smooth_stop(1.0 - t, 0.4, 0.5)  # a smooth start at 0.5 s
+    travel = travel[0] - travel
+    record = np.zeros((len(t), 10))
+    record[:, 0], record[:, 1], record[:, 4] = t, 0.3 + travel, 0.35 + travel
+    record[:, 7] = np.where(t > 0.5, 2.0, 0.0)  # the contact force on the plate, N
+    read = {}
+    for tool_kg in (0.0, TOOL_KG):
+        params = standin.SynthParams(tool_mass_kg=tool_kg)
+        streams = standin.to_streams(record, 1e9, params, np.random.default_rng(3), "none", 0.4)
+        ft = clean_stream(streams["ft_wrench"])
+        ft[:, 1:] = store_wrench(ft[:, 1:])
+        read[tool_kg] = (ft, remove_tool_inertia(ft, clean_stream(streams["tip_pose"]), tool_kg))
+    ramp = read[0.0][0][:, 0] > 1e9 + 0.5
+    assert np.abs(read[TOOL_KG][0][:, 1] - read[0.0][0][:, 1])[ramp].max() > 0.4  # the sensor reads it
+    assert np.abs(read[TOOL_KG][1][:, 1] - read[0.0][1][:, 1]).max() < 0.05  # the reader removes it
