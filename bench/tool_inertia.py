@@ -21,7 +21,9 @@ object; pushinertia.mcube.tool). m_tool is read with no object's true value:
 
 The rod's ramps come from bench/momentum_mass.rod_profile (the uniform-acceleration fit of
 bench/real_protocol.py). The F/T offset is removed as the reader does (momentum_mass.raw_push).
-Also per file: the force's minimum along the push in the stop, as read and with m_tool removed.
+Also per file: the force's minimum along the push in the stop, as read and with m_tool removed;
+and per shape the usable pushes' steady force over Mg (phys_steady_fx, the bound
+tests/test_real_sample.py asserts; M, the true mass, only scales it), as read and removed.
 """
 
 from __future__ import annotations
@@ -37,9 +39,11 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from momentum_mass import SAMPLE, raw_push, rod_profile  # noqa: E402
 
-from pushinertia.mcube import files  # noqa: E402
+from pushinertia import signals  # noqa: E402
+from pushinertia.feature_sets import physics_features, physics_names  # noqa: E402
+from pushinertia.mcube import files, protocol  # noqa: E402
 from pushinertia.mcube import geometry as geo  # noqa: E402
-from pushinertia.mcube.ingest import IngestSettings  # noqa: E402
+from pushinertia.mcube.ingest import IngestSettings, build_group  # noqa: E402
 from pushinertia.mcube.tool import remove_tool_inertia, rod_acceleration  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -110,6 +114,26 @@ def measure(tool_mass_kg: float) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def steady_over_mg(tool_mass_kg: float) -> pd.DataFrame:
+    """Per plywood shape: the usable pushes' phys_steady_fx / (M g), min, median and max."""
+    k = physics_names(4).index("phys_steady_fx")
+    rows = []
+    for shape in ("rect1", "hex"):
+        group = protocol.GROUPS.index(("plywood", shape))
+        store, _ = build_group(SAMPLE, group, IngestSettings(tool_mass_kg=tool_mass_kg))
+        ratios = []
+        for i, row in enumerate(store.pushes.itertuples()):
+            if row.status == "ok":
+                rec = {c: np.asarray(v, float) for c, v in store.recording(i).items()}
+                derived = signals.derive_signals(rec, row.face_angle_rad)
+                ratios.append(physics_features(derived, rec["t_s"])[k] / (row.mass_kg * 9.81))
+        rows.append(
+            {"tool_mass_kg": tool_mass_kg, "shape": shape, "pushes": len(ratios)}
+            | {"min": min(ratios), "median": float(np.median(ratios)), "max": max(ratios)}
+        )
+    return pd.DataFrame(rows)
+
+
 def summary(per_file: pd.DataFrame) -> pd.DataFrame:
     """Per method: files, median, IQR, min and max of m_tool, kg."""
     methods = ["free_impulse_kg", "free_regression_kg", "contact_start_kg", "contact_stop_kg"]
@@ -154,6 +178,9 @@ def main(per_file_csv: Path | None, tool_mass_kg: float | None) -> None:
             f"stop's minimum force along the push, {label}: median {v.median():.2f} N, "
             f"below -0.3 N in {int((v < -0.3).sum())} of {len(v)} files"
         )
+    print("\nsteady force over Mg of the usable pushes (phys_steady_fx):")
+    steady = pd.concat([steady_over_mg(0.0), steady_over_mg(mass)], ignore_index=True)
+    print(steady.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -87,6 +88,20 @@ def main(n_pushes: int, tool_mass_kg: float, out: Path, seed: int) -> None:
         real[mass] = {"store": store, "features": store_features(store, 0.0, settings), "checks": checks}
     changed = real[0.0]["checks"]["status"] != real[tool_mass_kg]["checks"]["status"]
     print(f"real files whose status changes with {tool_mass_kg} kg removed: {int(changed.sum())}")
+    # how well the reader's removal undoes the stand-in's term: the same pushes' stored force
+    plain, removed = (
+        read_root(roots[k], m, "mcube")[0] for k, m in (("no tool", 0.0), ("tool", tool_mass_kg))
+    )
+    worst = [
+        float(np.max(np.hypot(*(np.asarray(a[c]) - np.asarray(b[c]) for c in ("fx_n", "fy_n")))))
+        for a, b in ((plain.recording(k), removed.recording(k)) for k in range(len(plain)))
+        if 0 < len(a["t_s"]) == len(b["t_s"])
+    ]
+    print(
+        "stand-in, its term removed against none simulated: per push the largest force difference "
+        f"{np.median(worst):.2f} N median, {np.quantile(worst, 0.9):.2f} N at 90 %, "
+        f"{max(worst):.2f} N at most"
+    )
     rows = []
     for sim, sim_removal, real_removal in (
         ("no tool", 0.0, 0.0),

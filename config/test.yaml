@@ -118,7 +118,8 @@ mcube:
   ft_offset_min_rest_s: 0.01
   rod_friction: 0.25
   max_ft_repeat_fraction: 0.5
-  # the tool's mass below the F/T (bench/tool_inertia.py measures 0.34 kg on the real sample): 0 = off
+  # the tool's mass below the F/T, removed by the reader and read by the stand-in's F/T; 0 = off
+  # (bench/tool_inertia.py measures 0.34 kg on the real sample: docs/mcube.md, why it is off)
   tool_mass_kg: 0.0
 
 # dataset sim_plates_dr (off by default): the plates as sim_plates, each push's engine (pybullet,

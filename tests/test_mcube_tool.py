@@ -103,9 +103,10 @@ def test_on_a_real_free_stop_the_pull_goes_once_the_tool_is_removed():
     assert abs(after[braking].mean() - level) < 0.15
 
 
-def test_the_reader_takes_the_tool_mass_from_its_settings():
-    assert IngestSettings().tool_mass_kg == 0.0
-    assert IngestSettings(tool_mass_kg=TOOL_KG).tool_mass_kg == TOOL_KG
+def test_the_reader_and_the_standin_remove_and_read_the_same_tool_by_default():
+    from pushinertia.mcube.standin import SynthParams
+
+    assert IngestSettings().tool_mass_kg == SynthParams().tool_mass_kg
 
 
 def test_the_standins_ft_reads_the_tool_and_the_reader_removes_it_with_the_same_value():

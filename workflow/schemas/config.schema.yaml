@@ -949,8 +949,9 @@ properties:
         description: >-
           Mass of the tool hanging below the F/T sensor (the rod and its mount): its inertial
           force, this mass times the rod's acceleration from tip_pose, is removed from the F/T's
-          in-plane force before the push is read (pushinertia.mcube.tool). 0 removes nothing.
-          Unit: kg.
+          in-plane force before the push is read (pushinertia.mcube.tool), and the stand-in's
+          simulated F/T reads it. bench/tool_inertia.py measures 0.34 on the real sample. 0
+          removes nothing. Unit: kg.
         type: number
         minimum: 0
         maximum: 5
