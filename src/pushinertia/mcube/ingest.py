@@ -15,6 +15,8 @@ Before resampling, the F/T reading in the rest before the rod moves is measured 
 a sensor offset is subtracted from the whole recording, a contact preload (the rod pressing on the
 face) is kept as the real force it is (streams.ft_offset). A recording whose rest is too short to
 measure it (no_rest) or whose F/T stream is frozen on one held reading (ft_frozen) is flagged.
+Then the inertial force of the tool below the F/T sensor is removed (tool.py,
+IngestSettings.tool_mass_kg).
 
 A file that fails gets its own status (contact_gap, force_sign) and a reason. If the median gap
 of a surface × shape exceeds the limit, or most of its files fail the sign check, the ingest
@@ -68,6 +70,7 @@ from .streams import (
     resample,
     store_wrench,
 )
+from .tool import remove_tool_inertia
 
 log = logging.getLogger(__name__)
 
@@ -133,6 +136,9 @@ class IngestSettings:
         removed as the sensor's offset (streams.is_preload).
     max_ft_repeat_fraction : a push whose F/T samples repeat their predecessor exactly in more
         than this share gets status "ft_frozen" (streams.ft_repeat_fraction).
+    tool_mass_kg : the mass of the tool hanging below the F/T sensor (the rod and its mount),
+        kg: its inertial force tool_mass_kg × a_rod is removed from the F/T's fx, fy before
+        anything else reads them (tool.remove_tool_inertia); 0 removes nothing.
     """
 
     rate_hz: float = 100.0
@@ -148,6 +154,7 @@ class IngestSettings:
     ft_offset_min_rest_s: float = 0.01
     rod_friction: float = 0.25
     max_ft_repeat_fraction: float = 0.5
+    tool_mass_kg: float = 0.0
 
     @property
     def min_samples(self) -> int:
@@ -323,6 +330,11 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
         offset = np.full(3, np.nan)
     if np.isfinite(offset).all():
         streams["ft_wrench"] = remove_ft_offset(streams["ft_wrench"], offset)
+    # after the rests and the held readings are judged (a removal would break a held reading's
+    # exact repeats; in the rests a_rod ≈ 0) and before anything reads the push
+    streams["ft_wrench"] = remove_tool_inertia(
+        streams["ft_wrench"], streams["tip_pose"], settings.tool_mass_kg
+    )
     check = {
         "status": "ok",
         "gap_m": math.nan,
