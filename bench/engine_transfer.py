@@ -83,19 +83,24 @@ def row(name: str, predictions: pd.DataFrame) -> dict:
     return out
 
 
-def main(n_pushes: int, out: Path, seed: int) -> None:
-    config = yaml.safe_load(CONFIG.read_text())
-    variant = best_variant(config)
-    groups = config["model"]["interval_groups"]  # the intervals' speed groups, as the workflow's
-    noise = float(config["compare"]["noise_levels"][0])
+def feature_settings(config: dict) -> FeatureSettings:
+    """The features as config's `features` and `signals` sections make them in the workflow."""
     features, signals = config["features"], config["signals"]
-    settings = FeatureSettings(
+    return FeatureSettings(
         windows=features["windows"],
         statistics=tuple(features["statistics"]),
         savgol_window_s=signals["savgol_window_s"],
         savgol_polyorder=signals["savgol_polyorder"],
         **features["physics"],
     )
+
+
+def main(n_pushes: int, out: Path, seed: int) -> None:
+    config = yaml.safe_load(CONFIG.read_text())
+    variant = best_variant(config)
+    groups = config["model"]["interval_groups"]  # the intervals' speed groups, as the workflow's
+    noise = float(config["compare"]["noise_levels"][0])
+    settings = feature_settings(config)
     sets = {}
     # the randomised mix twice as large, so that each engine's half is as large as one engine's set
     for name, n, params in (

@@ -31,9 +31,9 @@ import pandas as pd
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from engine_transfer import best_variant, ok_pushes, row, transfer  # noqa: E402
+from engine_transfer import best_variant, feature_settings, ok_pushes, row, transfer  # noqa: E402
 
-from pushinertia.features import FeatureSettings, store_features  # noqa: E402
+from pushinertia.features import store_features  # noqa: E402
 from pushinertia.mcube import standin  # noqa: E402
 from pushinertia.mcube.ingest import IngestSettings, build_group  # noqa: E402
 from pushinertia.mcube.protocol import GROUPS  # noqa: E402
@@ -69,14 +69,7 @@ def main(n_pushes: int, tool_mass_kg: float, out: Path, seed: int) -> None:
         "best": best_variant(config),
     }
     groups, noise = model["interval_groups"], float(config["compare"]["noise_levels"][0])
-    features, signals = config["features"], config["signals"]
-    settings = FeatureSettings(
-        windows=features["windows"],
-        statistics=tuple(features["statistics"]),
-        savgol_window_s=signals["savgol_window_s"],
-        savgol_polyorder=signals["savgol_polyorder"],
-        **features["physics"],
-    )
+    settings = feature_settings(config)
     roots = {}
     for label, mass in (("no tool", 0.0), ("tool", tool_mass_kg)):
         roots[label] = out / label.replace(" ", "_")
