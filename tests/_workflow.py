@@ -16,8 +16,8 @@ WORKFLOW_FILES = ("Snakefile", "workflow", "config", "resources", "envs", "profi
 #: left out of every copy: caches and build products of the checkout
 _IGNORED = shutil.ignore_patterns("__pycache__", "*.egg-info", "build", ".pytest_cache", ".ruff_cache")
 #: every product a user reads: both stores, the method's tables and predictions of each protocol
-#: kind. The reliability and SLURM runs build only these (half the tiny run's jobs) and compare
-#: them with the session's tiny run (tests/conftest.py), whose default targets include them all.
+#: kind. The reliability run builds only these (a third of the tiny run's jobs) and compares them
+#: with the session's tiny run (tests/conftest.py), whose default targets include them all.
 PRODUCTS = (
     "results/sim/pushes.h5",
     "results/mcube/pushes.h5",
@@ -54,11 +54,11 @@ def snakemake(*args: str, cwd: Path, timeout: float = 900) -> subprocess.Complet
     )
 
 
-def product_digests(work: Path) -> dict[str, str]:
-    """sha256 of every PRODUCTS file of a run, byte for byte."""
+def product_digests(work: Path, paths: tuple[str, ...] = PRODUCTS) -> dict[str, str]:
+    """sha256 of every PRODUCTS file (or of `paths`) of a run, byte for byte."""
     import hashlib
 
-    return {p: hashlib.sha256((work / p).read_bytes()).hexdigest() for p in PRODUCTS}
+    return {p: hashlib.sha256((work / p).read_bytes()).hexdigest() for p in paths}
 
 
 #: columns that hold measured times: they differ from run to run by nature

@@ -85,7 +85,7 @@ def tiny_run(tmp_path_factory) -> Path:
     """A copy of the workflow run on config/test.yaml, as `snakemake --cores 2` would run it.
 
     One per session: test_workflow reads it, test_reliability and test_slurm compare their runs
-    with it (tiny_digests).
+    with it (tiny_digests), test_dvc caches its push stores.
     """
     work = copy_workflow(tmp_path_factory.mktemp("tiny"))
     result = snakemake("--cores", "2", "--configfile", "config/test.yaml", cwd=work)
@@ -98,8 +98,8 @@ def tiny_run(tmp_path_factory) -> Path:
 def tiny_digests(tiny_run) -> dict[str, dict[str, str]]:
     """The tiny run's "products" (product_digests) and "results" (result_digests), as built.
 
-    Taken before any test reads the run: test_workflow's later tests add outputs to it and
-    re-ingest its M-Cube store, and the comparisons must not depend on the modules' order.
+    Taken before any test reads the run: test_workflow's later tests add outputs to it, and the
+    comparisons must not depend on the modules' order.
     """
     return _AS_BUILT[tiny_run]
 

@@ -1,7 +1,8 @@
 """DVC caches the expensive push stores: push, delete, pull, and Snakemake does not simulate again.
 
-One tiny run (config/test.yaml) in a temp copy of the workflow with the repo's dvc.yaml and
-.dvc/config; the remote is a local temp directory (`dvc remote modify --local`).
+The stage outputs of the session's tiny run (config/test.yaml, tests/conftest.py), copied into a
+temp copy of the workflow with the repo's dvc.yaml and .dvc/config; the remote is a local temp
+directory (`dvc remote modify --local`).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from _workflow import result_digests
+from _workflow import product_digests, result_digests
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = (
@@ -30,9 +31,10 @@ COPIED = (
     ".gitignore",
 )
 TINY = ("--configfile", "config/test.yaml")  # last: --configfile takes every argument after it
-# The runs build only what the test compares (and every stage output on the way), to stay quick;
-# the dry runs plan the whole workflow (rule all, with the report and its benchmarks).
-COMPARED = tuple(f"results/tables/{t}.csv" for t in ("table1", "table2", "cross_sim_to_mcube"))
+# The run after the pull builds one table that reads both pulled stores (trained on the cubes,
+# tested on the stand-in), and every prediction on the way, to stay quick; the dry runs plan the
+# whole workflow (rule all, with the report and its benchmarks).
+COMPARED = ("results/tables/cross_sim_to_mcube.csv",)
 STORES = ("results/sim/pushes.h5", "results/mcube/pushes.h5")
 EXPENSIVE_RULES = {
     "cube_grid",
@@ -68,10 +70,6 @@ def _planned_rules(work: Path) -> set[str]:
     return set(re.findall(r"^\s*(?:local)?rule (\w+):", dry.stdout + dry.stderr, flags=re.MULTILINE))
 
 
-def _final_hashes(work: Path) -> dict[str, str]:
-    return result_digests(work)
-
-
 def _stage_outs() -> list[str]:
     stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
     return [out for stage in stages.values() for out in stage["outs"]]
@@ -83,8 +81,9 @@ def _files(work: Path, outs: list[str]) -> list[Path]:
 
 
 @pytest.fixture(scope="module")
-def round_trip(tmp_path_factory) -> dict:
-    """Run, commit, push; delete results/, the cache and Snakemake's state; pull; dry-run; finish."""
+def round_trip(tiny_run, tiny_digests, tmp_path_factory) -> dict:
+    """The tiny run's stage outputs; commit, push; delete results/, the cache and Snakemake's
+    state; pull; dry-run; finish."""
     base = tmp_path_factory.mktemp("dvc")
     work, remote = base / "clone", base / "remote"
     work.mkdir()
@@ -107,9 +106,12 @@ def round_trip(tmp_path_factory) -> dict:
     _run("git", "init", "-q", cwd=work)
     state: dict = {"work": work, "remote": remote}
 
-    # 1. run the workflow, then record the stage outputs in dvc.lock and the cache
-    _snakemake(*COMPARED, *TINY, cwd=work)
-    state["first_hashes"] = _final_hashes(work)
+    # 1. the stage outputs a Snakemake run of this config wrote: the session's tiny run's (its
+    #    other datasets change no store), as built; then record them in dvc.lock and the cache
+    for source in _files(tiny_run, _stage_outs()):
+        (work / source.relative_to(tiny_run)).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(source, work / source.relative_to(tiny_run))
+    assert product_digests(work, STORES) == {s: tiny_digests["products"][s] for s in STORES}
     state["first_outs"] = {str(f.relative_to(work)): f.read_bytes() for f in _files(work, _stage_outs())}
     _dvc("commit", "--force", cwd=work)
     state["status_after_commit"] = _dvc("status", cwd=work).stdout
@@ -119,9 +121,10 @@ def round_trip(tmp_path_factory) -> dict:
     _dvc("push", cwd=work)
     state["remote_files"] = [f for f in remote.rglob("*") if f.is_file()]
 
-    # 3. a fresh clone: no results/, no DVC cache, no Snakemake metadata
-    for name in ("results", ".dvc/cache", ".snakemake"):
+    # 3. a fresh clone: no results/, no DVC cache, no Snakemake metadata (no Snakemake ran here)
+    for name in ("results", ".dvc/cache"):
         shutil.rmtree(work / name)
+    assert not (work / ".snakemake").exists()
 
     # 4. pull
     _dvc("pull", cwd=work)
@@ -143,7 +146,7 @@ def round_trip(tmp_path_factory) -> dict:
 
     # 6. finish the run
     state["second_run"] = _snakemake(*COMPARED, *TINY, cwd=work)
-    state["second_hashes"] = _final_hashes(work)
+    state["second_hashes"] = result_digests(work)
     return state
 
 
@@ -196,10 +199,11 @@ def test_snakemake_after_pull_neither_simulates_nor_ingests(round_trip, case):
     assert planned.isdisjoint(EXPENSIVE_RULES), planned & EXPENSIVE_RULES
 
 
-def test_run_after_pull_reproduces_the_first_runs_tables_and_predictions(round_trip):
-    first, second = round_trip["first_hashes"], round_trip["second_hashes"]
-    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in first)
-    assert {f"results/tables/{t}.csv" for t in ("table1", "table2", "cross_sim_to_mcube")} <= set(first)
-    assert second == first
+def test_run_after_pull_reproduces_the_tiny_runs_tables_and_predictions(round_trip, tiny_digests):
+    first, second = tiny_digests["results"], round_trip["second_hashes"]
+    assert set(COMPARED) <= set(second)
+    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in second)
+    assert set(second) <= set(first), sorted(set(second) - set(first))
+    assert second == {name: first[name] for name in second}
     log = round_trip["second_run"].stdout + round_trip["second_run"].stderr
     assert not re.search(r"^\s*(?:local)?rule (?:simulate|merge_shards|mcube_\w+):", log, re.MULTILINE)

@@ -1,7 +1,10 @@
 """Deterministic, resumable runs: a killed run finishes only what is missing, with the same result.
 
-Both tests compare their run's PRODUCTS byte for byte with the session's tiny run (tests/conftest.py),
-the first unbroken run.
+The resumed run's PRODUCTS are compared byte for byte with the session's tiny run
+(tests/conftest.py), an unbroken run in another directory with another shard count: the one
+comparison shows that two runs give byte-identical stores and tables (determinism), that the
+shard count changes no push, and that resuming changes nothing. test_slurm compares another
+unbroken run (the cubes' store and its predictions) with the tiny run too.
 """
 
 from __future__ import annotations
@@ -53,19 +56,11 @@ def _kill_during_simulation(work: Path, extra: tuple[str, ...]) -> set[str]:
     pytest.fail("the run ended before the kill: no shard had finished in time")
 
 
-def test_two_unbroken_runs_give_byte_identical_stores_and_tables(tiny_digests, tmp_path):
-    # the tiny run (every default target) is the first; this one builds only PRODUCTS
-    again = copy_workflow(tmp_path / "again")
-    result = snakemake("--cores", "2", *PRODUCTS, *TINY, cwd=again)
-    assert result.returncode == 0, result.stderr[-4000:]
-    assert product_digests(again) == tiny_digests["products"]
-
-
-def test_run_killed_mid_simulation_resumes_only_the_missing_shards_with_the_same_result(
+def test_run_killed_mid_simulation_resumes_only_the_missing_shards_byte_identical_to_an_unbroken_run(
     tiny_digests, tmp_path
 ):
-    # Six shards instead of two: a push's data must not depend on the shard count, and the kill
-    # has shards to miss.
+    # Six shards instead of the tiny run's two: a push's data must not depend on the shard count,
+    # and the kill has shards to miss. The tiny run (every default target) is the unbroken run.
     work = copy_workflow(tmp_path / "killed")
     six = work / "six_shards.yaml"
     six.write_text("simulate:\n  shards: 6\n")

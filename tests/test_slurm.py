@@ -1,6 +1,7 @@
-"""The SLURM profile, for real: the tiny config's products built on a one-node SLURM cluster on this
-host are byte-identical (every table and prediction file the cluster run writes) to the same files
-of the session's local tiny run (tests/conftest.py).
+"""The SLURM profile, for real: one of the tiny config's predictions built on a one-node SLURM
+cluster on this host, every job on the way submitted with sbatch, is byte-identical (the cubes'
+store and every prediction file the cluster run writes) to the same files of the session's local
+tiny run (tests/conftest.py).
 
 The cluster (munged, slurmctld, slurmd) is brought up by tests/slurm/start.sh, which needs root
 and the Debian packages `slurm-wlm munge`; if it cannot bring the node up, the test fails with
@@ -16,7 +17,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from _workflow import PRODUCTS, copy_workflow, result_digests
+from _workflow import copy_workflow, product_digests, result_digests
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = ROOT / "tests/slurm"
@@ -31,6 +32,12 @@ SLURM_TEST_ARGS = (
     "2",
 )
 CONFIG = ("--configfile", "config/test.yaml")  # last: --configfile takes every argument after it
+# What the cluster builds: the configured model's paper-protocol predictions on the cubes, 9 jobs
+# (grid, profiles, two simulate shards, merge, features, split, folds, and the two-thread train),
+# every kind of job the profile must size (sharded, single- and multi-thread) in a quarter of the
+# workflow's PRODUCTS. Each job pays sbatch, status checks and a Snakemake start on the node; the
+# stores' and tables' determinism over PRODUCTS is test_reliability's.
+TARGETS = ("results/sim/pushes.h5", "results/evaluations/sim/paper/model/noise0.05.csv")
 
 pytestmark = [pytest.mark.slurm, pytest.mark.workflow]
 
@@ -105,7 +112,7 @@ def slurm_cluster():
 
 @pytest.fixture(scope="module")
 def slurm_run(slurm_cluster, request, tmp_path_factory) -> tuple[Path, str]:
-    """The tiny config's products built through profiles/slurm: the copy and the run's log."""
+    """TARGETS of the tiny config built through profiles/slurm: the copy and the run's log."""
     base = tmp_path_factory.mktemp("slurm")
     cluster = copy_workflow(base / "cluster")
     process = _start(
@@ -114,7 +121,7 @@ def slurm_run(slurm_cluster, request, tmp_path_factory) -> tuple[Path, str]:
         "--workflow-profile",
         "none",
         *SLURM_TEST_ARGS,
-        *PRODUCTS,
+        *TARGETS,
         *CONFIG,
         cwd=cluster,
         log=base / "cluster.log",
@@ -138,7 +145,7 @@ def test_slurm_run_submits_every_job_to_slurm(slurm_run):
     assert rules, log[-4000:]
     assert submitted >= len(rules), log[-4000:]  # every job but `all` went through sbatch
     dry = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", *PRODUCTS, *CONFIG],
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", *TARGETS, *CONFIG],
         cwd=cluster,
         capture_output=True,
         text=True,
@@ -147,12 +154,13 @@ def test_slurm_run_submits_every_job_to_slurm(slurm_run):
     assert "Nothing to be done" in dry.stdout + dry.stderr, dry.stdout + dry.stderr
 
 
-def test_slurm_run_tables_and_predictions_equal_the_tiny_run(slurm_run, tiny_digests):
+def test_slurm_run_store_and_predictions_equal_the_tiny_run(slurm_run, tiny_digests):
     cluster, _ = slurm_run
+    store = TARGETS[0]
+    assert product_digests(cluster, (store,))[store] == tiny_digests["products"][store]
     got = result_digests(cluster)
-    assert set(p for p in PRODUCTS if p.endswith(".csv")) <= set(got)
-    assert any(name.startswith("results/evaluations/sim_to_mcube/") for name in got)
-    # the tiny run builds every default target, more than PRODUCTS: compare the files the
+    assert set(p for p in TARGETS if p.endswith(".csv")) <= set(got)
+    # the tiny run builds every default target, more than TARGETS: compare the files the
     # cluster run wrote, each of which the tiny run must have too
     expected = tiny_digests["results"]
     missing = sorted(set(got) - set(expected))

@@ -46,14 +46,20 @@ def test_python_is_ruff_clean():
         assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_the_longest_one_thread_fits_are_planned_first(tmp_path):
-    """Rule priorities (common.smk): the jobs the fits read first, then the best configuration's
-    held-out protocols, its training and the model's held-out protocols, then single fits."""
-    work = copy_workflow(tmp_path)
+@pytest.fixture(scope="module")
+def tiny_plan(tmp_path_factory) -> str:
+    """What `snakemake -n --forceall` plans for the tiny config in a fresh copy (its log)."""
+    work = copy_workflow(tmp_path_factory.mktemp("plan"))
     dry = _snakemake("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", cwd=work)
     assert dry.returncode == 0, dry.stderr[-3000:]
+    return dry.stdout + dry.stderr
+
+
+def test_the_longest_one_thread_fits_are_planned_first(tiny_plan):
+    """Rule priorities (common.smk): the jobs the fits read first, then the best configuration's
+    held-out protocols, its training and the model's held-out protocols, then single fits."""
     priority = {}
-    for block in re.split(r"\n\s*\n", dry.stdout + dry.stderr):
+    for block in re.split(r"\n\s*\n", tiny_plan):
         rule = re.search(r"^rule (\w+):", block, flags=re.MULTILINE)
         wildcards = re.search(r"wildcards: (.*)", block)
         if rule and wildcards:
@@ -69,21 +75,21 @@ def test_the_longest_one_thread_fits_are_planned_first(tmp_path):
     assert priority[("evaluate", "mcube", "heldout_objects", "baseline")] == 1
 
 
-def test_noise_draws_add_one_feature_draws_job_per_dataset_and_level_that_fits_read(tmp_path):
+def test_noise_draws_add_one_feature_draws_job_per_dataset_and_level_that_fits_read(tiny_plan, tmp_path):
     """compare.best.noise_draws 3: the best configuration and its comparisons train on the
     extra draws of rule feature_draws; the method's model and the constant guess do not, and
-    by default no such job runs."""
+    by default (tiny_plan) no such job runs."""
     work = copy_workflow(tmp_path)
     (work / "draws.yaml").write_text(
         "compare:\n  best: {learner: lightgbm, features: physics, log_targets: true,"
         " calibration_folds: 2, noise_draws: 3}\n"
     )
+    args = ("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", "draws.yaml")
+    drawn_plan = _snakemake(*args, cwd=work)
+    assert drawn_plan.returncode == 0, drawn_plan.stderr[-3000:]
     reads = {}
-    for overlay in ([], ["draws.yaml"]):
-        args = ("-n", "--forceall", "--cores", "2", "--configfile", "config/test.yaml", *overlay)
-        dry = _snakemake(*args, cwd=work)
-        assert dry.returncode == 0, dry.stderr[-3000:]
-        blocks = re.split(r"\n\s*\n", dry.stdout + dry.stderr)
+    for overlay, planned in ((False, tiny_plan), (True, drawn_plan.stdout + drawn_plan.stderr)):
+        blocks = re.split(r"\n\s*\n", planned)
         fits = {}
         for block in blocks:
             rule = re.search(r"^rule (train|evaluate):", block, flags=re.MULTILINE)
@@ -95,14 +101,8 @@ def test_noise_draws_add_one_feature_draws_job_per_dataset_and_level_that_fits_r
                 fits[(rule.group(1), w["dataset"], w.get("protocol", "paper"), w["variant"], w["noise"])] = (
                     inputs
                 )
-        drawn = sorted(
-            set(
-                re.findall(
-                    r"output: (results/features/\w+/noise[0-9.]+_draws\d+\.h5)", dry.stdout + dry.stderr
-                )
-            )
-        )
-        reads[bool(overlay)] = (fits, drawn)
+        drawn = sorted(set(re.findall(r"output: (results/features/\w+/noise[0-9.]+_draws\d+\.h5)", planned)))
+        reads[overlay] = (fits, drawn)
     fits, drawn = reads[False]
     assert drawn == [] and not any("_draws" in inputs for inputs in fits.values())
     fits, drawn = reads[True]
@@ -492,25 +492,27 @@ def test_rule_predict_estimates_a_folder_of_new_pushes_and_lists_the_ones_it_cou
     )
 
 
-# Keep last: it re-ingests the tiny run's M-Cube store from a "real" copy.
 def test_tiny_run_reads_a_real_copy_at_mcube_root_with_no_code_change(tiny_run, tmp_path):
+    # the stand-in's files as a "real" copy, read by a fresh copy of the workflow: the tiny run
+    # stays as built for the tests that copy from it (test_dvc takes its stores)
     copy = tmp_path / "mcube_copy"
     shutil.copytree(tiny_run / "results/mcube/synthetic", copy)
+    work = copy_workflow(tmp_path / "work")
     override = tmp_path / "real.yaml"
     override.write_text(f"mcube:\n  source: path\n  root: {copy}\n")
     configs = ["--configfile", "config/test.yaml", str(override)]
     target = "results/mcube/pushes.h5"
     # targets first: --configfile takes every argument after it
-    dry = _snakemake(target, "-n", "--cores", "1", *configs, cwd=tiny_run)
+    dry = _snakemake(target, "-n", "--cores", "1", *configs, cwd=work)
     assert dry.returncode == 0, dry.stderr[-3000:]
     assert "mcube_ingest" in dry.stdout and "mcube_synthesize" not in dry.stdout
-    before = pd.read_csv(tiny_run / "results/mcube/status.csv")
-    run = _snakemake(target, "results/mcube/status.csv", "--cores", "1", *configs, cwd=tiny_run)
+    run = _snakemake(target, "results/mcube/status.csv", "--cores", "2", *configs, cwd=work)
     assert run.returncode == 0, run.stderr[-3000:]
-    after = pd.read_csv(tiny_run / "results/mcube/status.csv")
+    before = pd.read_csv(tiny_run / "results/mcube/status.csv")
+    after = pd.read_csv(work / "results/mcube/status.csv")
     pd.testing.assert_frame_equal(before, after)
     bad = tmp_path / "bad.yaml"
     bad.write_text(f"mcube:\n  source: path\n  root: {tmp_path / 'nowhere'}\n")
-    refused = _snakemake("-n", "--cores", "1", "--configfile", "config/test.yaml", str(bad), cwd=tiny_run)
+    refused = _snakemake("-n", "--cores", "1", "--configfile", "config/test.yaml", str(bad), cwd=work)
     assert refused.returncode != 0
     assert "mcube.root" in refused.stdout + refused.stderr
