@@ -249,6 +249,7 @@ def test_predict_with_the_surfaces_friction_adds_the_known_surface_estimates(mod
         assert list(row)[-len(cli.SURFACE_OUTPUTS) - 1 : -1] == list(cli.SURFACE_OUTPUTS)
         assert row["surface_friction"] == 0.4
         assert row["surface_mass_kg"] == pytest.approx(2.0, rel=0.05)
+        assert row["surface_limit_mass_kg"] == pytest.approx(2.0, rel=0.05)
     assert cli.main(base) == 0
     assert "surface_mass_kg" not in json.loads(capsys.readouterr().out)[0]
 

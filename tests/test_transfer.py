@@ -125,6 +125,7 @@ def test_the_known_surface_table_is_judged_against_its_targets_and_rendered_with
             "n_mass": [3, 3],
             "n_limit_surface": [2, 0],
             "mass_abs_apd_pct": [6.0, 12.0],
+            "limit_surface_mass_abs_apd_pct": [9.5, np.nan],
             "izz_abs_apd_pct": [30.0, np.nan],
         }
     )
@@ -132,6 +133,8 @@ def test_the_known_surface_table_is_judged_against_its_targets_and_rendered_with
     assert judged["mass_abs_apd_pct_met"].tolist() == [True, False]
     assert judged["izz_abs_apd_pct_met"].iloc[0] == False  # noqa: E712 - 30 % against 20 %
     assert pd.isna(judged["izz_abs_apd_pct_met"].iloc[1])  # no push served: not judged
+    assert judged["limit_surface_mass_abs_apd_pct_met"].iloc[0] == False  # noqa: E712 - 9.5 % against 8 %
+    assert pd.isna(judged["limit_surface_mass_abs_apd_pct_met"].iloc[1])
     with pytest.raises(ValueError, match="no such column"):
         transfer.known_surface_targets(table.drop(columns="izz_abs_apd_pct"), TARGETS)
     from pushinertia.report.transfer import known_surface_section
@@ -140,6 +143,7 @@ def test_the_known_surface_table_is_judged_against_its_targets_and_rendered_with
     calibrated = html[html.index("μ calibrated on rect1") :]
     assert 'class="num">6.0<' in calibrated[: calibrated.index("</tr>")]
     assert 'class="num worse">30.0<' in calibrated[: calibrated.index("</tr>")]
+    assert 'class="num worse">9.5<' in calibrated[: calibrated.index("</tr>")]
     listed = html[html.index("μ as the dataset lists it") :]
     assert 'class="num worse">12.0<' in listed[: listed.index("</tr>")]
     assert "3 (3 / 0)" in listed

@@ -82,6 +82,10 @@ SURFACE_OUTPUTS = {
     "surface_friction": "the surface's μ the columns below use (from --surface or --friction)",
     "surface_steady_force_n": "F_steady: the median force along the object's motion, last half, N",
     "surface_mass_kg": "mass from the steady force, F_steady / (μ g), kg (empty: the object lags)",
+    "surface_limit_mass_kg": (
+        "mass from the limit surface, f_max / (μ g): also counts the friction resisting the turn, kg "
+        "(empty: no c)"
+    ),
     "surface_c_m": "the limit surface's m_max / f_max: twist and wrench about the tracked origin, m",
     "surface_izz_kgm2": (
         f"Izz from the limit surface, M (c / {SQUARE_GYRATION_FACTOR:.3f})², M = f_max / (μ g), kg·m² "

@@ -50,6 +50,7 @@ def known_surface_columns(pushes: list[Push], friction: float) -> pd.DataFrame:
             "surface_friction": np.full(len(pushes), float(friction)),
             "surface_steady_force_n": est["steady_force_n"].to_numpy(float),
             "surface_mass_kg": est["mass_kg"].to_numpy(float),
+            "surface_limit_mass_kg": est["limit_surface_mass_kg"].to_numpy(float),
             "surface_c_m": est["limit_surface_c_m"].to_numpy(float),
             "surface_izz_kgm2": est["izz_kgm2"].to_numpy(float),
         }

@@ -122,6 +122,7 @@ def known_surface_section(frames: Mapping[str, pd.DataFrame]) -> str:
         "tested on",
         "pushes (mass / Izz served)",
         "Mass |APD| (%)",
+        "Mass, limit surface |APD| (%)",
         "Izz |APD| (%)",
     ]
     for name, frame in frames.items():
@@ -138,11 +139,12 @@ def known_surface_section(frames: Mapping[str, pd.DataFrame]) -> str:
                     row["test_object"],
                     f"{int(row['n'])} ({int(row['n_mass'])} / {int(row['n_limit_surface'])})",
                     _cell(row["mass_abs_apd_pct"]),
+                    _cell(row["limit_surface_mass_abs_apd_pct"]),
                     _cell(row["izz_abs_apd_pct"]),
                 ]
             )
             marks = ["", "", "", "", ""]
-            for metric in ("mass_abs_apd_pct", "izz_abs_apd_pct"):
+            for metric in ("mass_abs_apd_pct", "limit_surface_mass_abs_apd_pct", "izz_abs_apd_pct"):
                 met = row.get(f"{metric}_met")
                 marks.append("worse" if pd.notna(met) and not bool(met) else "")
             classes.append(marks)
@@ -152,7 +154,7 @@ def known_surface_section(frames: Mapping[str, pd.DataFrame]) -> str:
             "nothing trained on a simulator. Marked: a figure that misses its target.</p>"
         )
         parts.append(
-            table(header, body, numeric=[False, False, True, False, True, True, True], cell_classes=classes)
+            table(header, body, numeric=[False, False, True, False, *[True] * 4], cell_classes=classes)
         )
     return "\n".join(parts)
 
