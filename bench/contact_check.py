@@ -86,7 +86,7 @@ def measure(root: Path, settings: ingest.IngestSettings) -> pd.DataFrame:
         for entry in kept:
             try:
                 _, recording, check = ingest.read_push(entry, objects, frictions, settings)
-            except ingest._Skip:
+            except ingest.FileSkipped:
                 continue
             row = {"name": entry.name, "surface": surface, "shape": shape, "status": check["status"]}
             row |= {"contact_level_n": check["contact_level_n"], "lost": check["contact_lost_fraction"]}

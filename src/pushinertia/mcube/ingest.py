@@ -225,7 +225,9 @@ def force_along_motion_n(recording: dict) -> float:
 # ----------------------------------------------------------------------------- one file
 
 
-class _Skip(Exception):
+class FileSkipped(Exception):
+    """A file the ingest cannot turn into a push: its skip category (a store status) and reason."""
+
     def __init__(self, category: str, reason: str):
         super().__init__(reason)
         self.category, self.reason = category, reason
@@ -286,41 +288,43 @@ def _empty_recording() -> dict[str, np.ndarray]:
 
 
 def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
-    """(store row without push_id and dataset, recording, check) of one file, or raises _Skip.
+    """(store row without push_id and dataset, recording, check) of one file, or raises FileSkipped.
 
     check: status, gap_m, force_along_n, flips, reason (see CHECK_COLUMNS).
     """
     if entry.error:
-        raise _Skip("unreadable", f"{entry.label}: {entry.error}")
+        raise FileSkipped("unreadable", f"{entry.label}: {entry.error}")
     try:
         info = parse_name(entry.label)
     except MCubeFormatError as err:
-        raise _Skip("malformed_name", str(err)) from None
+        raise FileSkipped("malformed_name", str(err)) from None
     if (info["surface"], info["shape"]) != (entry.surface, entry.shape):
-        raise _Skip(
+        raise FileSkipped(
             "misplaced",
             f"{entry.label}: the name says {info['surface']}/{info['shape']} but the file lies under "
             f"{entry.surface}/{entry.shape}",
         )
     if info["shape"] not in objects or info["surface"] not in frictions:
-        raise _Skip("unknown_object", f"{entry.label}: no table row for {info['shape']} / {info['surface']}")
+        raise FileSkipped(
+            "unknown_object", f"{entry.label}: no table row for {info['shape']} / {info['surface']}"
+        )
     spec = objects[info["shape"]]
     if info["side"] >= geo.side_count(spec):
-        raise _Skip(
+        raise FileSkipped(
             "malformed_name",
             f"{entry.label}: side {info['side']} but {spec.shape} has sides 0..{geo.side_count(spec) - 1}",
         )
     if is_accelerating(info) and settings.constant_speed_only:
-        raise _Skip(
+        raise FileSkipped(
             "accelerating",
             f"{entry.label}: accelerating push (a={info['acc_mmps2']:.0f}, v={info['speed_mmps']:.0f})",
         )
     try:
         streams, flips = read_streams(entry, info["speed_mmps"])
     except MCubeFormatError as err:
-        raise _Skip("unreadable", str(err)) from None
+        raise FileSkipped("unreadable", str(err)) from None
     except TrackerJump as err:
-        raise _Skip("tracker_jump", f"{entry.label}: {err}") from None
+        raise FileSkipped("tracker_jump", f"{entry.label}: {err}") from None
     row = _row(entry, info, spec, frictions[info["surface"]])
     rest = ft_rest(streams, row["face_angle_rad"])
     repeats = ft_repeat_fraction(streams["ft_wrench"])
@@ -515,7 +519,7 @@ def build_group(
     for rank, entry in enumerate(kept):
         try:
             row, recording, check = read_push(entry, objects, frictions, settings)
-        except _Skip as skip:
+        except FileSkipped as skip:
             skipped.append((entry.label, surface, shape, skip.category, skip.reason))
             continue
         row["push_id"] = group * GROUP_ID_STRIDE + rank
