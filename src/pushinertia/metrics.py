@@ -139,7 +139,7 @@ def domain_flags(predictions: pd.DataFrame) -> pd.Series | None:
 
 
 def flagged_summary(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
-    """Per group of `by` (at least one column) and parameter, as summarize's rows: flagged_pct,
+    """Per group of `by` (no column: the whole frame) and parameter, as summarize's rows: flagged_pct,
     the share (%) of its pushes flagged out of domain (domain_flags), and
     coverage_unflagged_pct, the intervals' coverage over the others (NaN where every push is
     flagged); both NaN for a frame without the flag."""

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from pushinertia.metrics import METHOD_PARAMETERS, chance_band, domain_flags, summarize
+from pushinertia.metrics import METHOD_PARAMETERS, chance_band, flagged_summary, summarize
 
 #: the columns of the sim → real check, also when no real set was run
 COLUMNS = [
@@ -45,13 +45,6 @@ def usable_files(status: pd.DataFrame, skipped: pd.DataFrame) -> tuple[int, int]
     n_store = int(status["n_pushes"].sum())
     n_ok = int(status.loc[status["status"] == "ok", "n_pushes"].sum())
     return n_store + int(skipped["n_files"].sum()) if len(skipped) else n_store, n_ok
-
-
-def _unflagged_coverage(frame: pd.DataFrame, flags: pd.Series | None) -> pd.Series:
-    """coverage_pct per parameter over the pushes the flag leaves (empty: none, or no flag)."""
-    if flags is None or flags.all():
-        return pd.Series(dtype=float)
-    return summarize(frame[~flags.to_numpy()], by=[]).set_index("parameter")["coverage_pct"]
 
 
 def _target_of(targets: pd.DataFrame, parameter: str) -> list[dict]:
@@ -109,12 +102,11 @@ def sim_to_real(
     for frame, label in zip(predictions, labels, strict=True):
         n_files, n_usable = files[label["tests_on"]]
         summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
-        flags = domain_flags(frame) if len(frame) else None
-        unflagged = _unflagged_coverage(frame, flags)
+        domain = flagged_summary(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
         for parameter in METHOD_PARAMETERS:
             base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}
-            base["flagged_pct"] = 100.0 * flags.mean() if flags is not None else np.nan
-            base["coverage_unflagged_pct"] = unflagged.get(parameter, np.nan)
+            for column in ("flagged_pct", "coverage_unflagged_pct"):
+                base[column] = domain[column].get(parameter, np.nan) if len(domain) else np.nan
             if parameter in summary.index:
                 stats = summary.loc[parameter]
                 base |= {
