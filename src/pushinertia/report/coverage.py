@@ -201,7 +201,8 @@ def level_coverage(frame: pd.DataFrame) -> str:
     counting the levels that meet their target."""
     if not len(frame):
         return ""
-    judged = {(r.dataset, r.protocol, r.held_out): r for r in judged_levels(frame).itertuples(index=False)}
+    levels = judged_levels(frame)
+    judged = {(r.dataset, r.protocol, r.held_out): r for r in levels.itertuples(index=False)}
     blocks = []
     for (dataset, protocol), part in frame.groupby(["dataset", "protocol"], sort=False):
         name, unit = LEVEL_NAMES.get(protocol, ("level", ""))
@@ -260,16 +261,15 @@ def level_coverage(frame: pd.DataFrame) -> str:
         "mass levels is one object), can be covered far less than the nominal share."
         + sentence
         + " "
-        + level_targets_text(frame)
+        + level_targets_text(frame, levels)
         + "</p>"
         + "".join(blocks)
     )
 
 
-def level_targets_text(frame: pd.DataFrame) -> str:
-    """The per-level target and how many levels meet it (checks.coverage.judged_levels), "" where
-    none is judged."""
-    levels = judged_levels(frame)
+def level_targets_text(frame: pd.DataFrame, levels: pd.DataFrame) -> str:
+    """The per-level target and how many of the levels judged in `frame` meet it (levels:
+    checks.coverage.judged_levels of it), "" where none is judged."""
     if not len(levels):
         return ""
     floor = frame["target_min"].dropna()
