@@ -250,6 +250,8 @@ def test_predict_with_the_surfaces_friction_adds_the_known_surface_estimates(mod
         assert row["surface_friction"] == 0.4
         assert row["surface_mass_kg"] == pytest.approx(2.0, rel=0.05)
         assert row["surface_limit_mass_kg"] == pytest.approx(2.0, rel=0.05)
+        # the push turns the cube: f_max also counts the friction resisting the turn
+        assert abs(row["surface_limit_mass_kg"] - 2.0) < abs(row["surface_mass_kg"] - 2.0)
     assert cli.main(base) == 0
     assert "surface_mass_kg" not in json.loads(capsys.readouterr().out)[0]
 
