@@ -31,7 +31,7 @@ def _label(trains_on: str, configuration: str) -> dict:
     return {"tests_on": "real", "trains_on": trains_on, "configuration": configuration, "noise_level": 0.05}
 
 
-def _check(frames_labels, files=(58, 41)) -> pd.DataFrame:
+def _check(frames_labels, files=(58, 41, 0)) -> pd.DataFrame:
     frames, labels = zip(*frames_labels, strict=True)
     return transfer.sim_to_real(list(frames), list(labels), {"real": files}, TARGETS, 0.9)
 
@@ -39,8 +39,30 @@ def _check(frames_labels, files=(58, 41)) -> pd.DataFrame:
 def test_usable_files_counts_every_file_the_reader_found_stored_or_skipped():
     status = pd.DataFrame({"status": ["ok", "force_sign", "no_contact"], "n_pushes": [41, 11, 3]})
     skipped = pd.DataFrame({"category": ["accelerating"], "n_files": [3]})
-    assert transfer.usable_files(status, skipped) == (58, 41)
-    assert transfer.usable_files(status, skipped[:0]) == (55, 41)
+    assert transfer.usable_files(status, skipped) == (58, 41, 0)
+    assert transfer.usable_files(status, skipped[:0]) == (55, 41, 0)
+    evidence = pd.DataFrame({"status": ["force_sign"] * 11 + ["no_contact"] * 3})
+    evidence["justified"] = [True] * 9 + [False] * 5
+    assert transfer.usable_files(status, skipped, evidence) == (58, 41, 9)
+    with pytest.raises(ValueError, match="justified rejections"):
+        transfer.usable_files(status, skipped, pd.DataFrame({"justified": [True] * 20}))
+
+
+def test_the_files_target_counts_justified_rejections_and_reports_the_usable_share_beside():
+    label = _label("mcube", "model")
+    # 41 usable + 12 justified of 58: 91.4 % against the 90 % target, 70.7 % usable alone
+    check = _check([(_predictions(41, 0.1, cover=True), label)], files=(58, 41, 12))
+    files = check[check["parameter"] == "files"].iloc[0]
+    assert files["metric"] == "usable_or_justified_pct" and files["target_min"] == 90.0
+    assert files["measured"] == pytest.approx(100 * 53 / 58) and files["met"]
+    assert files["usable_pct"] == pytest.approx(100 * 41 / 58) and files["n_justified"] == 12
+    # one justified rejection fewer: 89.7 %, missed
+    short = _check([(_predictions(41, 0.1, cover=True), label)], files=(58, 41, 11))
+    assert not short[short["parameter"] == "files"]["met"].iloc[0]
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    html = transfer_section(check, paper, {"model": "configured model"}, set(), 0.9)
+    assert "41 of 58 real files usable (71 %) and 12 rejection(s) justified" in html
+    assert "91 % usable or justified, target ≥ 90 % (met" in html
 
 
 def test_each_parameter_is_held_to_its_target_and_the_intervals_to_the_coverage_band():
@@ -60,13 +82,13 @@ def test_each_parameter_is_held_to_its_target_and_the_intervals_to_the_coverage_
 
 
 def test_a_heavy_estimate_misses_and_the_files_row_states_the_usable_share():
-    check = _check([(_predictions(41, 0.5, cover=False), _label("mcube", "model"))], files=(58, 41))
+    check = _check([(_predictions(41, 0.5, cover=False), _label("mcube", "model"))], files=(58, 41, 0))
     mass = check[(check["parameter"] == "mass") & (check["metric"] == "mean_abs_apd_pct")].iloc[0]
     assert mass["measured"] == pytest.approx(200 * 0.5 / 2.5) and not mass["met"]
     files = check[check["parameter"] == "files"].iloc[0]
     assert files["measured"] == pytest.approx(100 * 41 / 58) and not files["met"]
     assert files["target_min"] == 90.0 and "usable" in files["source"]
-    enough = _check([(_predictions(41, 0.5, cover=False), _label("mcube", "model"))], files=(44, 41))
+    enough = _check([(_predictions(41, 0.5, cover=False), _label("mcube", "model"))], files=(44, 41, 0))
     assert enough[enough["parameter"] == "files"]["met"].iloc[0]
 
 

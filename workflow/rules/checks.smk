@@ -174,6 +174,7 @@ rule sim_to_real:
         predictions=sim_to_real_predictions(),
         status=expand("results/{dataset}/status.csv", dataset=TESTED_ONLY),
         skipped=expand("results/{dataset}/skipped_counts.csv", dataset=TESTED_ONLY),
+        evidence=expand("results/{dataset}/evidence.csv", dataset=TESTED_ONLY),
         targets="resources/transfer_targets.csv",
     output:
         report(

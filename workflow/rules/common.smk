@@ -1035,6 +1035,11 @@ def known_surface_checks():
     return [f"results/checks/{d}_known_surface.csv" for d in TESTED_ONLY]
 
 
+def evidence_files():
+    """Each real test set's rejection evidence (rule mcube_evidence), by dataset."""
+    return {d: f"results/{d}/evidence.csv" for d in TESTED_ONLY}
+
+
 def sim_to_real_check():
     """The sim → real check's table, where the run tests on real recordings."""
     return "results/checks/sim_to_real.csv" if REAL_CROSS else None
@@ -1075,6 +1080,7 @@ def report_inputs():
         "checks": check_files(),
         "sim_to_real": sim_to_real_check(),
         "known_surface": known_surface_checks(),
+        "evidence": evidence_files(),
         "mcube_self_check": f"results/{mcube}/self_check.csv" if mcube else None,
         "mcube_ingest": f"results/checks/{mcube}_ingest.csv" if mcube else None,
         "simulated": bool(SIMULATED),
@@ -1098,7 +1104,7 @@ def report_input_files(wildcards):
     files += [entry["path"] for entry in inputs["tables"] + inputs["comparisons"]]
     files += list(inputs["figures"].values()) + list(inputs["extra"].values())
     files += list(inputs["checks"].values())
-    files += inputs["known_surface"]
+    files += inputs["known_surface"] + list(inputs["evidence"].values())
     files += [
         inputs[name]
         for name in ("sim_to_real", "mcube_self_check", "mcube_ingest", "engine_checks")

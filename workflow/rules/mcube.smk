@@ -100,3 +100,35 @@ rule mcube_merge:
         dataset=mset_name,
     script:
         "../scripts/mcube_merge.py"
+
+
+# each file the reader rejected, its reason corroborated from the raw file by another measured
+# quantity (mcube.evidence); requested for the real copies only (the sim → real files target),
+# a stand-in's rejections being the simulator's
+rule mcube_evidence:
+    input:
+        unpack(mcube_ingest_input),
+        checks="results/{mset}/checks.csv",
+        skipped="results/{mset}/skipped.csv",
+    output:
+        report(
+            "results/{mset}/evidence.csv",
+            caption="../report/evidence.rst",
+            category="Dataset",
+            labels={"dataset": "{mset}", "table": "rejection evidence"},
+        ),
+    log:
+        "results/logs/mcube_evidence/{mset}.log",
+    benchmark:
+        "results/benchmarks/mcube_evidence/{mset}.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    params:
+        root=mcube_root_of,
+        settings=mcube_ingest_settings(),
+    script:
+        "../scripts/mcube_evidence.py"

@@ -11,6 +11,7 @@ if __name__ == "__main__":
         tests_on=list(snakemake.params.tests_on),
         status_csvs=list(snakemake.input.status),
         skipped_csvs=list(snakemake.input.skipped),
+        evidence_csvs=list(snakemake.input.evidence),
         targets_csv=snakemake.input.targets,
         coverage=snakemake.params.coverage,
         out_csv=snakemake.output[0],

@@ -18,6 +18,8 @@ COLUMNS = [
     "parameter",
     "n_files",
     "n_usable",
+    "n_justified",
+    "usable_pct",
     "n_test",
     "mean_abs_apd_pct",
     "std_abs_apd_pct",
@@ -38,13 +40,20 @@ COLUMNS = [
 ]
 
 
-def usable_files(status: pd.DataFrame, skipped: pd.DataFrame) -> tuple[int, int]:
-    """(files found, files usable) of one M-Cube-format dataset: its push status counts (every
-    file written to the store, usable or with the status that excludes it) plus the files the
-    reader skipped before the store (skipped_counts)."""
+def usable_files(
+    status: pd.DataFrame, skipped: pd.DataFrame, evidence: pd.DataFrame | None = None
+) -> tuple[int, int, int]:
+    """(files found, files usable, rejections justified) of one M-Cube-format dataset: its push
+    status counts (every file written to the store, usable or with the status that excludes it)
+    plus the files the reader skipped before the store (skipped_counts); and the rejected files
+    whose reason the data corroborate (mcube.evidence: its justified column; none without it)."""
     n_store = int(status["n_pushes"].sum())
     n_ok = int(status.loc[status["status"] == "ok", "n_pushes"].sum())
-    return n_store + int(skipped["n_files"].sum()) if len(skipped) else n_store, n_ok
+    n_files = n_store + int(skipped["n_files"].sum()) if len(skipped) else n_store
+    n_justified = int(evidence["justified"].astype(bool).sum()) if evidence is not None else 0
+    if n_justified > n_files - n_ok:
+        raise ValueError(f"{n_justified} justified rejections but only {n_files - n_ok} rejected files")
+    return n_files, n_ok, n_justified
 
 
 def _target_of(targets: pd.DataFrame, parameter: str) -> list[dict]:
@@ -82,11 +91,12 @@ def sim_to_real(
 
     predictions : rule cross_test's frames, one per (cross-test, configuration, noise level).
     labels : per frame its tests_on, trains_on, configuration and noise_level.
-    files : test set -> usable_files of it.
+    files : test set -> usable_files of it (found, usable, rejections justified).
     targets : resources/transfer_targets.csv, its rows of check sim_to_real (parameter or "*",
         metric, target, target_min, source): a metric of this table (mean_abs_apd_pct, mae,
-        coverage_pct) or usable_pct (parameter "files", the share of the test set's files
-        that were usable).
+        coverage_pct) or, for parameter "files", usable_or_justified_pct (the share of the test
+        set's files usable or rejected for a reason the data corroborate) or usable_pct (usable
+        only); each files row reports both shares.
     coverage : the intervals' nominal coverage, a fraction: each row's chance band
         (metrics.chance_band of its test pushes) says how far chance alone moves coverage.
 
@@ -95,16 +105,17 @@ def sim_to_real(
     coverage over the others; the targets count every usable push, flagged or not.
 
     One row per (frame, parameter), and per target that applies to it (none: NaN target,
-    met NaN); the files' target (usable_pct) is a row with parameter "files".
+    met NaN); the files' target is a row with parameter "files".
     """
     targets = targets[targets["check"] == "sim_to_real"]
     rows = []
     for frame, label in zip(predictions, labels, strict=True):
-        n_files, n_usable = files[label["tests_on"]]
+        n_files, n_usable, n_justified = files[label["tests_on"]]
         summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
         domain = flagged_summary(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
         for parameter in METHOD_PARAMETERS:
             base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}
+            base["n_justified"] = n_justified
             for column in ("flagged_pct", "coverage_unflagged_pct"):
                 base[column] = domain[column].get(parameter, np.nan) if len(domain) else np.nan
             if parameter in summary.index:
@@ -123,11 +134,15 @@ def sim_to_real(
             checks = _target_of(targets, parameter)
             rows += [base | _verdict(base, t) for t in checks]
             rows += [] if checks else [base]
-        share = 100.0 * n_usable / n_files if n_files else np.nan
+        shares = {
+            "usable_pct": 100.0 * n_usable / n_files if n_files else np.nan,
+            "usable_or_justified_pct": 100.0 * (n_usable + n_justified) / n_files if n_files else np.nan,
+        }
         for target in targets[targets["parameter"] == "files"].to_dict("records"):
             rows.append(
                 {**label, "parameter": "files", "n_files": n_files, "n_usable": n_usable}
-                | _verdict({"usable_pct": share}, target)
+                | {"n_justified": n_justified, "usable_pct": shares["usable_pct"]}
+                | _verdict(shares, target)
             )
     out = pd.DataFrame(rows)
     for column in COLUMNS:

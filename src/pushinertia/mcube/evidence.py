@@ -242,7 +242,8 @@ def _text(status: str, n: dict) -> str:
     """The evidence in words, with its numbers."""
     if status == "ft_frozen":
         return (
-            f"the F/T holds one reading in {n['held_share']:.0%} of its samples over {n['held_span_s']:.2f} s "
+            f"the F/T holds one reading in {n['held_share']:.0%} of its samples over "
+            f"{n['held_span_s']:.2f} s "
             f"({n['n_readings']} distinct readings) while the plate moves {n['plate_motion_mm']:.1f} mm "
             f"and the rod {n['rod_travel_mm']:.1f} mm"
         )

@@ -61,6 +61,8 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
         checks : name -> CSV of the check rules (CHECKS).
         sim_to_real : the sim → real check (real recordings no model trained on), or None.
         known_surface : each real test set's known-surface table (rule known_surface).
+        evidence : each real test set's rejected files with the evidence for each (rule
+            mcube_evidence), by dataset.
         mcube_self_check, mcube_ingest : the M-Cube ingest's self-check and its totals and
             rate (the ingest_summary check), or None.
         engine_checks : both engines against the quasi-static model, or None.
@@ -159,7 +161,8 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
     body.append(comparisons_section(comparisons, labels, draws, nominal))
     body.append(cv_section(checks["cv"], labels))
     frames = {entry["heading"]: frame for entry, frame in tables}
-    body.append(data_section(list(inputs.get("notes", [])), statuses, frames))
+    evidence = {name: pd.read_csv(path) for name, path in inputs.get("evidence", {}).items()}
+    body.append(data_section(list(inputs.get("notes", [])), statuses, frames, evidence))
     body.append(physics_section(_read(inputs.get("engine_checks")), facts["engine"]))
     body.append(mcube_section(_read(inputs.get("mcube_self_check")), _read(inputs.get("mcube_ingest"))))
     extra = {heading: pd.read_csv(path) for heading, path in inputs.get("extra", {}).items()}

@@ -4,6 +4,7 @@ self-check, further tables, figures, run health, the configuration and the softw
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -71,12 +72,45 @@ def _test_sizes(dataset, tables: dict[str, pd.DataFrame], n_ok: int | None) -> s
     return table(header, body, numeric=[False, True, True, True])
 
 
-def data_section(notes: list[str], statuses: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> str:
+def data_section(
+    notes: list[str],
+    statuses: pd.DataFrame,
+    tables: dict[str, pd.DataFrame],
+    evidence: Mapping[str, pd.DataFrame] | None = None,
+) -> str:
+    """The data used and excluded; evidence: per real dataset its rejected files with the
+    evidence for each reason (rule mcube_evidence)."""
     data = ['<h2 id="data">Data: pushes used and excluded</h2>']
     if notes:
         data.append("<ul>" + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>")
     data.append(overview(statuses, tables))
+    for dataset, frame in (evidence or {}).items():
+        data.append(rejection_evidence(dataset, frame))
     return "\n".join(data)
+
+
+def rejection_evidence(dataset: str, frame: pd.DataFrame) -> str:
+    """One dataset's rejected files: status, whether the data corroborate it, and the evidence."""
+    parts = [f"<h3>Rejected files of {esc(dataset)} and the evidence for each</h3>"]
+    if not len(frame):
+        return parts[0] + "<p>No file was rejected.</p>"
+    justified = frame["justified"].astype(bool)
+    counts = ", ".join(
+        f"{status}: {int(group['justified'].astype(bool).sum())} of {len(group)}"
+        for status, group in frame.groupby("status", sort=True)
+    )
+    parts.append(
+        f"<p>{esc(f'{int(justified.sum())} of {len(frame)} rejections justified ({counts})')}: each "
+        "reason measured again from the raw file by another quantity than the reader's rule "
+        "(pushinertia.mcube.evidence); a status with no corroboration is not justified.</p>"
+    )
+    body = [
+        [Path(str(r["path"])).name, str(r["status"]), "yes" if r["justified"] else "no", str(r["evidence"])]
+        for r in frame.to_dict("records")
+    ]
+    classes = [["", "", "" if r["justified"] else "worse", ""] for r in frame.to_dict("records")]
+    parts.append(table(["file", "status", "justified", "evidence"], body, cell_classes=classes))
+    return "\n".join(parts)
 
 
 def mcube_section(checks: pd.DataFrame | None, summary: pd.DataFrame | None) -> str:

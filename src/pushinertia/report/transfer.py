@@ -86,10 +86,13 @@ def transfer_section(
         usable = ""
         if len(files):
             first = files.iloc[0]
+            justified = int(first["n_justified"]) if pd.notna(first.get("n_justified")) else 0
             usable = (
                 f" {int(first['n_usable'])} of {int(first['n_files'])} real files usable "
-                f"({first['measured']:.0f} %; target ≥ {first['target_min']:.0f} % usable, or each "
-                "rejection justified: the reasons, per status, are under Data: pushes used and excluded)."
+                f"({first['usable_pct']:.0f} %) and {justified} rejection(s) justified by the data: "
+                f"{first['measured']:.0f} % usable or justified, target ≥ {first['target_min']:.0f} % "
+                f"({'met' if bool(first['met']) else 'missed'}; each rejected file's evidence is under "
+                "Data: pushes used and excluded)."
             )
         parts.append(
             f"<h3>Sim → real: {esc(tests_on)}</h3><p>Every estimator trained on simulated pushes predicts "

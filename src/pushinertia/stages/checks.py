@@ -117,15 +117,22 @@ def sim_to_real(
     targets_csv: str,
     coverage: float,
     out_csv: str,
+    evidence_csvs: list[str] | None = None,
 ) -> None:
     """The cross-tests on real recordings against resources/transfer_targets.csv
-    (checks.transfer.sim_to_real); status_csvs, skipped_csvs: the push status and skipped-file
-    counts of each real test set of tests_on, in its order."""
+    (checks.transfer.sim_to_real); status_csvs, skipped_csvs, evidence_csvs: the push status,
+    skipped-file counts and rejection evidence (rule mcube_evidence; none: no rejection counts as
+    justified) of each real test set of tests_on, in its order."""
     from ..checks import transfer
 
+    evidence = [read_csv(p, "rejection evidence") for p in evidence_csvs] if evidence_csvs else None
     files = {
-        name: transfer.usable_files(read_csv(status, "push status"), read_csv(skipped, "skipped files"))
-        for name, status, skipped in zip(tests_on, status_csvs, skipped_csvs, strict=True)
+        name: transfer.usable_files(
+            read_csv(status, "push status"),
+            read_csv(skipped, "skipped files"),
+            evidence[k] if evidence is not None else None,
+        )
+        for k, (name, status, skipped) in enumerate(zip(tests_on, status_csvs, skipped_csvs, strict=True))
     }
     frames = [read_csv(p, "cross-test predictions") for p in prediction_csvs]
     out = transfer.sim_to_real(

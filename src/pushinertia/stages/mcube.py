@@ -84,6 +84,32 @@ def mcube_ingest_shard(
         )
 
 
+def mcube_evidence(
+    root: str,
+    checks_csv: str,
+    skipped_csv: str,
+    objects_csv: str,
+    surfaces_csv: str,
+    settings: dict,
+    out_csv: str,
+) -> None:
+    """The evidence for each file of an M-Cube copy the ingest rejected (mcube.evidence), read
+    again from the raw files at root; settings: the ingest's (IngestSettings keys)."""
+    from ..mcube import evidence
+
+    out = evidence.corroborate_files(
+        root,
+        read_csv(checks_csv, "M-Cube checks"),
+        read_csv(skipped_csv, "M-Cube skipped files"),
+        mcube_ingest.IngestSettings(**settings),
+        objects_csv,
+        surfaces_csv,
+    )
+    out.to_csv(out_csv, index=False)
+    for status, group in out.groupby("status"):
+        log.info("%s: %d of %d rejection(s) justified", status, int(group["justified"].sum()), len(group))
+
+
 def mcube_merge(
     root: str,
     shards: dict[str, list[str]],
