@@ -17,6 +17,7 @@ import pytest
 from pushinertia import signals, store
 from pushinertia.feature_sets import physics_features, physics_names
 from pushinertia.mcube import GROUPS, IngestSettings, build_group, ingest, load_surfaces
+from pushinertia.mcube import evidence as ev
 from pushinertia.mcube import streams as st
 from pushinertia.mcube.files import find_push_files, read_push_file
 from pushinertia.mcube.protocol import parse_name
@@ -49,6 +50,88 @@ def test_every_real_file_gets_its_recorded_status_and_reason(sample):
         assert (row.status == "ok") == (row.why == ""), (
             f"{row.file}: a rejection says why, an ok file nothing"
         )
+
+
+#: the evidence column each status's record value is, and its scale to the record's unit
+MEASURES = {
+    "plate_motion_mm": ("plate_motion_mm", 1.0),
+    "rest_before_onset_ms": ("rest_before_onset_s", 1000.0),
+    "off_face_pct": ("off_face_fraction", 100.0),
+}
+#: the record's tolerance per measure: tracker and F/T noise move them little; a changed
+#: definition moves them more
+TOLERANCES = {"plate_motion_mm": 0.5, "rest_before_onset_ms": 2.0, "off_face_pct": 3.0}
+
+
+@pytest.fixture(scope="module")
+def evidence(sample):
+    """The evidence of every rejected real file (mcube.evidence), read again from the raw files."""
+    _, checks = sample
+    skipped = pd.DataFrame(columns=ingest.SKIP_COLUMNS)
+    out = ev.corroborate_files(ROOT, checks.drop(columns="file"), skipped, IngestSettings())
+    return out.assign(file=out["path"].map(lambda p: PurePath(p).name)).set_index("file")
+
+
+def test_every_real_rejection_has_its_recorded_evidence(sample, evidence):
+    _, checks = sample
+    record = pd.read_csv(RECORD, comment="#", keep_default_na=False)
+    rejected = record[record["status"] != "ok"]
+    assert sorted(evidence.index) == sorted(rejected["file"])  # every rejection, only those
+    for row in rejected.itertuples():
+        got = evidence.loc[row.file]
+        assert got["status"] == row.status, row.file
+        assert str(bool(got["justified"])) == row.justified, (row.file, got["evidence"])
+        column, scale = MEASURES[row.measure]
+        assert scale * got[column] == pytest.approx(float(row.value), abs=TOLERANCES[row.measure]), row.file
+
+
+def test_a_frozen_ft_holds_one_reading_while_the_plate_moves(evidence):
+    """A live F/T cannot read one constant wrench while the rod drives a sliding plate: in every
+    ft_frozen file one reading fills >= 99 % of its span while the plate moves millimetres (a
+    point of its outline; the tracker's noise is a tenth of a millimetre)."""
+    frozen = evidence[evidence["status"] == "ft_frozen"]
+    assert len(frozen) == 14
+    assert (frozen["held_share"] >= 0.98).all() and (frozen["n_readings"] <= 4).all()
+    assert (frozen["plate_motion_mm"] > 4.0).all() and (frozen["rod_travel_mm"] > 45.0).all()
+
+
+def test_a_push_without_a_rest_could_carry_an_offset_near_its_friction_force(evidence):
+    """The F/T sees no rest before the rod's speed onset, and the same set's rests show offsets
+    (1.6-1.7 N, the sensor's) of the order of μMg (2.1 N for rect1 on plywood): a mass read from
+    such a push's steady force could be off by most of itself."""
+    no_rest = evidence[evidence["status"] == "no_rest"]
+    assert len(no_rest) == 10
+    assert (no_rest["rest_before_onset_s"] < IngestSettings().ft_offset_min_rest_s).all()
+    share = no_rest["set_offset_n"] / no_rest["friction_force_n"]
+    assert (share > 0.5).all() and (share < 1.0).all()
+
+
+def test_a_lost_contact_is_the_rod_leaving_the_plates_outline_while_it_moves_on(evidence):
+    """Kinematics only (tracked poses and the outline): in each lost_contact file the rod's centre
+    leaves the outline by centimetres for a fifth to a third of the push proper, and the plate
+    travels a fraction of the rod's path."""
+    lost = evidence[evidence["status"] == "lost_contact"]
+    assert len(lost) == 4 and lost["justified"].all()
+    assert (lost["off_face_fraction"] > 0.1).all() and (lost["max_face_gap_mm"] > 10.0).all()
+    assert (lost["plate_travel_mm"] < 0.25 * lost["rod_travel_mm"]).all()
+
+
+def test_the_rod_stays_on_the_outline_in_every_usable_real_push(sample):
+    """The evidence's contact measure agrees with the reader on the pushes it kept: the rod's
+    centre is never farther than the first-contact tolerance from the outline in the push proper
+    (so a lost_contact corroboration is no artefact of the outline or the frames)."""
+    _, checks = sample
+    objects = ingest.geo.load_objects()
+    settings = IngestSettings()
+    for check in checks[checks["status"] == "ok"].itertuples():
+        entry = next(e for e in find_push_files(ROOT, [check.surface], [check.shape]) if e.name == check.file)
+        streams, _ = ingest.read_streams(entry, parse_name(entry.label)["speed_mmps"])
+        full, _ = st.resample(streams, settings.rate_hz)
+        phase = st.push_phase(full["tip_x_m"], full["tip_y_m"])
+        recording = {k: v[phase] for k, v in full.items()}
+        contact = ev.contact_evidence(recording, ingest.geo.outline(objects[check.shape]), settings)
+        assert contact["off_face_fraction"] == 0.0 and not contact["justified"], check.file
+        assert contact["max_face_gap_mm"] < 2.0, check.file
 
 
 def test_the_rod_starts_at_the_named_contact_on_real_files(sample):
