@@ -722,3 +722,23 @@ def test_the_paper_splits_coverage_is_pooled_over_its_extreme_and_other_mass_lev
     assert "10.0" not in pooled  # the best configuration's only
     assert "Coverage on the paper split by mass level" not in section(4)  # too few levels for 4 + 4
     assert report.coverage.mass_coverage(pd.DataFrame()) == ""
+
+
+def test_the_data_section_lists_each_rejected_file_with_its_evidence_and_marks_the_unjustified():
+    from pushinertia.report.run import data_section
+
+    evidence = pd.DataFrame(
+        {
+            "path": ["r/plywood/rect1/a.json", "r/plywood/rect1/b.json"],
+            "status": ["lost_contact", "contact_gap"],
+            "justified": [True, False],
+            "evidence": ["the rod is off the object's outline in 28% of the push proper", "no corroboration"],
+        }
+    )
+    statuses = pd.DataFrame({"dataset": ["real"], "status": ["ok"], "n_pushes": [3]})
+    html = data_section([], statuses, {}, {"real": evidence})
+    assert "1 of 2 rejections justified (contact_gap: 0 of 1, lost_contact: 1 of 1)" in html
+    assert "a.json" in html and "off the object&#x27;s outline in 28%" in html
+    row = html[html.index("b.json") : html.index("</tr>", html.index("b.json"))]
+    assert 'class="worse">no<' in row  # not justified: marked
+    assert "No file was rejected" in data_section([], statuses, {}, {"real": evidence[:0]})

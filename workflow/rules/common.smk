@@ -788,6 +788,7 @@ def benchmark_files():
             files += _benchmarks("mcube_synthesize", mset=mset)
         files += mcube_ingest_benchmarks(mset)
         files += _benchmarks("mcube_merge", mset=mset)
+    files += _benchmarks("mcube_evidence", mset=TESTED_ONLY)
     for cross in CROSS:
         for variant, noise in cross_entries(cross):
             files += _benchmarks(
