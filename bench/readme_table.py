@@ -118,6 +118,8 @@ def transfer_table(results: Path) -> list[str]:
         by = rows.set_index(["configuration", "parameter"])
         cells = [_cell([by[column].get((c, p)) for c in CONFIGURATIONS]) for p, column, _ in TRANSFER_COLUMNS]
         usable = f"{int(rows['n_test'].max())} of {int(rows['n_files'].max())} files"
+        justified = rows["n_justified"].max() if "n_justified" in rows else float("nan")
+        usable += f", {int(justified)} rejections justified" if pd.notna(justified) else ""
         lines.append(f"| {tests_on} ({usable}) | {_label(results, trains_on)} | " + " | ".join(cells) + " |")
     return lines
 

@@ -199,6 +199,7 @@ def test_the_readme_block_opens_with_sim_to_real_where_the_run_tested_on_real_re
                     "parameter": parameter,
                     "n_test": 41,
                     "n_files": 58,
+                    "n_justified": 12,
                     column: value,
                 }
             )
@@ -218,7 +219,7 @@ def test_the_readme_block_opens_with_sim_to_real_where_the_run_tested_on_real_re
     text = "\n".join(lines)
     assert (
         text.startswith("**Sim → real**")
-        and "| real (41 of 58 files) | sim | 50.00 / 20.00 / 22.00 |" in text
+        and "| real (41 of 58 files, 12 rejections justified) | sim | 50.00 / 20.00 / 22.00 |" in text
     )
     assert "| 6.00 / 6.00 / 6.00 |" in text
     assert text.index("Sim → real") < text.index("| sim | paper |")
