@@ -4,8 +4,9 @@ read the way its authors recorded them, into the push store.
 Modules, in the data's order: `protocol` (how the pushes were run and named, the shards),
 `geometry` (the plates' outlines and where a push touches them), `files` (finding and reading
 the raw files), `streams` (sign conventions, cleaning, tracker flips, resampling, push phase),
-`ingest` (one shard or a whole copy -> a push store, with its self-check) and `standin` (a
-simulated copy in the dataset's format, for a machine without the real one).
+`ingest` (one shard or a whole copy -> a push store, with its self-check), `evidence` (each
+rejected file's reason corroborated by another measured quantity) and `standin` (a simulated
+copy in the dataset's format, for a machine without the real one).
 """
 
 from .files import PushFile, deduplicate, find_push_files, read_push_file
