@@ -40,6 +40,7 @@ from .protocol import MCubeFormatError, parse_name
 from .streams import (
     MOVING_M,
     MOVING_SHARE,
+    StreamTooShort,
     TrackerJump,
     ft_rest,
     held_samples,
@@ -109,6 +110,8 @@ def frozen_evidence(streams: dict[str, np.ndarray], outline: np.ndarray) -> dict
     the outline from its place at the span's start, tracked pose), rod_travel_mm, justified.
     """
     ft, obj, tip = streams["ft_wrench"], streams["object_pose"], streams["tip_pose"]
+    if not len(ft):
+        return {"held_share": 0.0, "n_readings": 0, "justified": False}
     values, inverse, counts = np.unique(ft[:, 1:], axis=0, return_inverse=True, return_counts=True)
     held = np.flatnonzero(inverse.ravel() == int(np.argmax(counts)))
     t0, t1 = float(ft[held[0], 0]), float(ft[held[-1], 0])
@@ -176,7 +179,11 @@ def no_rest_evidence(
 
 
 def _push(streams: dict[str, np.ndarray], rate_hz: float) -> dict[str, np.ndarray] | None:
-    full, _ = resample(streams, rate_hz)
+    """The push phase of the streams resampled at rate_hz; None without one."""
+    try:
+        full, _ = resample(streams, rate_hz)
+    except StreamTooShort:
+        return None
     phase = push_phase(full["tip_x_m"], full["tip_y_m"])
     return None if phase is None else {k: v[phase] for k, v in full.items()}
 
@@ -315,7 +322,10 @@ def corroborate(
         else:  # where the rod is, for every rejection: a no_rest push can also have slid off
             numbers |= {k: v for k, v in contact.items() if k != "justified" and k not in numbers}
     justified = bool(numbers.pop("justified", False))
-    text = _text(status, numbers)
+    try:
+        text = _text(status, numbers)
+    except KeyError:  # the streams held too little to measure it (an empty F/T, no push phase)
+        text = f"the evidence for {status} could not be measured from the streams"
     off = numbers.get("off_face_fraction", math.nan)
     if status != "lost_contact" and off > settings.max_contact_loss_fraction:
         text += f"; besides, the rod is off the object's outline in {off:.0%} of the push proper"
