@@ -139,3 +139,11 @@ def test_the_outline_gap_is_zero_at_the_face_and_the_distance_beyond_a_corner():
     assert gap[0] == pytest.approx(0.0, abs=1e-12)  # touching the face
     assert gap[1] == pytest.approx(0.05 - r)  # 30 and 40 mm beyond the corner: 50 mm
     assert gap[2] == pytest.approx(0.05 - r)  # at the centre: 50 mm from every face
+
+
+def test_a_lost_contact_without_a_push_phase_to_measure_is_not_justified(tmp_path):
+    arrays = read_push_file(ROOT / "plywood" / "rect1" / LOST)
+    parked = arrays["tip_pose"].copy()
+    parked[:, 1:] = parked[0, 1:]  # the rod never moves: no push proper to judge the contact in
+    row = _judge(tmp_path, _write(tmp_path, LOST, {**arrays, "tip_pose": parked}), "lost_contact")
+    assert not row["justified"] and "could not be measured" in row["evidence"]
