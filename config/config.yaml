@@ -65,6 +65,9 @@ model:
   interval_coverage: 0.9
   interval_groups: 4
   calibration_folds: null
+  # the folds whose residuals set the model's intervals hold out whole μ ranges: a user's surface
+  # is never one the model trained on (bench/shift_calibration.py; docs/estimator.md)
+  calibration_groups: friction
   min_calibration_pushes: 1000
   noise_draws: 1
   learners:
@@ -90,7 +93,7 @@ compare:
   protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
   heldout_folds: 5
   best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2,
-         noise_draws: 1}
+         noise_draws: 1, calibration_groups: null}
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
   ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]
 

@@ -67,6 +67,9 @@ model:
   interval_coverage: 0.9
   interval_groups: 4
   calibration_folds: null
+  # the folds whose residuals set the model's intervals hold out whole μ ranges: a user's surface
+  # is never one the model trained on (bench/shift_calibration.py; docs/estimator.md)
+  calibration_groups: friction
   min_calibration_pushes: 1000
   noise_draws: 1
   learners:
@@ -88,7 +91,7 @@ compare:
   protocols: [paper, heldout_objects]
   heldout_folds: 2
   best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2,
-         noise_draws: 1}
+         noise_draws: 1, calibration_groups: null}
   learners: [random_forest, lightgbm]
   ablation: [paper72, physics]
 

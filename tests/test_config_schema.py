@@ -77,7 +77,7 @@ def test_schema_enums_name_the_package_registries():
     from pushinertia import registry
     from pushinertia.feature_sets import FEATURE_SETS
     from pushinertia.model import LEARNERS
-    from pushinertia.protocols import PROTOCOLS
+    from pushinertia.protocols import CALIBRATION_GROUPS, PROTOCOLS
 
     text = SCHEMA.read_text()
     assert registry.write_schema_enums(text) == text, "run python -m pushinertia.registry"
@@ -85,6 +85,7 @@ def test_schema_enums_name_the_package_registries():
     assert set(defs["learner"]["enum"]) | set(defs["baseline_learner"]["enum"]) == set(LEARNERS)
     assert defs["feature_set"]["enum"] == list(FEATURE_SETS)
     assert defs["protocol"]["enum"] == list(PROTOCOLS)
+    assert defs["calibration_group"]["enum"] == [*CALIBRATION_GROUPS, None]
     assert load(SCHEMA)["properties"]["compare"]["properties"]["protocols"]["default"] == [
         name for name, p in PROTOCOLS.items() if p.by_default
     ]

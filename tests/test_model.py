@@ -389,3 +389,48 @@ def test_every_learner_says_how_it_fits_the_outputs_and_one_is_the_baseline():
     assert set(kinds.values()) <= {model.JOINT, model.PER_OUTPUT, model.TOGETHER}
     assert kinds["random_forest"] == model.JOINT  # the method's MORRF: one forest of M, Izz, rx, ry
     assert [name for name, learner in model.LEARNERS.items() if learner.baseline] == ["constant"]
+
+
+def _steady_force_problem(seed: int, mu_levels, n: int):
+    """(features, pushes): the steady force μMg and a reading of μ, each 2 % noisy, at the
+    given μ levels; the mass is read only from their ratio (M = F / μg)."""
+    rng = np.random.default_rng(seed)
+    pushes = push_rows(range(1000 * seed, 1000 * seed + n))
+    pushes["mass_kg"] = rng.uniform(0.5, 5.0, n)
+    pushes["friction"] = rng.choice(mu_levels, n)
+    force = pushes["friction"] * pushes["mass_kg"] * 9.81
+    feats = pd.DataFrame(
+        {
+            "push_id": pushes["push_id"].to_numpy(),
+            "f_force": force * (1 + rng.normal(0, 0.02, n)),
+            "f_mu": pushes["friction"] * (1 + rng.normal(0, 0.02, n)),
+        }
+    )
+    return feats, pushes
+
+
+def test_friction_calibration_widens_the_mass_interval_for_a_surface_of_unseen_mu():
+    # a forest reads M = F / μg well on the μ levels it trained on, and a new μ as the nearest
+    # one it knows: random folds' residuals miss that, folds holding out μ ranges measure it
+    feats, pushes = _steady_force_problem(1, [0.2, 0.3, 0.4, 0.5, 0.6], 500)
+    folds = pd.DataFrame({"push_id": pushes["push_id"], "role": "cv", "fold": np.arange(500) % FOLDS})
+    new_feats, new_pushes = _steady_force_problem(2, [0.25, 0.7], 200)  # surfaces it never saw
+    coverage, width = {}, {}
+    for groups in (None, "friction"):
+        bundle, _ = evaluation.train_bundle(
+            feats, pushes, folds, _variant(), 1, 0, 0.9, calibration_groups=groups
+        )
+        preds = evaluation.predict_test(bundle, new_feats, new_pushes, new_pushes["push_id"])
+        inside = (preds["lo_mass"] <= preds["gt_mass"]) & (preds["gt_mass"] <= preds["hi_mass"])
+        coverage[groups], width[groups] = inside.mean(), float(bundle.widths[0, 0])
+    assert width["friction"] > 2 * width[None], width
+    assert coverage["friction"] > coverage[None] + 0.2, coverage
+
+
+def test_a_variant_spec_passes_its_calibration_groups_and_an_older_one_none():
+    from pushinertia.stages.model import _variant as spec_variant
+
+    spec = {"learner": "random_forest", "params": RF, "calibration_folds": None, "noise_draws": 1}
+    assert spec_variant(dict(spec, calibration_groups="friction"))[3] == "friction"
+    variant, _, _, groups = spec_variant(spec)  # a card written before the key
+    assert groups is None and variant == Variant("random_forest", RF)

@@ -306,3 +306,44 @@ def test_group_edges_of_one_repeated_speed_or_a_handful_make_one_group():
     assert len(protocols.group_edges(np.full(500, 0.02), 4)) == 0  # no gap to cut: one group
     assert len(protocols.group_edges([0.01, 0.02, 0.04], 4, min_pushes=1)) == 2
     assert len(protocols.group_edges([np.nan, 0.01, np.inf], 4, min_pushes=1)) == 0
+
+
+@pytest.mark.parametrize("by", ["surface", "object"])
+def test_calibration_folds_hold_out_whole_groups_and_keep_the_test_set(split, pushes, by):
+    paper = _folds(split, pushes, "paper")
+    folds = protocols.group_calibration_folds(paper, pushes, by, seed=1)
+    assert (folds["role"] == paper["role"]).all()
+    test = folds["role"] == "test"
+    assert (folds.loc[test, "fold"] == paper.loc[test, "fold"]).all()
+    cv = folds[~test].merge(pushes[["push_id", by]])
+    assert cv.groupby(by)["fold"].nunique().max() == 1  # no group on both sides of a fold
+    # as many folds as the paper's four (the groups outnumber them)
+    assert cv["fold"].nunique() == paper.loc[~test, "fold"].nunique() == 4
+
+
+def test_friction_calibration_folds_hold_out_contiguous_mu_ranges(split, pushes):
+    paper = _folds(split, pushes, "paper")
+    folds = protocols.group_calibration_folds(paper, pushes, "friction", seed=1)
+    cv = folds[folds["role"] == "cv"].merge(pushes[["push_id", "friction"]])
+    # three μ levels, fewer than the four folds: one level per fold, in the order of μ
+    assert cv.groupby("fold")["friction"].unique().map(list).tolist() == [[0.2], [0.4], [0.6]]
+
+
+def test_friction_bins_of_many_levels_are_contiguous_ranges():
+    rows = push_rows(range(120))
+    rows["friction"] = np.round(np.linspace(0.1, 0.7, 120), 4)  # every push its own μ
+    folds = pd.DataFrame({"push_id": rows["push_id"], "role": "cv", "fold": np.arange(120) % 5})
+    out = protocols.group_calibration_folds(folds, rows, "friction", seed=1).merge(
+        rows[["push_id", "friction"]]
+    )
+    ranges = out.groupby("fold")["friction"].agg(["min", "max", "size"])
+    assert (ranges["max"].to_numpy()[:-1] < ranges["min"].to_numpy()[1:]).all()
+    assert (ranges["size"] == 24).all()
+
+
+def test_calibration_folds_of_one_group_are_the_folds_as_given(split, pushes):
+    paper = _folds(split, pushes, "paper")
+    one = pushes.assign(surface="plywood")
+    assert protocols.group_calibration_folds(paper, one, "surface", seed=1).equals(paper)
+    with pytest.raises(ValueError, match="unknown calibration group 'shape'"):
+        protocols.group_calibration_folds(paper, pushes, "shape", seed=1)

@@ -20,6 +20,7 @@ from .protocols import (
     GROUP_FEATURE,
     assign_groups,
     fold_intervals,
+    group_calibration_folds,
     group_edges,
     group_widths,
     intervals,
@@ -241,6 +242,7 @@ def train_bundle(
     copies: pd.DataFrame | None = None,
     interval_groups: int = 1,
     min_calibration: int = 0,
+    calibration_groups: str | None = None,
 ) -> tuple[Bundle, pd.DataFrame]:
     """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
 
@@ -254,10 +256,17 @@ def train_bundle(
     copies : extra noise draws of the pushes (store_features with draws other than 0, a
         `draw` column), added to every fit beside their push; pushes are validated and
         tested with their own draw only.
+    calibration_groups : None (the folds as given: random under the paper protocol) or a
+        push-table column of protocols.CALIBRATION_GROUPS: the cross-validation's folds then
+        hold out whole groups (protocols.group_calibration_folds), so the residuals that set
+        the intervals are of pushes on a surface, μ or object the fold's model never saw, as a
+        user's are. The final fit is the same either way.
 
     Returns the bundle and the per-fold table (metrics.summarize of each validated fold, with
     the fold's fit time).
     """
+    if calibration_groups:
+        folds = group_calibration_folds(folds, pushes, calibration_groups, seed)
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     extra = _copies(copies, ids, columns)
     cv_folds = np.unique(fold[role == "cv"])

@@ -154,6 +154,43 @@ def protocol_folds(
     return out
 
 
+#: what group_calibration_folds can group the cross-validated pushes by (config
+#: model.calibration_groups): the push-table column each reads (friction in contiguous bins of
+#: its levels)
+CALIBRATION_GROUPS = ("surface", "friction", "object")
+
+
+def group_calibration_folds(folds: pd.DataFrame, pushes: pd.DataFrame, by: str, seed: int) -> pd.DataFrame:
+    """The folds with their "cv" pushes re-folded so that each fold holds out whole groups of
+    `by` (CALIBRATION_GROUPS); "test" and "train" rows as they were.
+
+    As many folds as before (fewer if there are fewer groups): surfaces and objects assigned
+    to folds as heldout_objects assigns objects, μ in contiguous bins of its sorted levels
+    (each fold holds out a range of μ, so its model extrapolates or interpolates in μ). The
+    out-of-fold residuals are then those of pushes whose surface, μ or object the fold's model
+    never saw, as a user's push on a surface of its own is: shift-aware split-conformal. With
+    one group only there is no shift to measure: the folds are returned as they were (logged).
+    """
+    if by not in CALIBRATION_GROUPS:
+        raise ValueError(f"unknown calibration group {by!r}; known: {list(CALIBRATION_GROUPS)}")
+    cv = (folds["role"] == "cv").to_numpy()
+    n_folds = folds.loc[cv, "fold"].nunique()
+    values = pushes.set_index("push_id").loc[folds.loc[cv, "push_id"], by].reset_index(drop=True)
+    n = min(n_folds, values.nunique())
+    if n < 2:
+        log.warning("calibration groups %r: one value among the cross-validated pushes, folds kept", by)
+        return folds
+    if by == "friction":
+        levels = np.unique(values.to_numpy(dtype=float))
+        bin_of = dict(zip(levels, np.arange(len(levels)) * n // len(levels), strict=True))
+        fold = values.map(bin_of).to_numpy(dtype=int)
+    else:
+        fold = _group_folds(values.astype(str), n, seed)
+    out = folds.copy()
+    out.loc[cv, "fold"] = fold
+    return out
+
+
 def residuals(parameters: list[str], truth: np.ndarray, pred: np.ndarray) -> np.ndarray:
     """Conformity residuals per column: log ratio for the positive parameters, else difference."""
     out = np.empty_like(np.asarray(truth, dtype=float))

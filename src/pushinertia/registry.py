@@ -19,16 +19,18 @@ from pathlib import Path
 
 def schema_enums() -> dict[str, list[str]]:
     """$defs name -> the names its enum lists: learner (the learners a config may name, the
-    baseline left out), baseline_learner, feature_set, protocol."""
+    baseline left out), baseline_learner, feature_set, protocol, calibration_group (and null,
+    the random folds)."""
     from .feature_sets import FEATURE_SETS
     from .model import LEARNERS
-    from .protocols import PROTOCOLS
+    from .protocols import CALIBRATION_GROUPS, PROTOCOLS
 
     return {
         "learner": [name for name, learner in LEARNERS.items() if not learner.baseline],
         "baseline_learner": [name for name, learner in LEARNERS.items() if learner.baseline],
         "feature_set": list(FEATURE_SETS),
         "protocol": list(PROTOCOLS),
+        "calibration_group": [*CALIBRATION_GROUPS, "null"],
     }
 
 

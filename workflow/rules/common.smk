@@ -181,7 +181,14 @@ CONFIGURATIONS = ["model", "best"]
 HEADLINE = CONFIGURATIONS + ["baseline"]
 
 
-def _variant(learner, feature_set, log_targets, calibration_folds, noise_draws=1):
+def _variant(
+    learner,
+    feature_set,
+    log_targets,
+    calibration_folds,
+    noise_draws=1,
+    calibration_groups=None,
+):
     return {
         "learner": learner,
         # a learner without a block in model.learners takes its class's defaults
@@ -191,6 +198,7 @@ def _variant(learner, feature_set, log_targets, calibration_folds, noise_draws=1
         "friction_output": MODEL["friction_output"],
         "calibration_folds": calibration_folds,
         "noise_draws": noise_draws,
+        "calibration_groups": calibration_groups,
     }
 
 
@@ -243,6 +251,7 @@ def variant_spec(name):
             MODEL["log_targets"],
             MODEL["calibration_folds"],
             MODEL["noise_draws"],
+            MODEL["calibration_groups"],
         )
     if name == "best":
         return _variant(
@@ -251,9 +260,16 @@ def variant_spec(name):
             best["log_targets"],
             best["calibration_folds"],
             best["noise_draws"],
+            best["calibration_groups"],
         )
     if name == "baseline":
-        return _variant(BASELINE_LEARNER, "paper72", False, MODEL["calibration_folds"])
+        return _variant(
+            BASELINE_LEARNER,
+            "paper72",
+            False,
+            MODEL["calibration_folds"],
+            calibration_groups=MODEL["calibration_groups"],
+        )
     if name.startswith("learner_"):
         return _variant(
             name[len("learner_") :],

@@ -34,6 +34,13 @@ $defs:
     description: "An evaluation protocol (pushinertia.protocols.PROTOCOLS). Unit: none (name)."
     type: string
     enum: [paper, heldout_objects, heldout_friction, heldout_mass, heldout_engine]
+  calibration_group:
+    description: >-
+      What the folds whose residuals set a configuration's intervals hold out whole
+      (pushinertia.protocols.CALIBRATION_GROUPS): surface, friction (contiguous bins of the μ
+      levels) or object; null keeps the paper protocol's random folds. Unit: none (name).
+    type: [string, "null"]
+    enum: [surface, friction, object, null]
   per_output:
     description: >-
       Per-output overrides of a one-model-per-output learner's block (output name ->
@@ -567,6 +574,17 @@ properties:
         type: [integer, "null"]
         minimum: 1
         default: null
+      calibration_groups:
+        description: >-
+          What the cross-validation folds whose out-of-fold residuals set the configured
+          model's (and the baseline's) intervals hold out whole: friction holds out contiguous
+          bins of the μ levels, so each residual is of a push whose μ the fold's model never
+          saw, as a user's surface is one it never trained on (shift-aware split-conformal);
+          null keeps the paper protocol's random folds, whose residuals are of seen surfaces.
+          The held-out protocols' intervals are unaffected (their folds hold out already).
+          Unit: none (name).
+        $ref: "#/$defs/calibration_group"
+        default: friction
       min_calibration_pushes:
         description: >-
           The fewest out-of-fold residuals a configuration's intervals are set from: where its
@@ -696,6 +714,12 @@ properties:
             type: [integer, "null"]
             minimum: 1
             default: 2
+          calibration_groups:
+            description: >-
+              What its calibration folds hold out whole (as model.calibration_groups).
+              Unit: none (name).
+            $ref: "#/$defs/calibration_group"
+            default: null
           noise_draws:
             description: >-
               Sensor-noise draws of each training push (as model.noise_draws); the learner and

@@ -14,12 +14,14 @@ from ..model_file import save_bundle
 from . import load_model, log, read_csv
 
 
-def _variant(spec: dict) -> tuple[Variant, int | None, int]:
-    """The Variant of a workflow variant spec, its calibration folds and its noise draws."""
+def _variant(spec: dict) -> tuple[Variant, int | None, int, str | None]:
+    """The Variant of a workflow variant spec, its calibration folds, its noise draws and its
+    calibration groups (None in a spec written before them)."""
     spec = dict(spec)
     calibration_folds = spec.pop("calibration_folds")
     noise_draws = int(spec.pop("noise_draws", 1))
-    return Variant(**spec), calibration_folds, noise_draws
+    calibration_groups = spec.pop("calibration_groups", None)
+    return Variant(**spec), calibration_folds, noise_draws, calibration_groups
 
 
 def _read_copies(copies_h5: str | None, noise_draws: int, frame: pd.DataFrame) -> pd.DataFrame | None:
@@ -83,7 +85,7 @@ def train(
     min_calibration_pushes: config model.min_calibration_pushes (evaluation.train_bundle).
     """
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
-    spec, calibration_folds, noise_draws = _variant(variant)
+    spec, calibration_folds, noise_draws, calibration_groups = _variant(variant)
     settings = feats.FeatureSettings.from_dict(settings)
     if list(frame.columns[1:]) != settings.names:
         raise ValueError(f"{features_h5}: its columns are not those the feature settings {settings} give")
@@ -99,6 +101,7 @@ def train(
         _read_copies(copies_h5, noise_draws, frame),
         interval_groups=interval_groups,
         min_calibration=min_calibration_pushes,
+        calibration_groups=calibration_groups,
     )
     bundle.estimator.single_threaded()
     save_bundle(bundle, out_model)
@@ -167,9 +170,10 @@ def evaluate(
 ) -> None:
     """Predictions with intervals for every held-out fold of a protocol, each by a model fitted
     without it (the paper protocol's test predictions come from train); copies_h5 and
-    interval_groups as for train."""
+    interval_groups as for train. The variant's calibration groups do not enter: a held-out
+    protocol's intervals come from the other held-out folds' residuals already."""
     frame, pushes, folds = _inputs(features_h5, store_h5, folds_csv)
-    spec, _, noise_draws = _variant(variant)
+    spec, _, noise_draws, _ = _variant(variant)
     copies = _read_copies(copies_h5, noise_draws, frame)
     preds, fits = evaluation.heldout(
         frame, pushes, folds, spec, threads, seed, coverage, copies, interval_groups
