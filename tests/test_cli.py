@@ -212,6 +212,7 @@ def test_card_prints_what_the_model_was_trained_on(models, capsys):
     assert cli.main(["card", str(models["best"])]) == 0
     text = capsys.readouterr().out
     assert "random_forest" in text and "90% conformal" in text and "sample_rate_hz" in text
+    assert "residuals from the paper protocol's folds" in text  # its variant names no groups
     for key in DOMAIN:
         if key != "size_m":
             assert key in text

@@ -610,7 +610,12 @@ def _card_text(card: dict) -> str:
         "intervals      "
         + (
             f"{intervals.get('coverage', math.nan):.0%} conformal, {len(widths)} group(s) of "
-            f"{intervals.get('group_feature')} (edges {intervals.get('group_edges')})"
+            f"{intervals.get('group_feature')} (edges {intervals.get('group_edges')}), residuals "
+            + (
+                f"from folds that hold out whole groups of {variant['calibration_groups']}"
+                if variant.get("calibration_groups")
+                else "from the paper protocol's folds"
+            )
             if calibrated
             else "none: not calibrated (predict needs --no-intervals)"
         ),

@@ -42,7 +42,8 @@ class Bundle:
     intervals' residuals, then the final fit).
 
     widths : (groups, parameters) conformal half-widths (log ratio for M, Izz, μ; m for the
-        CoM), from the out-of-fold residuals of the paper's cross-validation, one row per group
+        CoM), from the out-of-fold residuals of the cross-validation (the paper's folds, or
+        folds holding out calibration groups: train_bundle), one row per group
         of the pusher's measured speed; NaN if not calibrated. A bundle saved before the
         groups holds one row's worth (parameters,).
     edges : the groups' edges on protocols.GROUP_FEATURE (empty: one group).
@@ -244,7 +245,8 @@ def train_bundle(
     min_calibration: int = 0,
     calibration_groups: str | None = None,
 ) -> tuple[Bundle, pd.DataFrame]:
-    """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
+    """Cross-validate on the paper protocol's "cv" pushes (in its folds, or in folds of whole
+    calibration_groups), then fit on all but its test pushes.
 
     calibration_folds : how many of the folds to cross-validate (None: all, as the method;
         0: none, so no intervals). Their out-of-fold residuals set the intervals.
