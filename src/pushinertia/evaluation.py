@@ -20,6 +20,7 @@ from .protocols import (
     GROUP_FEATURE,
     assign_groups,
     fold_intervals,
+    group_calibration_folds,
     group_edges,
     group_widths,
     intervals,
@@ -41,7 +42,8 @@ class Bundle:
     intervals' residuals, then the final fit).
 
     widths : (groups, parameters) conformal half-widths (log ratio for M, Izz, μ; m for the
-        CoM), from the out-of-fold residuals of the paper's cross-validation, one row per group
+        CoM), from the out-of-fold residuals of the cross-validation (the paper's folds, or
+        folds holding out calibration groups: train_bundle), one row per group
         of the pusher's measured speed; NaN if not calibrated. A bundle saved before the
         groups holds one row's worth (parameters,).
     edges : the groups' edges on protocols.GROUP_FEATURE (empty: one group).
@@ -241,8 +243,10 @@ def train_bundle(
     copies: pd.DataFrame | None = None,
     interval_groups: int = 1,
     min_calibration: int = 0,
+    calibration_groups: str | None = None,
 ) -> tuple[Bundle, pd.DataFrame]:
-    """Cross-validate on the paper protocol's "cv" pushes, then fit on all but its test pushes.
+    """Cross-validate on the paper protocol's "cv" pushes (in its folds, or in folds of whole
+    calibration_groups), then fit on all but its test pushes.
 
     calibration_folds : how many of the folds to cross-validate (None: all, as the method;
         0: none, so no intervals). Their out-of-fold residuals set the intervals.
@@ -254,10 +258,17 @@ def train_bundle(
     copies : extra noise draws of the pushes (store_features with draws other than 0, a
         `draw` column), added to every fit beside their push; pushes are validated and
         tested with their own draw only.
+    calibration_groups : None (the folds as given: random under the paper protocol) or a
+        push-table column of protocols.CALIBRATION_GROUPS: the cross-validation's folds then
+        hold out whole groups (protocols.group_calibration_folds), so the residuals that set
+        the intervals are of pushes on a surface, μ or object the fold's model never saw, as a
+        user's are. The final fit is the same either way.
 
     Returns the bundle and the per-fold table (metrics.summarize of each validated fold, with
     the fold's fit time).
     """
+    if calibration_groups:
+        folds = group_calibration_folds(folds, pushes, calibration_groups, seed)
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     extra = _copies(copies, ids, columns)
     cv_folds = np.unique(fold[role == "cv"])
