@@ -36,6 +36,7 @@ import numpy as np
 import pandas as pd
 import yaml
 from _domain_data import stores
+from _variants import headline
 from scipy.stats import binom
 from sklearn.neighbors import NearestNeighbors
 
@@ -53,20 +54,7 @@ def _config() -> dict:
 
 def variants(config: dict) -> dict[str, tuple[Variant, int | None]]:
     """The headline configurations (model, best) and their calibration folds, as the workflow's."""
-    model, best = config["model"], config["compare"]["best"]
-    blocks = model["learners"]
-    return {
-        "model": (
-            Variant(
-                model["learner"], blocks[model["learner"]], config["features"]["set"], model["log_targets"]
-            ),
-            model["calibration_folds"],
-        ),
-        "best": (
-            Variant(best["learner"], blocks[best["learner"]], best["features"], best["log_targets"]),
-            best["calibration_folds"],
-        ),
-    }
+    return {name: (h.variant, h.calibration_folds) for name, h in headline(config).items()}
 
 
 def feature_frames(paths: dict[str, Path], cache: Path) -> dict[str, tuple[pd.DataFrame, pd.DataFrame]]:

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
+from _variants import headline
 
 from pushinertia import evaluation, metrics, protocols
 from pushinertia.features import FeatureSettings, store_features
@@ -50,9 +51,7 @@ def simulated_store(root: Path, n_pushes: int, seed: int, params: standin.SynthP
 
 
 def best_variant(config: dict) -> Variant:
-    best = config["compare"]["best"]
-    params = config["model"]["learners"][best["learner"]]
-    return Variant(best["learner"], params, best["features"], best["log_targets"])
+    return headline(config)["best"].variant
 
 
 def ok_pushes(store) -> pd.DataFrame:

@@ -28,10 +28,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
+from _variants import headline
 
 from pushinertia import evaluation, feature_sets, protocols, split, store
 from pushinertia.checks import coverage
-from pushinertia.model import Variant
 from pushinertia.stages.results import HELD_OUT_LEVEL, coverage_rows
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,7 +85,7 @@ def sample_tables(cache: Path, config: dict) -> list[pd.DataFrame]:
     frame = store.read_frame(str(cache / "sim_pybullet_features.h5"))
     pushes = pushes[pushes["push_id"].isin(frame["push_id"]) & (pushes["status"] == "ok")]
     pushes = pushes.assign(dataset="sim")  # the default plan's cubes, as dataset sim: its targets
-    s, model, best = config["split"], config["model"], config["compare"]["best"]
+    s, model = config["split"], config["model"]
     splits = split.split_pushes(
         pushes,
         s["test_fraction"],
@@ -94,13 +94,7 @@ def sample_tables(cache: Path, config: dict) -> list[pd.DataFrame]:
         s["folds"],
         config["seed"],
     )
-    variant = Variant(
-        best["learner"],
-        model["learners"][best["learner"]],
-        best["features"],
-        best["log_targets"],
-        model["friction_output"],
-    )
+    variant = headline(config)["best"].variant
     tables = []
     for protocol in HELD_OUT_LEVEL:
         folds = protocols.protocol_folds(

@@ -42,6 +42,7 @@ import pandas as pd
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _variants import headline  # noqa: E402
 from engine_transfer import feature_settings, ok_pushes, random_folds, simulated_store  # noqa: E402
 
 from pushinertia import evaluation, metrics, protocols, store  # noqa: E402
@@ -52,33 +53,14 @@ from pushinertia.model import Variant  # noqa: E402
 
 PARAMETERS = ("mass", "inertia", "com_x")
 SCHEMES = ("random", *protocols.CALIBRATION_GROUPS)
+#: this bench's names of the headline configurations
+LABELS = {"MORRF": "model", "best": "best"}
 
 
 def variants(config: dict) -> dict[str, tuple[Variant, int | None]]:
     """name -> (Variant, calibration_folds) of the method's MORRF and the best configuration."""
-    model, best = config["model"], config["compare"]["best"]
-    return {
-        "MORRF": (
-            Variant(
-                model["learner"],
-                model["learners"][model["learner"]],
-                config["features"]["set"],
-                model["log_targets"],
-                model["friction_output"],
-            ),
-            model["calibration_folds"],
-        ),
-        "best": (
-            Variant(
-                best["learner"],
-                model["learners"][best["learner"]],
-                best["features"],
-                best["log_targets"],
-                model["friction_output"],
-            ),
-            best["calibration_folds"],
-        ),
-    }
+    found = headline(config)
+    return {label: (found[name].variant, found[name].calibration_folds) for label, name in LABELS.items()}
 
 
 def scores(predictions: pd.DataFrame) -> dict:

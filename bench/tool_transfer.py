@@ -31,13 +31,13 @@ import pandas as pd
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _variants import headline  # noqa: E402
 from engine_transfer import best_variant, feature_settings, ok_pushes, row, transfer  # noqa: E402
 
 from pushinertia.features import store_features  # noqa: E402
 from pushinertia.mcube import standin  # noqa: E402
 from pushinertia.mcube.ingest import IngestSettings, build_group  # noqa: E402
 from pushinertia.mcube.protocol import GROUPS  # noqa: E402
-from pushinertia.model import Variant  # noqa: E402
 from pushinertia.store import merge_stores  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,12 +60,7 @@ def main(n_pushes: int, tool_mass_kg: float, out: Path, seed: int) -> None:
     config = yaml.safe_load(CONFIG.read_text())
     model = config["model"]
     variants = {
-        "MORRF": Variant(
-            model["learner"],
-            model["learners"][model["learner"]],
-            config["features"]["set"],
-            model["log_targets"],
-        ),
+        "MORRF": headline(config)["model"].variant,
         "best": best_variant(config),
     }
     groups, noise = model["interval_groups"], float(config["compare"]["noise_levels"][0])
