@@ -177,10 +177,16 @@ def test_shipped_accuracy_targets_name_known_protocols_parameters_and_metrics():
     # issue 30: every held-out level at least 80 % (checks.coverage.level_verdicts), a floor
     levels = targets[targets["metric"] == "level_coverage_pct"]
     assert len(levels) and (levels["target_min"] == 80.0).all() and levels["target"].isna().all()
-    # issue 30: the coverage targets are each row's chance band (no bounds of their own), and
-    # the noise-0.12 target is retired
+    # issue 30: the coverage targets are each row's chance band (no bounds of their own), but
+    # heldout_engine's, a floor of 85 % (across engines); the noise-0.12 target is retired
     coverage = targets[targets["metric"] == "coverage_pct"]
-    assert len(coverage) and coverage[["target", "target_min"]].isna().all().all()
+    engine = coverage["protocol"] == "heldout_engine"
+    assert len(coverage[~engine]) and coverage[~engine][["target", "target_min"]].isna().all().all()
+    assert (
+        engine.any()
+        and (coverage[engine]["target_min"] == 85.0).all()
+        and coverage[engine]["target"].isna().all()
+    )
     assert "increase_pp" not in set(targets["metric"])
 
 

@@ -272,14 +272,16 @@ EXTRA_TABLES = {
     ],
     "sim_insert": ["results/tables/table1_insert.csv", "results/tables/cross_sim_to_sim_insert.csv"],
     "sim_plates": ["results/tables/table2_sim.csv", "results/tables/cross_sim_plates_to_mcube.csv"],
+    # domain-randomised: its protocols (heldout_engine added for it) and its sim → real table
+    "sim_plates_dr": ["results/tables/sim_plates_dr_protocols.csv", "results/tables/real_sim_plates_dr.csv"],
 }
 
 
 @pytest.fixture(scope="module")
 def extra_run(tiny_run) -> Path:
-    """The tiny run with the three opt-in datasets beside sim and mcube, built in one call (one
-    DAG, both cores shared) rather than one call per dataset."""
-    datasets = f"datasets=[sim,mcube,{','.join(EXTRA_TABLES)}]"
+    """The tiny run with the opt-in datasets beside sim, mcube and the real sample, built in one
+    call (one DAG, both cores shared) rather than one call per dataset."""
+    datasets = f"datasets=[sim,mcube,mcube_real_sample,{','.join(EXTRA_TABLES)}]"
     targets = [path for paths in EXTRA_TABLES.values() for path in paths]
     result = _snakemake(
         "--cores", "2", *targets, "--config", datasets, "--configfile", "config/test.yaml", cwd=tiny_run
@@ -344,6 +346,59 @@ def test_simulated_plates_are_read_by_the_mcube_reader_and_cross_tested_on_mcube
     assert (tiny_run / "results/sim_plates/self_check.csv").stat().st_size > 0
     for path in tables:
         assert len(pd.read_csv(tiny_run / path)) == 2 * 2 * 5
+
+
+def test_domain_randomised_plates_hold_out_one_engine_per_fold_against_the_issues_targets(extra_run):
+    """Dataset sim_plates_dr: pushes of both engines, and protocol heldout_engine (not in the
+    tiny config's compare.protocols: added for a randomised dataset) predicts each engine's
+    pushes from a model trained on the other's only; its targets are checked, and the models
+    trained on it predict the real sample."""
+    from pushinertia import store
+    from pushinertia.checks.targets import accuracy_targets
+
+    tiny_run, (protocols_csv, real_csv) = extra_run, EXTRA_TABLES["sim_plates_dr"]
+    pushes = store.read_store(tiny_run / "results/sim_plates_dr/pushes.h5", samples=False).pushes
+    ok = pushes[pushes["status"] == "ok"]
+    assert set(ok["engine"]) == {"pybullet", "mujoco"}
+    assert ok["engine"].value_counts().min() >= len(ok) / 4  # drawn evenly
+    folds = pd.read_csv(tiny_run / "results/sim_plates_dr/folds/heldout_engine.csv")
+    held = folds[folds["fold"] >= 0].merge(ok[["push_id", "engine"]], on="push_id")
+    # one engine per fold, each engine in exactly one fold, every usable push held out once
+    assert held.groupby("fold")["engine"].nunique().eq(1).all()
+    assert held.groupby("engine")["fold"].nunique().eq(1).all() and held["fold"].nunique() == 2
+    assert len(held) == len(folds) == len(ok)
+    predicted = pd.read_csv(tiny_run / "results/evaluations/sim_plates_dr/heldout_engine/best/noise0.05.csv")
+    assert len(predicted) == len(held) and set(predicted["push_id"]) == set(held["push_id"])
+    table = pd.read_csv(tiny_run / protocols_csv)
+    assert list(dict.fromkeys(table["protocol"])) == ["paper", "heldout_objects", "heldout_engine"]
+    engine_rows = table[table["protocol"] == "heldout_engine"]
+    assert set(engine_rows["configuration"]) == {"model", "best", "baseline"}
+    assert engine_rows["mean_abs_apd_pct"].between(0, 500).all() and set(engine_rows["n_test"]) == {len(held)}
+    # the other datasets keep compare.protocols: heldout_engine only where two engines are
+    assert "heldout_engine" not in set(
+        pd.read_csv(tiny_run / "results/tables/sim_plates_protocols.csv")["protocol"]
+    )
+    targets = pd.read_csv(ROOT / "resources/accuracy_targets.csv")
+    checks = accuracy_targets(targets, table, pd.DataFrame(), coverage=0.9)
+    checks = checks[checks["protocol"] == "heldout_engine"]
+    by = checks.set_index(["parameter", "metric"])
+    assert (
+        by.loc[("mass", "mean_abs_apd_pct"), "target"] == 10
+        and by.loc[("inertia", "mean_abs_apd_pct"), "target"] == 15
+    )
+    coverage = checks[checks["metric"] == "coverage_pct"]
+    assert set(coverage["parameter"]) >= {"mass", "inertia"} and (coverage["target_min"] == 85).all()
+    # a coverage floor, not a chance band: met exactly when the best's coverage reaches 85 %
+    best = engine_rows[engine_rows["configuration"] == "best"].set_index("parameter")["coverage_pct"]
+    assert (coverage["met"] == (best.loc[coverage["parameter"]].to_numpy() >= 85)).all()
+    real = pd.read_csv(tiny_run / real_csv)
+    assert set(real["configuration"]) == {"model", "best", "baseline"}
+    usable = (
+        pd.read_csv(tiny_run / "results/mcube_real_sample/status.csv")
+        .query("status == 'ok'")["n_pushes"]
+        .sum()
+    )
+    assert set(real["n_test"]) == {usable}
 
 
 def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trains_on_none(tiny_run):

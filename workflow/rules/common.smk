@@ -545,9 +545,11 @@ def randomised(dataset):
 
 
 def protocols_of(dataset):
-    """The compare.protocols a dataset is compared under: heldout_engine holds out one engine's
-    pushes, so only a domain-randomised dataset (pushes of both engines) has it."""
-    return [p for p in PROTOCOLS if p != "heldout_engine" or randomised(dataset)]
+    """The protocols a dataset is compared under: compare.protocols, and heldout_engine on a
+    domain-randomised dataset whether listed or not (adding the dataset is enough). It holds
+    out one engine's pushes, so only such a dataset (pushes of both engines) has it."""
+    listed = [p for p in PROTOCOLS if p != "heldout_engine"]
+    return listed + ["heldout_engine"] if randomised(dataset) else listed
 
 
 def comparison_entries(dataset, comparison):
