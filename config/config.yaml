@@ -1,6 +1,6 @@
 # Paper-scale default: 20 x 6 x 3 = 360 cubes, 5 x 5 x 4 = 100 profiles, 36,000 pushes.
 # Every key is documented in config/README.md and typed in workflow/schemas/config.schema.yaml.
-datasets: [sim, mcube, mcube_real_sample]
+datasets: [sim, mcube, mcube_real_sample, sim_plates_dr]
 seed: 20190701
 
 cube_grid:
@@ -127,9 +127,10 @@ mcube:
   # (bench/tool_inertia.py measures 0.34 kg on the real sample: docs/mcube.md, why it is off)
   tool_mass_kg: 0.0
 
-# dataset sim_plates_dr (off by default): the plates as sim_plates, each push's engine (pybullet,
-# MuJoCo) and rod friction drawn (domain randomisation); protocol heldout_engine holds one out
-sim_plates_dr: {n_pushes: 6000, randomise: true}
+# dataset sim_plates_dr: the plates as sim_plates, each push's engine (pybullet, MuJoCo) and rod
+# friction drawn (domain randomisation); protocol heldout_engine, added for it, holds one out.
+# 2000 pushes (about 1000 per engine) add about 5.5 min to the default run (config/README.md)
+sim_plates_dr: {n_pushes: 2000, randomise: true}
 
 # dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
 # a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or

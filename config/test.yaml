@@ -125,8 +125,9 @@ mcube:
   # (bench/tool_inertia.py measures 0.34 kg on the real sample: docs/mcube.md, why it is off)
   tool_mass_kg: 0.0
 
-# dataset sim_plates_dr (off by default): the plates as sim_plates, each push's engine (pybullet,
-# MuJoCo) and rod friction drawn (domain randomisation); protocol heldout_engine holds one out
+# dataset sim_plates_dr (not in this tiny run's datasets; the workflow test adds it): the plates
+# as sim_plates, each push's engine (pybullet, MuJoCo) and rod friction drawn (domain
+# randomisation); protocol heldout_engine, added for it, holds one out
 sim_plates_dr: {n_pushes: 132, randomise: true}
 
 # dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on

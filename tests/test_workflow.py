@@ -375,9 +375,7 @@ def test_domain_randomised_plates_hold_out_one_engine_per_fold_against_the_issue
     assert set(engine_rows["configuration"]) == {"model", "best", "baseline"}
     assert engine_rows["mean_abs_apd_pct"].between(0, 500).all() and set(engine_rows["n_test"]) == {len(held)}
     # the other datasets keep compare.protocols: heldout_engine only where two engines are
-    assert "heldout_engine" not in set(
-        pd.read_csv(tiny_run / "results/tables/sim_protocols.csv")["protocol"]
-    )
+    assert "heldout_engine" not in set(pd.read_csv(tiny_run / "results/tables/sim_protocols.csv")["protocol"])
     targets = pd.read_csv(ROOT / "resources/accuracy_targets.csv")
     checks = accuracy_targets(targets, table, pd.DataFrame(), coverage=0.9)
     checks = checks[checks["protocol"] == "heldout_engine"]

@@ -85,13 +85,14 @@ properties:
       mcube_real_sample), "sim_mujoco" (the same grid simulated with MuJoCo, for the engine
       transfer), "sim_insert" (the grid's cubes with a dense insert, see cube_insert) and
       "sim_plates" (the M-Cube plates simulated with the dataset's protocol, see
-      sim_plates). Unit: none (names).
+      sim_plates) and "sim_plates_dr" (those plates with domain randomisation, see
+      sim_plates_dr). Unit: none (names).
     type: array
     minItems: 1
     uniqueItems: true
     items:
       type: string
-    default: [sim, mcube, mcube_real_sample]
+    default: [sim, mcube, mcube_real_sample, sim_plates_dr]
 
   seed:
     description: >-
@@ -769,10 +770,10 @@ properties:
 
   sim_plates_dr:
     description: >-
-      Dataset sim_plates_dr (off by default): the M-Cube plates simulated as sim_plates, with
+      Dataset sim_plates_dr (on by default): the M-Cube plates simulated as sim_plates, with
       domain randomisation: each push's engine drawn evenly from pybullet and MuJoCo and its
       rod-plate friction from 0.15-0.35 (mcube.standin.ROD_FRICTION_RANGE), so that protocol
-      heldout_engine can hold out one engine's pushes.
+      heldout_engine (added to compare.protocols for it) holds out one engine's pushes.
     type: object
     additionalProperties: false
     required: [n_pushes, randomise]
@@ -781,7 +782,7 @@ properties:
         description: "Pushes simulated, both engines together; at least 11. Unit: none (count)."
         type: integer
         minimum: 11
-        default: 6000
+        default: 2000
       randomise:
         description: "Draw each push's engine and rod friction (domain randomisation). Unit: none (flag)."
         type: boolean
