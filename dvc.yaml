@@ -55,6 +55,7 @@ stages:
           - mcube
           - signals.savgol_window_s
           - signals.contact_force_n
+          - features.physics.start_windows
     deps:
       - Snakefile
       - workflow/schemas/config.schema.yaml
@@ -68,6 +69,7 @@ stages:
       - src/pushinertia/mcube
       - src/pushinertia/engines
       - src/pushinertia/quasi_static.py
+      - src/pushinertia/feature_sets.py
       - src/pushinertia/grid.py
       - src/pushinertia/signals.py
       - src/pushinertia/store.py

@@ -870,3 +870,23 @@ def test_the_rest_noise_is_the_sample_noise_a_slow_rise_does_not_inflate():
     noise = rng.normal(0.0, 0.02, (n, 2))
     assert st.sample_noise(noise + rising) == pytest.approx([0.02, 0.02], rel=0.35)
     assert (1.4826 * np.median(np.abs(rising - np.median(rising)))) > 0.5  # a MAD of the values would not
+
+
+def test_a_usable_push_has_the_samples_its_physics_features_need():
+    # the 0.1 s smoothing window is 11 samples at 100 Hz, the physics features' 4 start windows
+    # need 12: an 11-sample plate push (sim_plates_dr, 0.4 m/s) once passed as ok and stopped
+    # rule features
+    from pushinertia.estimator import min_samples
+    from pushinertia.feature_sets import min_push_samples, physics_features
+    from pushinertia.features import FeatureSettings
+
+    settings = ingest.IngestSettings
+    assert settings(savgol_window_s=0.1, rate_hz=100.0).min_samples == min_push_samples(4) == 12
+    assert settings(start_windows=6).min_samples == 18
+    assert settings(savgol_window_s=0.3, rate_hz=100.0).min_samples == 31  # the window rules
+    assert min_samples(FeatureSettings(), 100.0) >= min_push_samples(FeatureSettings().start_windows)
+    n = settings().min_samples
+    stacked = np.ones((len(signals.SIGNALS), n))
+    assert np.isfinite(physics_features(stacked, np.arange(n) / 100.0)).all()
+    with pytest.raises(ValueError, match="too few"):
+        physics_features(stacked[:, : n - 1], np.arange(n - 1) / 100.0)

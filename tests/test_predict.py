@@ -274,8 +274,8 @@ def test_a_card_that_counts_its_window_in_samples_predicts_as_before(trained, tm
     card_path(model).write_text(json.dumps(card))
     old = Estimator.load(model)
     assert old.settings_ == Estimator.load(trained["model"]).settings_
-    assert old.min_samples == 11
     new = Estimator.load(trained["model"])
+    assert old.min_samples == new.min_samples == 12  # 11 for the window, 12 for the start windows
     pd.testing.assert_frame_equal(old.predict(trained["store"]), new.predict(trained["store"]))
 
 

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from . import card as cards
+from .feature_sets import min_push_samples
 from .features import FeatureSettings, push_features
 from .inputs import Failure, InputError, Push, check_recording, read_pushes
 from .metrics import PARAMETERS
@@ -34,10 +35,12 @@ DEFAULT_MODEL = Path(f"results/models/transfer/best{MODEL_SUFFIX}")
 
 def min_samples(settings: FeatureSettings, sample_rate_hz: float) -> int:
     """The fewest samples a push at `sample_rate_hz` (Hz) needs for the features of `settings`:
-    one smoothing window, two samples per feature window, and never under 11."""
+    one smoothing window, two samples per feature window, what the physics features need
+    (feature_sets.min_push_samples), and never under 11."""
     s = settings
     window = savgol_samples(s.savgol_window_s, 1.0 / sample_rate_hz, s.savgol_polyorder)
-    return max(window, 2 * s.windows, 2 * (s.start_windows or 0), 11)
+    physics = min_push_samples(s.start_windows) if s.start_windows else 0
+    return max(window, 2 * s.windows, physics, 11)
 
 
 def known_surface_columns(pushes: list[Push], friction: float) -> pd.DataFrame:

@@ -238,6 +238,11 @@ def physics_names(start_windows: int) -> list[str]:
     return [f"phys_{name}" for name in [*SCALARS, *_start_names(start_windows)]]
 
 
+def min_push_samples(start_windows: int) -> int:
+    """The fewest samples a push needs for its physics features: three per start window."""
+    return 3 * start_windows
+
+
 def physics_features(
     signals: dict[str, np.ndarray] | np.ndarray,
     t_s: np.ndarray,
@@ -252,7 +257,7 @@ def physics_features(
     order (signals.stack_signals).
     """
     t = np.asarray(t_s, dtype=float)
-    if len(t) < 3 * start_windows:
+    if len(t) < min_push_samples(start_windows):
         raise ValueError(f"{len(t)} samples are too few for {start_windows} start windows")
     push = Push(stack_signals(signals), t, start_windows, start_s, impulse_s)
     scalars = [compute(push) for compute in SCALARS.values()]

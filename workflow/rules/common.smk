@@ -385,6 +385,7 @@ def mcube_ingest_settings():
         "rod_friction": MCUBE["rod_friction"],
         "max_ft_repeat_fraction": MCUBE["max_ft_repeat_fraction"],
         "tool_mass_kg": MCUBE["tool_mass_kg"],
+        "start_windows": config["features"]["physics"]["start_windows"],
     }
 
 

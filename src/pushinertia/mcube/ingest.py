@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..feature_sets import min_push_samples
 from ..signals import rotate, savgol_samples
 from ..store import PUSH_COLUMNS, SAMPLE_COLUMNS, PushStore, from_recordings, merge_stores
 from . import geometry as geo
@@ -114,8 +115,9 @@ class IngestSettings:
 
     rate_hz : common uniform sample rate of the resampled streams, Hz.
     constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
-    savgol_window_s : signals.savgol_window_s; a push phase of fewer samples than that window
-        holds at rate_hz (min_samples) gets status "too_short".
+    savgol_window_s, start_windows : signals.savgol_window_s and features.physics.start_windows;
+        a push phase of fewer samples than that window holds at rate_hz, or than the physics
+        features need (feature_sets.min_push_samples), gets status "too_short" (min_samples).
     contact_force_n : the F/T force (N) at or below which a rest reads no force (streams.ft_offset;
         config signals.contact_force_n).
     contact_level_n, contact_noise_factor, stop_speed_share, max_contact_loss_fraction : a push
@@ -155,10 +157,15 @@ class IngestSettings:
     rod_friction: float = 0.25
     max_ft_repeat_fraction: float = 0.5
     tool_mass_kg: float = 0.0
+    start_windows: int = 4
 
     @property
     def min_samples(self) -> int:
-        return savgol_samples(self.savgol_window_s, 1.0 / self.rate_hz)
+        # a store's usable push must also serve the features: an 11-sample push (a 0.4 m/s
+        # pybullet plate in sim_plates_dr) passed the 0.1 s window and stopped rule features
+        return max(
+            savgol_samples(self.savgol_window_s, 1.0 / self.rate_hz), min_push_samples(self.start_windows)
+        )
 
 
 def load_surfaces(path: str | Path = DEFAULT_SURFACES_CSV) -> dict[str, tuple[float, float]]:
