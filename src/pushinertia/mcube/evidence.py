@@ -33,6 +33,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from ..physics import G
 from ..signals import rotate
 from . import geometry as geo
 from .files import PushFile, find_push_files
@@ -50,7 +51,6 @@ from .streams import (
 )
 from .tool import remove_tool_inertia
 
-G_MPS2 = 9.81
 #: an F/T offset counts for a push's mass once it reaches this share of the friction force μMg:
 #: the steady force over μg is the mass, so the share is the mass error it leaves, here the
 #: 10 % mass target (issue 30)
@@ -307,7 +307,7 @@ def corroborate(
             streams,
             info["speed_mmps"] / 1000.0,
             set_offsets_n,
-            friction * spec.mass_kg * G_MPS2,
+            friction * spec.mass_kg * G,
             settings.ft_offset_min_rest_s,
             settings.rate_hz,
         )

@@ -125,14 +125,16 @@ def sim_to_real(
     justified) of each real test set of tests_on, in its order."""
     from ..checks import transfer
 
-    evidence = [read_csv(p, "rejection evidence") for p in evidence_csvs] if evidence_csvs else None
+    evidence = (
+        [read_csv(p, "rejection evidence") for p in evidence_csvs]
+        if evidence_csvs
+        else [None] * len(tests_on)
+    )
     files = {
         name: transfer.usable_files(
-            read_csv(status, "push status"),
-            read_csv(skipped, "skipped files"),
-            evidence[k] if evidence is not None else None,
+            read_csv(status, "push status"), read_csv(skipped, "skipped files"), proof
         )
-        for k, (name, status, skipped) in enumerate(zip(tests_on, status_csvs, skipped_csvs, strict=True))
+        for name, status, skipped, proof in zip(tests_on, status_csvs, skipped_csvs, evidence, strict=True)
     }
     frames = [read_csv(p, "cross-test predictions") for p in prediction_csvs]
     out = transfer.sim_to_real(
