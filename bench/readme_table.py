@@ -50,9 +50,13 @@ def _cell(values: list[float | None]) -> str:
     return " / ".join("–" if v is None or pd.isna(v) else f"{v:.2f}" for v in values)
 
 
-def _label(results: Path, dataset: str) -> str:
-    # a dataset read from files the workflow wrote itself (mcube_synthesize) is a stand-in
-    return f"{dataset} (stand-in)" if (results / dataset / "synthetic").is_dir() else dataset
+def _label(results: Path, dataset: str, sheet: pd.DataFrame) -> str:
+    # a stand-in takes a real dataset's place (its sheet row names a source_config) with files the
+    # workflow wrote itself (mcube_synthesize); simulated plates in the same format (sim_plates,
+    # sim_plates_dr) stand in for nothing real, as the report's headings have it (stand_ins)
+    sources = sheet.set_index("dataset")["source_config"]
+    real_capable = dataset in sources.index and pd.notna(sources[dataset])
+    return f"{dataset} (stand-in)" if real_capable and (results / dataset / "synthetic").is_dir() else dataset
 
 
 def headline_table(results: Path, paper: pd.DataFrame, sheet: pd.DataFrame) -> tuple[list[str], float]:
@@ -86,7 +90,7 @@ def headline_table(results: Path, paper: pd.DataFrame, sheet: pd.DataFrame) -> t
                 for _, p, column in COLUMNS
             ]
             lines.append(
-                f"| {_label(results, dataset)} | the paper's MORRF, as published | "
+                f"| {_label(results, dataset, sheet)} | the paper's MORRF, as published | "
                 + " | ".join(cells)
                 + " |"
             )
@@ -95,13 +99,14 @@ def headline_table(results: Path, paper: pd.DataFrame, sheet: pd.DataFrame) -> t
             cells = []
             for _, p, column in COLUMNS:
                 cells.append(_cell([by[column].get((c, p)) for c in CONFIGURATIONS]))
-            lines.append(f"| {_label(results, dataset)} | {protocol} | " + " | ".join(cells) + " |")
+            lines.append(f"| {_label(results, dataset, sheet)} | {protocol} | " + " | ".join(cells) + " |")
     return lines, level
 
 
-def transfer_table(results: Path) -> list[str]:
+def transfer_table(results: Path, sheet: pd.DataFrame) -> list[str]:
     """The sim → real table's Markdown lines (none if the run tested on no real recordings):
-    per real test set and training set, its configurations as in the headline table."""
+    per real test set and training set, its configurations as in the headline table; sheet :
+    config/datasets.tsv (which training sets are stand-ins)."""
     path = results / "checks" / "sim_to_real.csv"
     if not path.is_file():
         return []
@@ -120,7 +125,9 @@ def transfer_table(results: Path) -> list[str]:
         usable = f"{int(rows['n_test'].max())} of {int(rows['n_files'].max())} files"
         justified = rows["n_justified"].max() if "n_justified" in rows else float("nan")
         usable += f", {int(justified)} rejections justified" if pd.notna(justified) else ""
-        lines.append(f"| {tests_on} ({usable}) | {_label(results, trains_on)} | " + " | ".join(cells) + " |")
+        lines.append(
+            f"| {tests_on} ({usable}) | {_label(results, trains_on, sheet)} | " + " | ".join(cells) + " |"
+        )
     return lines
 
 
@@ -129,7 +136,7 @@ def block(results: Path, commit: str) -> list[str]:
     paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
     sheet = pd.read_csv(ROOT / "config" / "datasets.tsv", sep="\t")
     table, level = headline_table(results, paper, sheet)
-    transfer = transfer_table(results)
+    transfer = transfer_table(results, sheet)
     opening = []
     if transfer:
         real = paper[paper["table"] == "table2"].set_index("parameter")["mean_abs_apd_pct"]

@@ -227,4 +227,23 @@ def test_the_readme_block_opens_with_sim_to_real_where_the_run_tested_on_real_re
     mass = paper[(paper["table"] == "table2") & (paper["parameter"] == "mass")]["mean_abs_apd_pct"].item()
     assert f"{mass:.2f} /" in text
     (results / "checks" / "sim_to_real.csv").unlink()
-    assert readme_table.transfer_table(results) == []
+    sheet = pd.read_csv(ROOT / "config" / "datasets.tsv", sep="\t")
+    assert readme_table.transfer_table(results, sheet) == []
+
+
+def test_only_a_stand_in_for_a_real_dataset_is_labelled_stand_in(tmp_path):
+    """mcube_synthesize writes both the M-Cube stand-in and the simulated plates (sim_plates_dr):
+    only the first takes a real dataset's place (its sheet row names a source_config)."""
+    results = tmp_path / "results"
+    for dataset in ("mcube", "sim_plates_dr"):
+        write_protocols(results, dataset)
+        (results / dataset / "synthetic").mkdir(parents=True)
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    sheet = pd.read_csv(ROOT / "config" / "datasets.tsv", sep="\t")
+    text = "\n".join(readme_table.headline_table(results, paper, sheet)[0])
+    assert "| mcube (stand-in) | paper |" in text
+    assert "| sim_plates_dr | paper |" in text and "sim_plates_dr (stand-in)" not in text
+    # a real copy (no synthetic/ folder) of the real-capable dataset is not a stand-in either
+    (results / "mcube" / "synthetic").rmdir()
+    text = "\n".join(readme_table.headline_table(results, paper, sheet)[0])
+    assert "| mcube | paper |" in text and "(stand-in)" not in text
