@@ -57,12 +57,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .physics import G  # turns a force and a mass into a friction coefficient
 from .signals import SIGNALS, mean, stack_signals
 from .signals import median as _median
 
 FORCE_SIGNALS = ("fx", "fy", "m")
 KINEMATIC_SIGNALS = ("ux", "uy", "omega", "upx", "upy")
-G = 9.81  # m/s²: turns a force and a mass into a friction coefficient
 
 
 def _ratio(num: float, den: float) -> float:

@@ -37,6 +37,7 @@ from ..physics import G
 from ..signals import rotate
 from . import geometry as geo
 from .files import PushFile, find_push_files
+from .ingest import listed_friction
 from .protocol import MCubeFormatError, parse_name
 from .streams import (
     MOVING_M,
@@ -362,7 +363,7 @@ def corroborate_files(
             continue
         same = rested & (checks["surface"] == check["surface"]) & (checks["shape"] == check["shape"])
         offsets = checks.loc[same, "ft_offset_n"].to_numpy(float)
-        friction = sum(frictions[check["surface"]]) / 2
+        friction = listed_friction(frictions[check["surface"]])
         spec = objects[check["shape"]]
         rows.append(where | corroborate(entry, check["status"], spec, friction, offsets, settings))
     for skip in skipped.to_dict("records"):

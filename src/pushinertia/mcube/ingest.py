@@ -180,6 +180,11 @@ def load_surfaces(path: str | Path = DEFAULT_SURFACES_CSV) -> dict[str, tuple[fl
     return {str(r.surface): (float(r.friction_min), float(r.friction_max)) for r in table.itertuples()}
 
 
+def listed_friction(friction_range: tuple[float, float]) -> float:
+    """A surface's listed μ: the midpoint of its dynamic friction range (load_surfaces)."""
+    return sum(friction_range) / 2
+
+
 # ----------------------------------------------------------------------------- geometry of a push
 
 
@@ -261,7 +266,7 @@ def _row(entry: PushFile, info: dict, spec: geo.ObjectSpec, friction: tuple[floa
         "object": spec.shape,
         "shape": spec.kind,
         "surface": info["surface"],
-        "friction": sum(friction) / 2,
+        "friction": listed_friction(friction),
         "mass_kg": spec.mass_kg,
         "izz_kgm2": spec.izz_kgm2,
         "rx_m": geometry["rx_m"],
