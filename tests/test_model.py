@@ -427,6 +427,81 @@ def test_friction_calibration_widens_the_mass_interval_for_a_surface_of_unseen_m
     assert coverage["friction"] > coverage[None] + 0.2, coverage
 
 
+def _three_mu_problem():
+    """(features, pushes, random folds): 500 pushes at three μ levels in FOLDS random folds of
+    100, so folds holding out μ ranges (three, of about 167) are told apart from them."""
+    feats, pushes = _steady_force_problem(3, [0.2, 0.4, 0.6], 500)
+    fold = np.random.default_rng(3).permutation(500) % FOLDS
+    return feats, pushes, pd.DataFrame({"push_id": pushes["push_id"], "role": "cv", "fold": fold})
+
+
+def _per_fold(folds: pd.DataFrame) -> dict[int, int]:
+    return folds.loc[folds["role"] == "cv"].groupby("fold").size().to_dict()
+
+
+def _fit_records(caplog) -> list[str]:
+    """The log lines of the cross-validation fits (not the final fit)."""
+    return [r.getMessage() for r in caplog.records if "fitted on" in r.getMessage()]
+
+
+def test_the_cv_table_holds_the_methods_random_folds_and_the_widths_the_grouped_residuals(caplog):
+    feats, pushes, folds = _three_mu_problem()
+    grouped = protocols.group_calibration_folds(folds, pushes, "friction", 0)
+    assert len(_per_fold(grouped)) == 3  # the leave-μ-out folds differ from the random ones
+    with caplog.at_level("INFO", logger="pushinertia.evaluation"):
+        bundle, cv = evaluation.train_bundle(
+            feats, pushes, folds, _variant(), 1, 0, 0.9, calibration_groups="friction"
+        )
+    # the table: the random folds as given, each with its validation pushes
+    assert {k: int(n) for k, n in cv.groupby("fold")["n_validation"].first().items()} == _per_fold(folds)
+    assert (cv.groupby("fold")["n_validation"].nunique() == 1).all()
+    random_bundle, random_cv = evaluation.train_bundle(feats, pushes, folds, _variant(), 1, 0, 0.9)
+    pd.testing.assert_frame_equal(cv.drop(columns="fit_s"), random_cv.drop(columns="fit_s"))
+    # the bundle: what a cross-validation on the grouped folds as given makes, to the bit
+    as_given, _ = evaluation.train_bundle(feats, pushes, grouped, _variant(), 1, 0, 0.9)
+    np.testing.assert_array_equal(bundle.widths, as_given.widths)
+    assert bundle.n_calibration == as_given.n_calibration == 500
+    assert bundle.domain.threshold == as_given.domain.threshold
+    rows = evaluation.feature_rows(feats, pushes["push_id"])
+    np.testing.assert_array_equal(bundle.predict(rows), as_given.predict(rows))
+    assert [f["fold"] for f in bundle.fits] == [0, 1, 2, -1]  # the fits behind the bundle
+    assert bundle.widths[0, 0] > 1.5 * random_bundle.widths[0, 0]  # the grouping is in effect
+    # both cross-fits are logged: the random folds' and the grouped ones'
+    fits = _fit_records(caplog)
+    assert len(fits) == FOLDS + 3
+    assert sum("friction calibration fold" in m for m in fits) == 3
+
+
+def test_the_cv_table_and_the_grouped_residuals_each_take_calibration_folds_and_the_minimum():
+    feats, pushes, folds = _three_mu_problem()
+    grouped = protocols.group_calibration_folds(folds, pushes, "friction", 0)
+    minimum = 150  # more than a random fold's 100, fewer than a μ range's
+    assert _per_fold(folds)[0] < minimum <= _per_fold(grouped)[0]
+    bundle, cv = evaluation.train_bundle(
+        feats, pushes, folds, _variant(), 1, 0, 0.9, 1, min_calibration=minimum, calibration_groups="friction"
+    )
+    assert sorted(cv["fold"].unique()) == [0, 1]  # two random folds reach the minimum
+    assert bundle.n_calibration == _per_fold(grouped)[0]  # one μ range does
+    bundle, cv = evaluation.train_bundle(
+        feats, pushes, folds, _variant(), 1, 0, 0.9, 0, calibration_groups="friction"
+    )
+    assert not len(cv) and bundle.n_calibration == 0
+
+
+def test_one_cross_fit_serves_table_and_residuals_where_the_groups_leave_the_folds_as_given(caplog):
+    feats, pushes, folds = _three_mu_problem()
+    pushes = pushes.assign(friction=0.4)  # one μ: no grouping, the folds kept
+    for groups in (None, "friction"):
+        caplog.clear()
+        with caplog.at_level("INFO", logger="pushinertia.evaluation"):
+            bundle, cv = evaluation.train_bundle(
+                feats, pushes, folds, _variant(), 1, 0, 0.9, calibration_groups=groups
+            )
+        assert len(_fit_records(caplog)) == FOLDS, groups
+        assert sorted(cv["fold"].unique()) == list(range(FOLDS))
+        assert [f["fold"] for f in bundle.fits] == [*range(FOLDS), -1]
+
+
 def test_a_variant_spec_passes_its_calibration_groups_and_an_older_one_none():
     from pushinertia.stages.model import _variant as spec_variant
 

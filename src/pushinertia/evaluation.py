@@ -201,8 +201,9 @@ def _fold_rows(role: np.ndarray, fold: np.ndarray, k) -> tuple[np.ndarray, np.nd
     return (role == "train") | ((role == "cv") & (fold != k)), (role == "cv") & (fold == k)
 
 
-def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None):
-    """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records."""
+def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None, label="fold"):
+    """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records;
+    label names the folds in the log."""
     oof = np.full(Y.shape, np.nan)
     fits = []
     for k in use_folds:
@@ -219,9 +220,41 @@ def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None):
             }
         )
         log.info(
-            "fold %s: fitted on %d pushes (%d rows) in %.1f s", k, train.sum(), len(rows), est.fit_seconds_
+            "%s %s: fitted on %d pushes (%d rows) in %.1f s",
+            label,
+            k,
+            train.sum(),
+            len(rows),
+            est.fit_seconds_,
         )
     return oof, fits
+
+
+def _validated_folds(role, fold, calibration_folds: int | None, min_calibration: int) -> np.ndarray:
+    """The "cv" folds to cross-validate: the first calibration_folds (None: all, 0: none), and
+    where those validate fewer than min_calibration pushes, the next ones too (up to all)."""
+    cv_folds = np.unique(fold[role == "cv"])
+    use = cv_folds if calibration_folds is None else cv_folds[: max(int(calibration_folds), 0)]
+    if len(use):  # calibrated: enough residuals for a stable quantile per speed group
+        validated = np.cumsum([((role == "cv") & (fold == k)).sum() for k in cv_folds])
+        enough = int(np.searchsorted(validated, min_calibration)) + 1
+        use = cv_folds[: max(len(use), min(enough, len(cv_folds)))]
+    return use
+
+
+def _fold_table(fits, ids, role, fold, Y, oof, parameters, pushes) -> pd.DataFrame:
+    """metrics.summarize of each cross-validated fold's out-of-fold predictions, with the
+    fold's fit seconds (empty if no fold was)."""
+    rows = []
+    for record in fits:
+        held = (role == "cv") & (fold == record["fold"])
+        preds = prediction_frame(ids[held], parameters, Y[held], oof[held], None, None, pushes)
+        stats = summarize(preds, by=[]).rename(columns={"n_test": "n_validation"})
+        stats = stats.drop(columns=["coverage_pct", "mean_width"])
+        stats.insert(0, "fold", record["fold"])
+        stats["fit_s"] = record["fit_s"]
+        rows.append(stats)
+    return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
 
 
 def _inputs(features, pushes, folds, variant):
@@ -245,8 +278,8 @@ def train_bundle(
     min_calibration: int = 0,
     calibration_groups: str | None = None,
 ) -> tuple[Bundle, pd.DataFrame]:
-    """Cross-validate on the paper protocol's "cv" pushes (in its folds, or in folds of whole
-    calibration_groups), then fit on all but its test pushes.
+    """Cross-validate on the paper protocol's "cv" pushes in its folds (and, for the intervals'
+    residuals, in folds of whole calibration_groups), then fit on all but its test pushes.
 
     calibration_folds : how many of the folds to cross-validate (None: all, as the method;
         0: none, so no intervals). Their out-of-fold residuals set the intervals.
@@ -262,48 +295,51 @@ def train_bundle(
         push-table column of protocols.CALIBRATION_GROUPS: the cross-validation's folds then
         hold out whole groups (protocols.group_calibration_folds), so the residuals that set
         the intervals are of pushes on a surface, μ or object the fold's model never saw, as a
-        user's are. The final fit is the same either way.
+        user's are (and the domain score's threshold is set on their out-of-fold scores). That
+        is a second cross-fit beside the folds as given, which keep the per-fold table the
+        method's; the bundle's fits are those behind it (calibration folds, final fit). The
+        final fit is the same either way.
 
-    Returns the bundle and the per-fold table (metrics.summarize of each validated fold, with
-    the fold's fit time).
+    Returns the bundle and the per-fold table of the folds as given (metrics.summarize of each
+    validated fold, with the fold's fit time); calibration_folds and min_calibration choose its
+    folds as they choose the residuals'.
     """
-    if calibration_groups:
-        folds = group_calibration_folds(folds, pushes, calibration_groups, seed)
     columns, ids, X, Y, role, fold = _inputs(features, pushes, folds, variant)
     extra = _copies(copies, ids, columns)
-    cv_folds = np.unique(fold[role == "cv"])
-    use = cv_folds if calibration_folds is None else cv_folds[: max(int(calibration_folds), 0)]
-    if len(use):  # calibrated: enough residuals for a stable quantile per speed group
-        validated = np.cumsum([((role == "cv") & (fold == k)).sum() for k in cv_folds])
-        enough = int(np.searchsorted(validated, min_calibration)) + 1
-        use = cv_folds[: max(len(use), min(enough, len(cv_folds)))]
+    # the method's folds (random under the paper protocol): the per-fold table, and without
+    # calibration groups the residuals too
+    use = _validated_folds(role, fold, calibration_folds, min_calibration)
     oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed, extra)
+    table = _fold_table(fits, ids, role, fold, Y, oof, variant.parameters, pushes)
+    calibration = fold
+    if calibration_groups:
+        grouped = group_calibration_folds(folds, pushes, calibration_groups, seed)
+        calibration = grouped["fold"].to_numpy(dtype=int)
+    if not np.array_equal(calibration, fold):  # a second cross-fit, on folds of whole groups
+        use = _validated_folds(role, calibration, calibration_folds, min_calibration)
+        log.info(
+            "calibration groups %s: %d more fits, on folds that hold them out, for the residuals",
+            calibration_groups,
+            len(use),
+        )
+        label = f"{calibration_groups} calibration fold"
+        oof, fits = _cross_fit(X, Y, role, calibration, variant, use, n_jobs, seed, extra, label)
     done = ~np.isnan(oof).any(axis=1)
     res = residuals(variant.parameters, Y[done], oof[done])
     edges, groups = _speed_groups(features, ids[done], interval_groups)
     widths = group_widths(res, groups, len(edges) + 1, coverage)
-    rows = []
-    for record in fits:
-        held = (role == "cv") & (fold == record["fold"])
-        preds = prediction_frame(ids[held], variant.parameters, Y[held], oof[held], None, None, pushes)
-        stats = summarize(preds, by=[]).rename(columns={"n_test": "n_validation"})
-        stats = stats.drop(columns=["coverage_pct", "mean_width"])
-        stats.insert(0, "fold", record["fold"])
-        stats["fit_s"] = record["fit_s"]
-        rows.append(stats)
     trainable = role != "test"
     fit_rows, fit_targets = _training(X, Y, trainable, extra)
     final = Regressor(variant, n_jobs, seed).fit(fit_rows, fit_targets)
     fits.append({"fold": -1, "n_train": int(trainable.sum()), "n_predicted": 0, "fit_s": final.fit_seconds_})
     log.info("final fit on %d pushes (%d rows) in %.1f s", trainable.sum(), len(fit_rows), final.fit_seconds_)
     # the pushes as they are, not their noise copies: the threshold counts pushes
-    domain = fit_domain(X[trainable], np.where(role[trainable] == "cv", fold[trainable], -1))
+    domain = fit_domain(X[trainable], np.where(role[trainable] == "cv", calibration[trainable], -1))
     log.info(
         "domain score: threshold %.3g (%s), in %.2f s", domain.threshold, domain.calibration, domain.fit_s
     )
     edges = tuple(map(float, edges))
     bundle = Bundle(final, variant, columns, coverage, widths, int(done.sum()), fits, edges, domain)
-    table = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
     return bundle, table
 
 
