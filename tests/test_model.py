@@ -464,6 +464,7 @@ def test_the_cv_table_holds_the_methods_random_folds_and_the_widths_the_grouped_
     assert bundle.domain.threshold == as_given.domain.threshold
     rows = evaluation.feature_rows(feats, pushes["push_id"])
     np.testing.assert_array_equal(bundle.predict(rows), as_given.predict(rows))
+    np.testing.assert_array_equal(bundle.domain_score(rows), as_given.domain_score(rows))
     assert [f["fold"] for f in bundle.fits] == [0, 1, 2, -1]  # the fits behind the bundle
     assert bundle.widths[0, 0] > 1.5 * random_bundle.widths[0, 0]  # the grouping is in effect
     # both cross-fits are logged: the random folds' and the grouped ones'

@@ -225,9 +225,10 @@ def cv_section(summary: pd.DataFrame, labels: Mapping[str, str]) -> str:
         "its validation pushes; shown is the mean and the standard deviation (ddof 1) of that "
         "value over the folds. n validation: validation pushes summed over folds. A configuration "
         "with compare.best.calibration_folds runs only that many folds (for its intervals), or "
-        "more where they validate fewer than model.min_calibration_pushes pushes. A configuration "
-        "with calibration_groups (model.calibration_groups) validates folds that hold out whole "
-        "groups (μ ranges, surfaces or objects), not the paper's random folds.</p>"
+        "more where they validate fewer than model.min_calibration_pushes pushes. The folds are "
+        "the paper's random folds also for a configuration with calibration_groups "
+        "(model.calibration_groups), whose intervals come from a second cross-validation on folds "
+        "that hold out whole groups (μ ranges, surfaces or objects).</p>"
     )
     header = [
         "Dataset",
