@@ -92,7 +92,7 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
   heldout_folds: 5
-  best: {learner: lightgbm, features: physics, log_targets: true, calibration_folds: 2,
+  best: {learner: lightgbm, features: physics_wrench_means, log_targets: true, calibration_folds: 2,
          noise_draws: 1, calibration_groups: null}
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
   ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]

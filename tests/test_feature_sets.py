@@ -92,6 +92,7 @@ NAMES = ["push_id", *features.feature_names(3, ["mean", "std", "rms"]), *physics
         ("paper72", 72),
         ("physics", 72 + len(SCALARS)),
         ("physics_start", 72 + len(SCALARS) + 32),
+        ("physics_wrench_means", 72 - 18 + len(SCALARS)),
         ("forces", 27),
         ("kinematics", 45),
         ("no_window1", 48),
@@ -108,6 +109,17 @@ def test_feature_set_contents():
     assert not any(c.split("_")[0] in ("fx", "fy", "m") for c in feature_sets.select(NAMES, "kinematics"))
     assert not any("_w1_" in c for c in feature_sets.select(NAMES, "no_window1"))
     assert feature_sets.select(NAMES, "paper72") == NAMES[1:73]
+    # the wrench by its window means only; the motion signals keep every statistic, and the scalars stay
+    means = feature_sets.select(NAMES, "physics_wrench_means")
+    dropped = set(feature_sets.select(NAMES, "physics")) - set(means)
+    assert dropped == {
+        f"{s}_w{k}_{stat}" for s in ("fx", "fy", "m") for k in (1, 2, 3) for stat in ("std", "rms")
+    }
+    assert {f"{s}_w{k}_mean" for s in ("fx", "fy", "m") for k in (1, 2, 3)} <= set(means)
+    assert set(feature_sets.select(NAMES, "kinematics")) <= set(means)
+    assert [c for c in means if c.startswith("phys_")] == [
+        c for c in NAMES if c.startswith("phys_") and "_start_" not in c
+    ]
 
 
 def test_unknown_set_and_physics_without_physics_features_are_refused():

@@ -62,6 +62,8 @@ from .signals import SIGNALS, mean, stack_signals
 from .signals import median as _median
 
 FORCE_SIGNALS = ("fx", "fy", "m")
+#: the window statistics that measure a signal's fluctuation within its window (features.STATISTICS)
+SPREAD_STATISTICS = ("std", "rms")
 KINEMATIC_SIGNALS = ("ux", "uy", "omega", "upx", "upy")
 
 
@@ -275,6 +277,11 @@ class Columns(NamedTuple):
         """The window statistics of `signals`."""
         return [c for c in self.windowed if c.split("_w")[0] in signals]
 
+    def without_spread(self, signals: tuple[str, ...]) -> list[str]:
+        """The window statistics, those of `signals` by their means only (no std, no RMS)."""
+        spread = {c for c in self.of_signals(signals) if c.rsplit("_", 1)[1] in SPREAD_STATISTICS}
+        return [c for c in self.windowed if c not in spread]
+
 
 @dataclass(frozen=True)
 class FeatureSet:
@@ -296,6 +303,14 @@ FEATURE_SETS: dict[str, FeatureSet] = {
     "paper72": FeatureSet("the method's window statistics", lambda c: c.windowed),
     "physics": FeatureSet("those plus the physics scalars", lambda c: c.windowed + c.scalars, physics=True),
     "physics_start": FeatureSet("those plus the start windows", lambda c: c.all, physics=True),
+    # the wrench's fluctuation within a window is the contact's and the instrument's, not the
+    # object's (docs/estimator.md, "What transfers": Bullet's step-to-step force, the real rod's
+    # ringing and stick-slip); its level is the object's (μMg, the support's moment)
+    "physics_wrench_means": FeatureSet(
+        "the physics set with the wrench's windows by their means only",
+        lambda c: c.without_spread(FORCE_SIGNALS) + c.scalars,
+        physics=True,
+    ),
     "forces": FeatureSet("the window statistics of the wrench", lambda c: c.of_signals(FORCE_SIGNALS)),
     "kinematics": FeatureSet(
         "the window statistics of the motion signals", lambda c: c.of_signals(KINEMATIC_SIGNALS)

@@ -29,7 +29,7 @@ $defs:
   feature_set:
     description: "A named feature set (pushinertia.feature_sets.FEATURE_SETS). Unit: none (name)."
     type: string
-    enum: [paper72, physics, physics_start, forces, kinematics, no_window1]
+    enum: [paper72, physics, physics_start, physics_wrench_means, forces, kinematics, no_window1]
   protocol:
     description: "An evaluation protocol (pushinertia.protocols.PROTOCOLS). Unit: none (name)."
     type: string
@@ -703,7 +703,7 @@ properties:
           features:
             description: "Its feature set (as features.set). Unit: none (name)."
             $ref: "#/$defs/feature_set"
-            default: physics
+            default: physics_wrench_means
           log_targets:
             description: "Fit log M, log Izz and log μ. Unit: none (flag)."
             type: boolean
