@@ -29,6 +29,11 @@ PRODUCTS = (
     "results/evaluations/sim/heldout_objects/best/noise0.05.csv",
 )
 
+#: the tiny run's datasets and sim_plates_dr, the domain-randomised plates, which config/test.yaml
+#: leaves out (the tiny run would take about twice as long); its store, built by tiny_plates_dr
+PLATES_DR_DATASETS = "datasets=[sim,mcube,mcube_real_sample,sim_plates_dr]"
+PLATES_DR_STORE = "results/sim_plates_dr/pushes.h5"
+
 
 def copy_workflow(dest: Path, names: tuple[str, ...] = WORKFLOW_FILES) -> Path:
     """The workflow's files (or `names` of the checkout), copied to dest (no results, no .snakemake)."""

@@ -7,7 +7,14 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from _workflow import copy_workflow, product_digests, result_digests, snakemake
+from _workflow import (
+    PLATES_DR_DATASETS,
+    PLATES_DR_STORE,
+    copy_workflow,
+    product_digests,
+    result_digests,
+    snakemake,
+)
 
 from pushinertia import signals, simulate
 
@@ -92,6 +99,17 @@ def tiny_run(tmp_path_factory) -> Path:
     assert result.returncode == 0, result.stderr[-4000:]
     _AS_BUILT[work] = {"products": product_digests(work), "results": result_digests(work)}
     return work
+
+
+@pytest.fixture(scope="session")
+def tiny_plates_dr(tiny_run) -> dict[str, str]:
+    """Dataset sim_plates_dr's push store built in the tiny run (132 pushes, seconds), and its
+    digest as built (product_digests): test_dvc caches it, test_workflow's extra run builds on it.
+    """
+    configs = ("--config", PLATES_DR_DATASETS, "--configfile", "config/test.yaml")
+    result = snakemake("--cores", "2", PLATES_DR_STORE, *configs, cwd=tiny_run)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return product_digests(tiny_run, (PLATES_DR_STORE,))
 
 
 @pytest.fixture(scope="session")

@@ -1,8 +1,10 @@
 """DVC caches the expensive push stores: push, delete, pull, and Snakemake does not simulate again.
 
-The stage outputs of the session's tiny run (config/test.yaml, tests/conftest.py), copied into a
-temp copy of the workflow with the repo's dvc.yaml and .dvc/config; the remote is a local temp
-directory (`dvc remote modify --local`).
+The stage outputs of the session's tiny run (config/test.yaml, tests/conftest.py) with dataset
+sim_plates_dr's store built beside it (tiny_plates_dr), copied into a temp copy of the workflow with
+the repo's dvc.yaml and .dvc/config; the remote is a local temp directory (`dvc remote modify
+--local`). The stages' outs are checked against the jobs a dry run of the default config plans for
+each store.
 """
 
 from __future__ import annotations
@@ -14,9 +16,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 import yaml
-from _workflow import product_digests, result_digests
+from _workflow import PLATES_DR_STORE, copy_workflow, product_digests, result_digests, snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = (
@@ -35,7 +38,13 @@ TINY = ("--configfile", "config/test.yaml")  # last: --configfile takes every ar
 # tested on the stand-in), and every prediction on the way, to stay quick; the dry runs plan the
 # whole workflow (rule all, with the report and its benchmarks).
 COMPARED = ("results/tables/cross_sim_to_mcube.csv",)
-STORES = ("results/sim/pushes.h5", "results/mcube/pushes.h5")
+# and the push status of the pulled plates' store, the one job that reads it directly
+PLATES_STATUS = "results/sim_plates_dr/status.csv"
+STORES = ("results/sim/pushes.h5", "results/mcube/pushes.h5", PLATES_DR_STORE)
+#: the dataset of each store, in STORES' order
+STORE_DATASETS = ("sim", "mcube", "sim_plates_dr")
+#: the rules of the stages' jobs (the stand-in's and sim_plates_dr's M-Cube-format jobs share
+#: theirs): after a pull no job of any of them may run
 EXPENSIVE_RULES = {
     "cube_grid",
     "push_profiles",
@@ -64,10 +73,22 @@ def _snakemake(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     return _run(sys.executable, "-m", "snakemake", "--cores", "2", *args, cwd=cwd, timeout=600)
 
 
-def _planned_rules(work: Path) -> set[str]:
-    """The rules of the jobs `snakemake -n` would run (on the tiny config)."""
+def _dry_run_jobs(text: str) -> list[dict]:
+    """The jobs a `snakemake -n` output lists: each job's rule, and its input, output, benchmark
+    and wildcards as lists (a field the job lacks is absent)."""
+    jobs: list[dict] = []
+    for line in text.splitlines():
+        if head := re.match(r"^(?:local)?rule (\w+):$", line):
+            jobs.append({"rule": head[1]})
+        elif jobs and (field := re.match(r"^    (input|output|benchmark|wildcards): (.+)$", line)):
+            jobs[-1][field[1]] = field[2].split(", ")
+    return jobs
+
+
+def _planned_jobs(work: Path) -> list[dict]:
+    """The jobs `snakemake -n` would run (on the tiny config)."""
     dry = _snakemake("-n", *TINY, cwd=work)
-    return set(re.findall(r"^\s*(?:local)?rule (\w+):", dry.stdout + dry.stderr, flags=re.MULTILINE))
+    return _dry_run_jobs(dry.stdout + dry.stderr)
 
 
 def _stage_outs() -> list[str]:
@@ -81,7 +102,7 @@ def _files(work: Path, outs: list[str]) -> list[Path]:
 
 
 @pytest.fixture(scope="module")
-def round_trip(tiny_run, tiny_digests, tmp_path_factory) -> dict:
+def round_trip(tiny_run, tiny_digests, tiny_plates_dr, tmp_path_factory) -> dict:
     """The tiny run's stage outputs; commit, push; delete results/, the cache and Snakemake's
     state; pull; dry-run; finish."""
     base = tmp_path_factory.mktemp("dvc")
@@ -96,22 +117,25 @@ def round_trip(tiny_run, tiny_digests, tmp_path_factory) -> dict:
     (work / ".dvc").mkdir()
     shutil.copy(ROOT / ".dvc/config", work / ".dvc/config")
     # the real sample's store is read from files in git in a second, so DVC caches none of it:
-    # without it the dry runs below plan only what a pull leaves to do. The stages' params read
-    # config/config.yaml: make it the tiny config that actually ran
+    # without it the dry runs below plan only what a pull leaves to do; with sim_plates_dr, each
+    # stage's store. The stages' params read config/config.yaml: make it the tiny config that ran
     tiny = work / "config/test.yaml"
     text = tiny.read_text()
     assert "datasets: [sim, mcube, mcube_real_sample]\n" in text
-    tiny.write_text(text.replace("datasets: [sim, mcube, mcube_real_sample]\n", "datasets: [sim, mcube]\n"))
+    datasets = f"datasets: [{', '.join(STORE_DATASETS)}]\n"
+    tiny.write_text(text.replace("datasets: [sim, mcube, mcube_real_sample]\n", datasets))
     shutil.copy(tiny, work / "config/config.yaml")
     _run("git", "init", "-q", cwd=work)
     state: dict = {"work": work, "remote": remote}
 
     # 1. the stage outputs a Snakemake run of this config wrote: the session's tiny run's (its
-    #    other datasets change no store), as built; then record them in dvc.lock and the cache
+    #    other datasets change no store) and sim_plates_dr's, as built; then record them in
+    #    dvc.lock and the cache
     for source in _files(tiny_run, _stage_outs()):
         (work / source.relative_to(tiny_run)).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(source, work / source.relative_to(tiny_run))
-    assert product_digests(work, STORES) == {s: tiny_digests["products"][s] for s in STORES}
+    as_built = {**tiny_digests["products"], **tiny_plates_dr}
+    assert product_digests(work, STORES) == {s: as_built[s] for s in STORES}
     state["first_outs"] = {str(f.relative_to(work)): f.read_bytes() for f in _files(work, _stage_outs())}
     _dvc("commit", "--force", cwd=work)
     state["status_after_commit"] = _dvc("status", cwd=work).stdout
@@ -133,7 +157,7 @@ def round_trip(tiny_run, tiny_digests, tmp_path_factory) -> dict:
 
     # 5. what Snakemake would run now; then again with the pulled files' mtimes in the worst order
     #    (stores oldest, everything else newer), since `dvc pull` writes them in no fixed order
-    state["planned_after_pull"] = _planned_rules(work)
+    state["planned_after_pull"] = _planned_jobs(work)
     #    A pull comes after the checkout, so every pulled file stays newer than the newest
     #    checked-out file (copytree kept the repo's mtimes), as on a real fresh clone.
     pulled_files = sorted(_files(work, _stage_outs()), key=lambda f: str(f.relative_to(work)) not in STORES)
@@ -142,10 +166,10 @@ def round_trip(tiny_run, tiny_digests, tmp_path_factory) -> dict:
     for age, path in enumerate(pulled_files):
         stamp = checkout + 1 + age
         os.utime(path, (stamp, stamp))
-    state["planned_any_mtime_order"] = _planned_rules(work)
+    state["planned_any_mtime_order"] = _planned_jobs(work)
 
     # 6. finish the run
-    state["second_run"] = _snakemake(*COMPARED, *TINY, cwd=work)
+    state["second_run"] = _snakemake(*COMPARED, PLATES_STATUS, *TINY, cwd=work)
     state["second_hashes"] = result_digests(work)
     return state
 
@@ -195,8 +219,12 @@ def test_pull_restores_every_stage_output_byte_for_byte(round_trip):
 @pytest.mark.parametrize("case", ["planned_after_pull", "planned_any_mtime_order"])
 def test_snakemake_after_pull_neither_simulates_nor_ingests(round_trip, case):
     planned = round_trip[case]
-    assert {"features", "train", "evaluate", "report"} <= planned  # the dry run was parsed
-    assert planned.isdisjoint(EXPENSIVE_RULES), planned & EXPENSIVE_RULES
+    rules = {job["rule"] for job in planned}
+    assert {"features", "train", "evaluate", "report"} <= rules  # the dry run was parsed
+    assert rules.isdisjoint(EXPENSIVE_RULES), rules & EXPENSIVE_RULES
+    # it plans the work on every pulled store: each store's dataset's features
+    featured = {w for job in planned if job["rule"] == "features" for w in job["wildcards"]}
+    assert {f"dataset={dataset}" for dataset in STORE_DATASETS} <= featured, featured
 
 
 def test_run_after_pull_reproduces_the_tiny_runs_tables_and_predictions(round_trip, tiny_digests):
@@ -207,3 +235,49 @@ def test_run_after_pull_reproduces_the_tiny_runs_tables_and_predictions(round_tr
     assert second == {name: first[name] for name in second}
     log = round_trip["second_run"].stdout + round_trip["second_run"].stderr
     assert not re.search(r"^\s*(?:local)?rule (?:simulate|merge_shards|mcube_\w+):", log, re.MULTILINE)
+    # the plates' status was read from the pulled store, which holds usable pushes
+    assert re.search(r"^\s*(?:local)?rule push_status:", log, re.MULTILINE)
+    status = pd.read_csv(round_trip["work"] / PLATES_STATUS)
+    assert set(status["dataset"]) == {"sim_plates_dr"}
+    assert status.loc[status["status"] == "ok", "n_pushes"].sum() > 0
+
+
+def _producers(jobs: list[dict]) -> dict[str, dict]:
+    return {path: job for job in jobs for path in job.get("output", [])}
+
+
+def _upstream(job: dict, producers: dict[str, dict]) -> list[dict]:
+    """The job and every job it needs, from the files they read and write."""
+    found, todo = [], [job]
+    while todo:
+        current = todo.pop()
+        if not any(current is seen for seen in found):
+            found.append(current)
+            todo += [producers[path] for path in current.get("input", []) if path in producers]
+    return found
+
+
+def test_each_stage_caches_its_stores_job_outputs_and_the_benchmark_of_every_job_upstream(tmp_path):
+    """outs: every output of the job that writes the store, and every benchmark of it and of the
+    jobs upstream (a scattered rule's in its folder), as a dry run of the default config plans
+    them from nothing; nothing else, the upstream intermediates least of all."""
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    work = copy_workflow(tmp_path / "work")
+    dry = snakemake("--cores", "2", "-n", *STORES, cwd=work)
+    assert dry.returncode == 0, dry.stderr[-3000:]
+    jobs = _dry_run_jobs(dry.stdout + dry.stderr)
+    producers = _producers(jobs)
+    rules = set()
+    for stage in stages.values():
+        store = stage["cmd"].split()[-1]
+        needed = _upstream(producers[store], producers)
+        rules |= {job["rule"] for job in needed}
+        expected = set(producers[store]["output"]) | {b for job in needed for b in job.get("benchmark", [])}
+        outs = stage["outs"]
+        covering = {
+            path: [out for out in outs if path == out or path.startswith(out + "/")] for path in expected
+        }
+        assert not {path: found for path, found in covering.items() if len(found) != 1}, store
+        assert not set(outs) - {found[0] for found in covering.values()}, store  # no other out
+    # the stages cache exactly the expensive rules' jobs (every one of them for some store)
+    assert rules == EXPENSIVE_RULES

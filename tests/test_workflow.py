@@ -278,9 +278,10 @@ EXTRA_TABLES = {
 
 
 @pytest.fixture(scope="module")
-def extra_run(tiny_run) -> Path:
+def extra_run(tiny_run, tiny_plates_dr) -> Path:
     """The tiny run with the opt-in datasets beside sim, mcube and the real sample, built in one
-    call (one DAG, both cores shared) rather than one call per dataset."""
+    call (one DAG, both cores shared) rather than one call per dataset; sim_plates_dr's store is
+    tiny_plates_dr's, which test_dvc caches."""
     datasets = f"datasets=[sim,mcube,mcube_real_sample,{','.join(EXTRA_TABLES)}]"
     targets = [path for paths in EXTRA_TABLES.values() for path in paths]
     result = _snakemake(
