@@ -26,6 +26,7 @@ stages:
           - signals.contact_force_n
     deps:
       - Snakefile
+      - config/datasets.tsv
       - workflow/schemas/config.schema.yaml
       - workflow/rules/common.smk
       - workflow/rules/simulate.smk
@@ -60,6 +61,7 @@ stages:
           - features.physics.start_windows
     deps:
       - Snakefile
+      - config/datasets.tsv
       - workflow/schemas/config.schema.yaml
       - workflow/rules/common.smk
       - workflow/rules/mcube.smk
