@@ -38,7 +38,7 @@ TINY = ("--configfile", "config/test.yaml")  # last: --configfile takes every ar
 # tested on the stand-in), and every prediction on the way, to stay quick; the dry runs plan the
 # whole workflow (rule all, with the report and its benchmarks).
 COMPARED = ("results/tables/cross_sim_to_mcube.csv",)
-# and the push status of the pulled plates' store, the one job that reads it directly
+# and the plates' push status, a quick job that reads the pulled plates' store
 PLATES_STATUS = "results/sim_plates_dr/status.csv"
 STORES = ("results/sim/pushes.h5", "results/mcube/pushes.h5", PLATES_DR_STORE)
 #: the dataset of each store, in STORES' order
@@ -257,7 +257,7 @@ def _upstream(job: dict, producers: dict[str, dict]) -> list[dict]:
     return found
 
 
-def test_each_stage_caches_its_stores_job_outputs_and_the_benchmark_of_every_job_upstream(tmp_path):
+def test_each_stage_caches_the_outputs_of_its_stores_job_and_every_upstream_benchmark(tmp_path):
     """outs: every output of the job that writes the store, and every benchmark of it and of the
     jobs upstream (a scattered rule's in its folder), as a dry run of the default config plans
     them from nothing; nothing else, the upstream intermediates least of all."""
