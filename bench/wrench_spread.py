@@ -9,7 +9,10 @@ the real rod's ringing and the surface's stick-slip), not the object, whose μMg
 moment set the level. This bench fits each headline configuration (config model and
 compare.best, bench/_variants.py) once on its feature set as configured and once with the
 wrench's windows by their means only (feature_sets.Columns.without_spread: 18 columns fewer),
-and scores mean |APD| (%) of mass and Izz, CoM y as MAE in mm, on
+and, for the next step, with the onset scalars left out as well (ONSET: what the start of the
+push reads, the start impulse and its ratios; a push that starts in contact at rest, as the
+M-Cube protocol's do, has no impact there, and the engines' and the rig's onsets differ), and
+scores mean |APD| (%) of mass and Izz, CoM y as MAE in mm, on
 
     in-domain   each dataset's paper split (fit on its non-test pushes, test on its test pushes):
                 sim (the cubes), mcube (the stand-in), sim_plates_dr
@@ -48,6 +51,24 @@ REAL_FROM = ("mcube", "sim_plates_dr")
 SCORED = ("mass", "inertia", "com_y")
 #: the set each configured one is compared on with its wrench whole and by means only
 WHOLE = {"physics_wrench_means": "physics"}
+#: the physics scalars read from the start of the push (feature_sets.SCALARS)
+ONSET = tuple(
+    f"phys_{name}"
+    for name in (
+        "impulse_per_speed",
+        "early_fx",
+        "rise_time_s",
+        "omega_early_per_speed",
+        "impulse_per_ux",
+        "peak_per_speed",
+        "peak_ratio",
+        "second_ratio",
+        "mu_estimate",
+        "mu_estimate_turning",
+    )
+)
+#: the feature variants compared: (label, the wrench by its means only, the ONSET scalars left out)
+WRENCH = (("all", False, False), ("means", True, False), ("means, no onset", True, True))
 
 
 def load(results: Path, dataset: str, noise: str) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -58,15 +79,14 @@ def load(results: Path, dataset: str, noise: str) -> tuple[pd.DataFrame, pd.Data
     return frame.loc[pushes.index], pushes
 
 
-def columns(names: list[str], feature_set: str, means_only: bool) -> list[str]:
-    """The configured set's columns, or the same with the wrench's windows by their means only."""
+def columns(names: list[str], feature_set: str, means_only: bool, no_onset: bool = False) -> list[str]:
+    """The configured set's columns, or the same with the wrench's windows by their means only
+    (and without the ONSET scalars)."""
     chosen = feature_sets.select(names, feature_set)
-    if not means_only:
-        return chosen
-    spread = set(chosen) - set(
-        feature_sets.Columns(chosen, chosen, []).without_spread(feature_sets.FORCE_SIGNALS)
-    )
-    return [c for c in chosen if c not in spread]
+    if means_only:
+        kept = feature_sets.Columns(chosen, chosen, []).without_spread(feature_sets.FORCE_SIGNALS)
+        chosen = [c for c in chosen if c in set(kept)]
+    return [c for c in chosen if not (no_onset and c in ONSET)]
 
 
 def score(variant, train: tuple, test: tuple, cols: list[str]) -> dict[str, float]:
@@ -90,16 +110,15 @@ def rows(results: Path, config: dict):
     data = {d: load(results, d, NOISE) for d in {*IN_DOMAIN, *REAL_FROM}}
     real = load(results, REAL, "0")
     for label, head in headline(config).items():
-        for means_only in (False, True):
-            variant = dataclasses.replace(
-                head.variant, feature_set=WHOLE.get(head.variant.feature_set, head.variant.feature_set)
-            )
-            cols = columns(list(data["sim"][0].columns), variant.feature_set, means_only)
-            what = {
-                "configuration": label,
-                "features": variant.feature_set,
-                "wrench": "means" if means_only else "all",
-            }
+        variant = dataclasses.replace(
+            head.variant, feature_set=WHOLE.get(head.variant.feature_set, head.variant.feature_set)
+        )
+        names = list(data["sim"][0].columns)
+        for wrench, means_only, no_onset in WRENCH:
+            if no_onset and not set(ONSET) & set(feature_sets.select(names, variant.feature_set)):
+                continue  # a set without the physics scalars has no onset to leave out
+            cols = columns(names, variant.feature_set, means_only, no_onset)
+            what = {"configuration": label, "features": variant.feature_set, "wrench": wrench}
             for dataset in IN_DOMAIN:
                 frame, pushes = data[dataset]
                 folds = pd.read_csv(results / dataset / "folds" / "paper.csv").set_index("push_id")
@@ -119,7 +138,7 @@ def rows(results: Path, config: dict):
             for source in REAL_FROM:
                 got = score(variant, data[source], real, cols)
                 yield {**what, "test": f"{source} → {REAL} ({len(real[1])} pushes)", **got}
-            print(f"{label}, wrench {what['wrench']}: done", flush=True)
+            print(f"{label}, wrench {wrench}: done", flush=True)
 
 
 def main() -> None:
