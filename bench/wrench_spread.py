@@ -34,7 +34,6 @@ import dataclasses
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import yaml
 
@@ -96,14 +95,13 @@ def score(variant, train: tuple, test: tuple, cols: list[str]) -> dict[str, floa
     fit_y = evaluation.targets(xp.reset_index(), xp.index, params)
     model = Regressor(variant, 2, 0).fit(xf[cols].to_numpy(float), fit_y)
     pred = model.predict(tf[cols].to_numpy(float))
-    truth = evaluation.targets(tp.reset_index(), tp.index, params)
-    out = {}
-    for j, p in enumerate(params):
-        if p == "com_y":
-            out[p] = float(np.mean(np.abs(truth[:, j] - pred[:, j])) * 1000)
-        elif p in SCORED:
-            out[p] = float(np.mean(np.abs(metrics.apd(truth[:, j], pred[:, j]))))
-    return out
+    pushes = tp.reset_index()
+    truth = evaluation.targets(pushes, tp.index, params)
+    stats = metrics.summarize(
+        evaluation.prediction_frame(tp.index, params, truth, pred, None, None, pushes), by=[]
+    ).set_index("parameter")
+    # as the report's tables: mean |APD| for M and Izz, the MAE (mm) for CoM y
+    return {p: float(stats.loc[p, "mae" if p == "com_y" else "mean_abs_apd_pct"]) for p in SCORED}
 
 
 def rows(results: Path, config: dict):
