@@ -50,22 +50,8 @@ REAL_FROM = ("mcube", "sim_plates_dr")
 SCORED = ("mass", "inertia", "com_y")
 #: the set each configured one is compared on with its wrench whole and by means only
 WHOLE = {"physics_wrench_means": "physics"}
-#: the physics scalars read from the start of the push (feature_sets.SCALARS)
-ONSET = tuple(
-    f"phys_{name}"
-    for name in (
-        "impulse_per_speed",
-        "early_fx",
-        "rise_time_s",
-        "omega_early_per_speed",
-        "impulse_per_ux",
-        "peak_per_speed",
-        "peak_ratio",
-        "second_ratio",
-        "mu_estimate",
-        "mu_estimate_turning",
-    )
-)
+#: the physics scalars read from the start of the push
+ONSET = tuple(f"phys_{name}" for name in feature_sets.ONSET_SCALARS)
 #: the feature variants compared: (label, the wrench by its means only, the ONSET scalars left out)
 WRENCH = (("all", False, False), ("means", True, False), ("means, no onset", True, True))
 

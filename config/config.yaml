@@ -92,10 +92,12 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
   heldout_folds: 5
-  best: {learner: lightgbm, features: physics_wrench_means, log_targets: true, calibration_folds: 2,
+  best: {learner: lightgbm, features: physics_wrench_means,
+         features_from_rest: physics_wrench_means_no_onset, log_targets: true, calibration_folds: 2,
          noise_draws: 1, calibration_groups: null}
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
-  ablation: [forces, kinematics, no_window1, paper72, physics, physics_start]
+  ablation: [forces, kinematics, no_window1, paper72, physics, physics_start, physics_wrench_means,
+             physics_wrench_means_no_onset]
 
 # dataset sim_plates: the M-Cube plates simulated with the dataset's protocol (the stand-in's
 # simulator, its own seed, in the engine sim_plates.engine), read by the M-Cube reader: a

@@ -90,7 +90,8 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects]
   heldout_folds: 2
-  best: {learner: lightgbm, features: physics_wrench_means, log_targets: true, calibration_folds: 2,
+  best: {learner: lightgbm, features: physics_wrench_means,
+         features_from_rest: physics_wrench_means_no_onset, log_targets: true, calibration_folds: 2,
          noise_draws: 1, calibration_groups: null}
   learners: [random_forest, lightgbm]
   ablation: [paper72, physics]

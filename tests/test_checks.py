@@ -358,6 +358,15 @@ def test_a_configuration_is_described_by_the_outputs_it_fits():
     assert configurations.describe(plain) == "random_forest, paper72 features, raw targets"
     drawn = configurations.describe(dict(plain, noise_draws=3))
     assert drawn == "random_forest, paper72 features, raw targets, 3 noise draws of each training push"
+    # a second feature set for pushes from rest is named where it differs, and only there
+    rest = dict(plain, feature_set_from_rest="physics_wrench_means_no_onset")
+    assert configurations.describe(rest) == (
+        "random_forest, paper72 features (physics_wrench_means_no_onset on pushes that start in "
+        "contact at rest), raw targets"
+    )
+    assert configurations.describe(dict(plain, feature_set_from_rest="paper72")) == configurations.describe(
+        plain
+    )
 
 
 def test_the_configurations_table_labels_each_headline_configuration():
@@ -376,6 +385,11 @@ def test_the_configurations_table_labels_each_headline_configuration():
     assert table["is_method"].to_dict() == {"model": True, "best": False, "baseline": False}
     assert table.loc["best", "noise_draws"] == 3
     assert table.loc["best", "description"].startswith("lightgbm, physics features, log M")
+    assert table["feature_set_from_rest"].to_dict() == {
+        "model": "paper72",
+        "best": "physics",
+        "baseline": "paper72",
+    }
 
 
 def test_the_cv_summary_is_the_mean_and_std_over_folds():

@@ -93,6 +93,7 @@ NAMES = ["push_id", *features.feature_names(3, ["mean", "std", "rms"]), *physics
         ("physics", 72 + len(SCALARS)),
         ("physics_start", 72 + len(SCALARS) + 32),
         ("physics_wrench_means", 72 - 18 + len(SCALARS)),
+        ("physics_wrench_means_no_onset", 72 - 18 + len(SCALARS) - 10),
         ("forces", 27),
         ("kinematics", 45),
         ("no_window1", 48),
@@ -119,6 +120,29 @@ def test_feature_set_contents():
     assert set(feature_sets.select(NAMES, "kinematics")) <= set(means)
     assert [c for c in means if c.startswith("phys_")] == [
         c for c in NAMES if c.startswith("phys_") and "_start_" not in c
+    ]
+
+
+def test_the_set_for_pushes_from_rest_leaves_out_exactly_the_onset_scalars():
+    means = feature_sets.select(NAMES, "physics_wrench_means")
+    after = feature_sets.select(NAMES, "physics_wrench_means_no_onset")
+    assert set(means) - set(after) == {
+        "phys_impulse_per_speed",
+        "phys_early_fx",
+        "phys_rise_time_s",
+        "phys_omega_early_per_speed",
+        "phys_impulse_per_ux",
+        "phys_peak_per_speed",
+        "phys_peak_ratio",
+        "phys_second_ratio",
+        "phys_mu_estimate",
+        "phys_mu_estimate_turning",
+    }
+    assert set(after) <= set(means)
+    # the steady wrench, the yaw rate's thirds and the lever stay: what a push from rest carries
+    assert {"phys_steady_fx", "phys_omega_per_speed_t1", "phys_lever_half"} <= set(after)
+    assert [c for c in after if c.startswith("phys_")] == [
+        c for c in means if c.startswith("phys_") and c in after
     ]
 
 

@@ -453,6 +453,33 @@ def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trai
     assert "Table II (mcube, the M-Cube stand-in)" in page
 
 
+def test_the_best_configuration_reads_the_onset_only_where_pushes_start_with_an_impact(tiny_run):
+    """compare.best.features_from_rest: the M-Cube-format datasets (pushes that start in contact
+    at rest) train the best configuration without the onset scalars, the cubes with them; the
+    configurations table names both, and the real sample is predicted by each as trained."""
+    import json
+
+    from pushinertia import feature_sets
+
+    onset = {f"phys_{name}" for name in feature_sets.ONSET_SCALARS}
+
+    def card(dataset: str) -> dict:
+        return json.loads((tiny_run / f"results/models/{dataset}/best/noise0.05.json").read_text())
+
+    cubes, standin = card("sim"), card("mcube")
+    assert cubes["variant"]["feature_set"] == "physics_wrench_means"
+    assert onset <= set(cubes["features"]["columns"])
+    assert standin["variant"]["feature_set"] == "physics_wrench_means_no_onset"
+    assert not onset & set(standin["features"]["columns"])
+    assert "phys_steady_fx" in standin["features"]["columns"]
+    best = pd.read_csv(tiny_run / "results/checks/configurations.csv").set_index("configuration").loc["best"]
+    assert (best["feature_set"], best["feature_set_from_rest"]) == (
+        "physics_wrench_means",
+        "physics_wrench_means_no_onset",
+    )
+    assert "physics_wrench_means_no_onset on pushes that start in contact at rest" in best["description"]
+
+
 def test_a_missing_real_copy_or_only_real_datasets_stop_the_run_naming_the_key(tmp_path):
     work = copy_workflow(tmp_path)
     (work / "gone.yaml").write_text(f"mcube_real_sample: {{root: {tmp_path / 'nowhere'}}}\n")

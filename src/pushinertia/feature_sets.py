@@ -222,6 +222,25 @@ SCALARS: dict[str, Callable[[Push], float]] = {
 }
 
 
+#: the scalars read from the start of the push: the start impulse and what divides by it, the
+#: early force and yaw rate, the rise time. A push that starts with an impact (the cubes) carries
+#: M there; one that starts in contact at rest (the M-Cube protocol) has there the robot's
+#: acceleration and the contact's onset, which differ between the engines and the rig
+#: (docs/estimator.md, "What transfers")
+ONSET_SCALARS = (
+    "impulse_per_speed",
+    "early_fx",
+    "rise_time_s",
+    "omega_early_per_speed",
+    "impulse_per_ux",
+    "peak_per_speed",
+    "peak_ratio",
+    "second_ratio",
+    "mu_estimate",
+    "mu_estimate_turning",
+)
+
+
 def _start_names(start_windows: int) -> list[str]:
     return [f"start_{s}_s{k + 1}" for s in SIGNALS for k in range(start_windows)]
 
@@ -282,6 +301,11 @@ class Columns(NamedTuple):
         spread = {c for c in self.of_signals(signals) if c.rsplit("_", 1)[1] in SPREAD_STATISTICS}
         return [c for c in self.windowed if c not in spread]
 
+    def after_onset(self) -> list[str]:
+        """The physics scalars, those read from the start of the push (ONSET_SCALARS) left out."""
+        onset = {f"phys_{name}" for name in ONSET_SCALARS}
+        return [c for c in self.scalars if c not in onset]
+
 
 @dataclass(frozen=True)
 class FeatureSet:
@@ -309,6 +333,12 @@ FEATURE_SETS: dict[str, FeatureSet] = {
     "physics_wrench_means": FeatureSet(
         "the physics set with the wrench's windows by their means only",
         lambda c: c.without_spread(FORCE_SIGNALS) + c.scalars,
+        physics=True,
+    ),
+    # for pushes that start in contact at rest (compare.best.features_from_rest)
+    "physics_wrench_means_no_onset": FeatureSet(
+        "those without the scalars read from the start of the push",
+        lambda c: c.without_spread(FORCE_SIGNALS) + c.after_onset(),
         physics=True,
     ),
     "forces": FeatureSet("the window statistics of the wrench", lambda c: c.of_signals(FORCE_SIGNALS)),

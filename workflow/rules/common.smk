@@ -90,6 +90,10 @@ if config["predict"] and config["predict_model"] == TRANSFER_MODEL and not REAL_
 SIMULATED = [d for d in DATASETS if SHEET.at[d, "engine"]]
 # the datasets in the M-Cube format, read by the M-Cube reader (the sheet's reader column)
 MCUBE_FORMAT = [d for d in DATASETS if SHEET.at[d, "reader"] == "mcube"]
+# the datasets whose pushes start in contact at rest: every one the M-Cube reader reads follows
+# the authors' protocol (the stand-in and the plates simulate it as recorded); the cubes start
+# with an impact (simulate: a gap closed at the push speed)
+FROM_REST = MCUBE_FORMAT
 # the M-Cube-format datasets that can be a real copy (a source_config section): the report's
 # M-Cube section shows the first, and says whether it was the real data or its stand-in
 REAL_CAPABLE = [d for d in MCUBE_FORMAT if SHEET.at[d, "source_config"]]
@@ -239,10 +243,19 @@ def fit_priority(wildcards):
     return 2 if wildcards.variant == "model" and heldout else 1
 
 
-def variant_spec(name):
-    """An estimator variant by its wildcard name: model (the configured estimator, the
-    method's MORRF by default), best (compare.best), baseline (the training mean),
-    learner_<name> and features_<set> (best with one thing changed, fitted once)."""
+def best_features(dataset):
+    """compare.best's feature set on a dataset: features_from_rest where its pushes start in
+    contact at rest (FROM_REST), features where they start with an impact."""
+    best = COMPARE["best"]
+    return best["features_from_rest"] if dataset in FROM_REST else best["features"]
+
+
+def variant_spec(name, dataset=None):
+    """An estimator variant by its wildcard name, as it fits a dataset's pushes: model (the
+    configured estimator, the method's MORRF by default), best (compare.best), baseline (the
+    training mean), learner_<name> and features_<set> (best with one thing changed, fitted
+    once). Without a dataset, best reads the features of pushes that start with an impact.
+    """
     best = COMPARE["best"]
     if name == "model":
         return _variant(
@@ -256,7 +269,7 @@ def variant_spec(name):
     if name == "best":
         return _variant(
             best["learner"],
-            best["features"],
+            best_features(dataset),
             best["log_targets"],
             best["calibration_folds"],
             best["noise_draws"],
@@ -273,7 +286,7 @@ def variant_spec(name):
     if name.startswith("learner_"):
         return _variant(
             name[len("learner_") :],
-            best["features"],
+            best_features(dataset),
             best["log_targets"],
             0,
             best["noise_draws"],
@@ -308,11 +321,9 @@ def learner_variant(learner):
     return "best" if learner == COMPARE["best"]["learner"] else f"learner_{learner}"
 
 
-def ablation_variant(feature_set):
+def ablation_variant(feature_set, dataset):
     return (
-        "best"
-        if feature_set == COMPARE["best"]["features"]
-        else f"features_{feature_set}"
+        "best" if feature_set == best_features(dataset) else f"features_{feature_set}"
     )
 
 
@@ -458,7 +469,7 @@ def noise_level(wildcards):
 
 
 def variant_params(wildcards):
-    return variant_spec(wildcards.variant)
+    return variant_spec(wildcards.variant, wildcards.dataset)
 
 
 def noise_copies(wildcards):
@@ -572,7 +583,10 @@ def comparison_entries(dataset, comparison):
             for n in COMPARE_NOISE
         ]
     return [
-        (predictions(dataset, ablation_variant(name), n), {"feature_set": name})
+        (
+            predictions(dataset, ablation_variant(name, dataset), n),
+            {"feature_set": name},
+        )
         for name in COMPARE["ablation"]
         for n in COMPARE_NOISE
     ]
@@ -998,8 +1012,11 @@ def report_notes():
 
 
 def headline_variants():
-    """The headline configurations' variant specs (variant_spec), for rule configurations."""
-    return {name: variant_spec(name) for name in HEADLINE}
+    """The headline configurations' variant specs (variant_spec), for rule configurations;
+    best's also names its feature set on pushes that start in contact at rest."""
+    variants = {name: variant_spec(name) for name in HEADLINE}
+    variants["best"]["feature_set_from_rest"] = COMPARE["best"]["features_from_rest"]
+    return variants
 
 
 def sim_to_real_entries():

@@ -29,7 +29,7 @@ $defs:
   feature_set:
     description: "A named feature set (pushinertia.feature_sets.FEATURE_SETS). Unit: none (name)."
     type: string
-    enum: [paper72, physics, physics_start, physics_wrench_means, forces, kinematics, no_window1]
+    enum: [paper72, physics, physics_start, physics_wrench_means, physics_wrench_means_no_onset, forces, kinematics, no_window1]
   protocol:
     description: "An evaluation protocol (pushinertia.protocols.PROTOCOLS). Unit: none (name)."
     type: string
@@ -701,9 +701,18 @@ properties:
             $ref: "#/$defs/learner"
             default: lightgbm
           features:
-            description: "Its feature set (as features.set). Unit: none (name)."
+            description: >-
+              Its feature set (as features.set) on datasets whose pushes start with an impact
+              (the cubes' protocol: a gap closed at the push speed). Unit: none (name).
             $ref: "#/$defs/feature_set"
             default: physics_wrench_means
+          features_from_rest:
+            description: >-
+              Its feature set on datasets whose pushes start in contact at rest (the M-Cube
+              protocol: the datasets the M-Cube reader reads, simulated or real); their start is
+              the robot's acceleration and the contact's onset, not an impact. Unit: none (name).
+            $ref: "#/$defs/feature_set"
+            default: physics_wrench_means_no_onset
           log_targets:
             description: "Fit log M, log Izz and log μ. Unit: none (flag)."
             type: boolean

@@ -20,15 +20,25 @@ LABELS_OF = {
 METHOD = ("random_forest", "paper72")
 
 
+def from_rest(variant: dict) -> str:
+    """The feature set a configuration reads on pushes that start in contact at rest (the
+    spec's feature_set_from_rest; without one, its feature_set everywhere)."""
+    return variant.get("feature_set_from_rest") or variant["feature_set"]
+
+
 def describe(variant: dict) -> str:
-    """One line naming a configuration: learner, feature set, targets, any linear base (from
-    the learner's parameters, the spec's `params`), over the outputs it fits (μ only with
-    friction_output), and its noise draws if more than one."""
+    """One line naming a configuration: learner, feature set (and the one on pushes from rest
+    where it differs), targets, any linear base (from the learner's parameters, the spec's
+    `params`), over the outputs it fits (μ only with friction_output), and its noise draws if
+    more than one."""
     fitted = parameter_columns(bool(variant.get("friction_output", True)))
     logged = [SYMBOLS[p] for p in LOG_SCALE if p in fitted]
     targets = ", ".join(f"log {s}" for s in logged) if variant.get("log_targets") else "raw targets"
     learner = variant["learner"]
-    text = f"{learner}, {variant['feature_set']} features, {targets}"
+    features = f"{variant['feature_set']} features"
+    if from_rest(variant) != variant["feature_set"]:
+        features += f" ({from_rest(variant)} on pushes that start in contact at rest)"
+    text = f"{learner}, {features}, {targets}"
     under = [p for p in linear_base_outputs(learner, variant.get("params")) if p in fitted]
     if under:
         text += f", a ridge regression under {', '.join(LABELS[p] for p in under)}"
@@ -41,7 +51,7 @@ def describe(variant: dict) -> str:
 def configurations(variants: dict[str, dict]) -> pd.DataFrame:
     """One row per configuration (variant name -> spec): its name, the report's label, the
     one-line description, whether it is the method's estimator, and the spec's learner,
-    feature set, log targets and noise draws."""
+    feature sets (with an impact, from rest), log targets and noise draws."""
     rows = [
         {
             "configuration": name,
@@ -50,6 +60,7 @@ def configurations(variants: dict[str, dict]) -> pd.DataFrame:
             "is_method": (spec["learner"], spec["feature_set"]) == METHOD,
             "learner": spec["learner"],
             "feature_set": spec["feature_set"],
+            "feature_set_from_rest": from_rest(spec),
             "log_targets": bool(spec.get("log_targets")),
             "noise_draws": int(spec.get("noise_draws", 1)),
         }
