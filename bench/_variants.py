@@ -5,8 +5,13 @@ place, so that a config key reaches every bench alike."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
 
 from pushinertia.model import Variant
+
+SHEET = Path(__file__).resolve().parents[1] / "config" / "datasets.tsv"
 
 
 @dataclass(frozen=True)
@@ -18,9 +23,22 @@ class Headline:
     calibration_groups: str | None
 
 
-def headline(config: dict) -> dict[str, Headline]:
-    """ "model" and "best" of a parsed config/config.yaml, each as its Headline."""
+def starts_at_rest(dataset: str) -> bool:
+    """Whether a dataset's pushes start in contact at rest: the M-Cube reader reads it (the
+    sheet's reader column; workflow/rules/common.smk FROM_REST)."""
+    sheet = pd.read_csv(SHEET, sep="\t", dtype=str, keep_default_na=False).set_index("dataset")
+    if dataset not in sheet.index:
+        raise ValueError(f"{SHEET}: no dataset {dataset!r}")
+    return sheet.at[dataset, "reader"] == "mcube"
+
+
+def headline(config: dict, from_rest: bool = False) -> dict[str, Headline]:
+    """ "model" and "best" of a parsed config/config.yaml, each as its Headline, as they fit
+    pushes that start with an impact or (from_rest) in contact at rest (compare.best's
+    from_rest keys)."""
     model, best = config["model"], config["compare"]["best"]
+    # a run's config from before from_rest fitted one way everywhere
+    best = best | (best.get("from_rest") or {}) if from_rest else best
     blocks = model["learners"]
 
     def build(learner: str, feature_set: str, log_targets: bool, spec: dict) -> Headline:

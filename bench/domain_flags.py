@@ -52,9 +52,10 @@ def _config() -> dict:
     return yaml.safe_load(CONFIG.read_text())
 
 
-def variants(config: dict) -> dict[str, tuple[Variant, int | None]]:
-    """The headline configurations (model, best) and their calibration folds, as the workflow's."""
-    return {name: (h.variant, h.calibration_folds) for name, h in headline(config).items()}
+def variants(config: dict, from_rest: bool) -> dict[str, tuple[Variant, int | None]]:
+    """The headline configurations (model, best) and their calibration folds, as the workflow's
+    (from_rest: as they fit pushes that start in contact at rest, the stand-in's)."""
+    return {name: (h.variant, h.calibration_folds) for name, h in headline(config, from_rest).items()}
 
 
 def feature_frames(paths: dict[str, Path], cache: Path) -> dict[str, tuple[pd.DataFrame, pd.DataFrame]]:
@@ -221,7 +222,7 @@ def main(cache: Path, n_sim: int, n_standin: int, run: Path | None) -> None:
     for trains_on in ("sim_pybullet", "sim_mujoco", "standin"):
         frame, pushes = sets[trains_on]
         folds = folds_of(frame, pushes, config)
-        for name, (variant, calibration_folds) in variants(config).items():
+        for name, (variant, calibration_folds) in variants(config, trains_on == "standin").items():
             columns = feature_sets.select(list(frame.columns), variant.feature_set)
             trainable = folds.loc[folds["role"] != "test", "push_id"]
             X = evaluation.design(frame, trainable, columns)

@@ -51,7 +51,8 @@ def simulated_store(root: Path, n_pushes: int, seed: int, params: standin.SynthP
 
 
 def best_variant(config: dict) -> Variant:
-    return headline(config)["best"].variant
+    """The best configuration as it fits the M-Cube plates (pushes that start at rest)."""
+    return headline(config, from_rest=True)["best"].variant
 
 
 def ok_pushes(store) -> pd.DataFrame:

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
-from _variants import headline
+from _variants import headline, starts_at_rest
 
 from pushinertia import evaluation, feature_sets, protocols, split, store
 from pushinertia.checks import coverage
@@ -45,7 +45,8 @@ def fold_flags(run: Path, dataset: str, protocol: str, noise: float, config: dic
     root = run / "results"
     frame = store.read_frame(str(root / "features" / dataset / f"noise{noise}.h5"))
     folds = pd.read_csv(root / dataset / "folds" / f"{protocol}.csv")
-    columns = feature_sets.select(list(frame.columns), config["compare"]["best"]["features"])
+    best = headline(config, from_rest=starts_at_rest(dataset))["best"].variant
+    columns = feature_sets.select(list(frame.columns), best.feature_set)
     ids = folds["push_id"].to_numpy()
     X = evaluation.design(frame, ids, columns)
     role, fold = folds["role"].to_numpy(), folds["fold"].to_numpy(dtype=int)

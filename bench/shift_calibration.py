@@ -42,7 +42,7 @@ import pandas as pd
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _variants import headline  # noqa: E402
+from _variants import headline, starts_at_rest  # noqa: E402
 from engine_transfer import feature_settings, ok_pushes, random_folds, simulated_store  # noqa: E402
 
 from pushinertia import evaluation, metrics, protocols, store  # noqa: E402
@@ -57,9 +57,10 @@ SCHEMES = ("random", *protocols.CALIBRATION_GROUPS)
 LABELS = {"MORRF": "model", "best": "best"}
 
 
-def variants(config: dict) -> dict[str, tuple[Variant, int | None]]:
-    """name -> (Variant, calibration_folds) of the method's MORRF and the best configuration."""
-    found = headline(config)
+def variants(config: dict, from_rest: bool) -> dict[str, tuple[Variant, int | None]]:
+    """name -> (Variant, calibration_folds) of the method's MORRF and the best configuration,
+    as they fit pushes that start with an impact or (from_rest) in contact at rest."""
+    found = headline(config, from_rest)
     return {label: (found[name].variant, found[name].calibration_folds) for label, name in LABELS.items()}
 
 
@@ -93,7 +94,7 @@ def standin_rows(run: Path, dataset: str, noise: str, config: dict, names, schem
     test_ids = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
     model, seed = config["model"], config["seed"]
     rows = []
-    for name, (variant, calibration) in variants(config).items():
+    for name, (variant, calibration) in variants(config, starts_at_rest(dataset)).items():
         for scheme in schemes if name in names else ():
             bundle, _ = evaluation.train_bundle(
                 frame,
@@ -138,7 +139,8 @@ def engine_rows(sets: dict, config: dict, seed: int, names, schemes) -> list[dic
     train, test = sets["pybullet"], sets["mujoco"]
     folds = random_folds(train["pushes"], 5, seed)
     rows = []
-    for name, (variant, _) in variants(config).items():
+    # the M-Cube plates in both engines (bench/engine_transfer.py): pushes from rest
+    for name, (variant, _) in variants(config, True).items():
         for scheme in schemes if name in names else ():
             bundle, _ = evaluation.train_bundle(
                 train["features"],

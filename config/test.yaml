@@ -90,9 +90,11 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects]
   heldout_folds: 2
-  best: {learner: lightgbm, features: physics_wrench_means,
-         features_from_rest: physics_wrench_means_no_onset, log_targets: true, calibration_folds: 2,
-         noise_draws: 1, calibration_groups: null}
+  best: {learner: lightgbm, features: physics_wrench_means, log_targets: true, calibration_folds: 2,
+         noise_draws: 1, calibration_groups: null,
+         # pushes that start in contact at rest (the M-Cube protocol's): no onset scalars, and
+         # intervals from folds that hold out whole surfaces (docs/estimator.md, "What transfers")
+         from_rest: {features: physics_wrench_means_no_onset, calibration_groups: surface}}
   learners: [random_forest, lightgbm]
   ablation: [paper72, physics]
 

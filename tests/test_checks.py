@@ -358,15 +358,17 @@ def test_a_configuration_is_described_by_the_outputs_it_fits():
     assert configurations.describe(plain) == "random_forest, paper72 features, raw targets"
     drawn = configurations.describe(dict(plain, noise_draws=3))
     assert drawn == "random_forest, paper72 features, raw targets, 3 noise draws of each training push"
-    # a second feature set for pushes from rest is named where it differs, and only there
+    # what differs on pushes from rest is named where it differs, and only there
     rest = dict(plain, feature_set_from_rest="physics_wrench_means_no_onset")
     assert configurations.describe(rest) == (
-        "random_forest, paper72 features (physics_wrench_means_no_onset on pushes that start in "
-        "contact at rest), raw targets"
+        "random_forest, paper72 features, raw targets; on pushes that start in contact at rest, "
+        "physics_wrench_means_no_onset features"
     )
-    assert configurations.describe(dict(plain, feature_set_from_rest="paper72")) == configurations.describe(
-        plain
+    assert configurations.describe(dict(rest, calibration_groups_from_rest="surface")).endswith(
+        "physics_wrench_means_no_onset features and intervals from folds that hold out whole surfaces"
     )
+    same = dict(plain, feature_set_from_rest="paper72", calibration_groups_from_rest=None)
+    assert configurations.describe(same) == configurations.describe(plain)
 
 
 def test_the_configurations_table_labels_each_headline_configuration():
@@ -390,6 +392,7 @@ def test_the_configurations_table_labels_each_headline_configuration():
         "best": "physics",
         "baseline": "paper72",
     }
+    assert table["calibration_groups_from_rest"].isna().all()
 
 
 def test_the_cv_summary_is_the_mean_and_std_over_folds():

@@ -453,10 +453,11 @@ def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trai
     assert "Table II (mcube, the M-Cube stand-in)" in page
 
 
-def test_the_best_configuration_reads_the_onset_only_where_pushes_start_with_an_impact(tiny_run):
-    """compare.best.features_from_rest: the M-Cube-format datasets (pushes that start in contact
-    at rest) train the best configuration without the onset scalars, the cubes with them; the
-    configurations table names both, and the real sample is predicted by each as trained."""
+def test_pushes_from_rest_train_the_best_configuration_without_the_onset_on_surface_folds(tiny_run):
+    """compare.best.from_rest: the M-Cube-format datasets (pushes that start in contact at rest)
+    train the best configuration without the onset scalars and calibrate its intervals on folds
+    of whole surfaces, the cubes with the onset and random folds; the configurations table
+    names both."""
     import json
 
     from pushinertia import feature_sets
@@ -477,7 +478,13 @@ def test_the_best_configuration_reads_the_onset_only_where_pushes_start_with_an_
         "physics_wrench_means",
         "physics_wrench_means_no_onset",
     )
-    assert "physics_wrench_means_no_onset on pushes that start in contact at rest" in best["description"]
+    assert best["calibration_groups_from_rest"] == "surface"
+    assert best["description"].endswith(
+        "; on pushes that start in contact at rest, physics_wrench_means_no_onset features and "
+        "intervals from folds that hold out whole surfaces"
+    )
+    calibrated = (standin["variant"]["calibration_groups"], cubes["variant"]["calibration_groups"])
+    assert calibrated == ("surface", None)
 
 
 def test_a_missing_real_copy_or_only_real_datasets_stop_the_run_naming_the_key(tmp_path):

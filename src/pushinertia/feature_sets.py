@@ -335,7 +335,7 @@ FEATURE_SETS: dict[str, FeatureSet] = {
         lambda c: c.without_spread(FORCE_SIGNALS) + c.scalars,
         physics=True,
     ),
-    # for pushes that start in contact at rest (compare.best.features_from_rest)
+    # for pushes that start in contact at rest (compare.best.from_rest)
     "physics_wrench_means_no_onset": FeatureSet(
         "those without the scalars read from the start of the push",
         lambda c: c.without_spread(FORCE_SIGNALS) + c.after_onset(),

@@ -243,20 +243,21 @@ def fit_priority(wildcards):
     return 2 if wildcards.variant == "model" and heldout else 1
 
 
-def best_features(dataset):
-    """compare.best's feature set on a dataset: features_from_rest where its pushes start in
-    contact at rest (FROM_REST), features where they start with an impact."""
-    best = COMPARE["best"]
-    return best["features_from_rest"] if dataset in FROM_REST else best["features"]
+def best_spec(dataset):
+    """compare.best as it fits a dataset: with its from_rest keys where the dataset's pushes
+    start in contact at rest (FROM_REST), as it is where they start with an impact."""
+    best = dict(COMPARE["best"])
+    from_rest = best.pop("from_rest")
+    return best | from_rest if dataset in FROM_REST else best
 
 
 def variant_spec(name, dataset=None):
     """An estimator variant by its wildcard name, as it fits a dataset's pushes: model (the
     configured estimator, the method's MORRF by default), best (compare.best), baseline (the
     training mean), learner_<name> and features_<set> (best with one thing changed, fitted
-    once). Without a dataset, best reads the features of pushes that start with an impact.
+    once). Without a dataset, best is as it fits pushes that start with an impact.
     """
-    best = COMPARE["best"]
+    best = best_spec(dataset)
     if name == "model":
         return _variant(
             MODEL["learner"],
@@ -269,7 +270,7 @@ def variant_spec(name, dataset=None):
     if name == "best":
         return _variant(
             best["learner"],
-            best_features(dataset),
+            best["features"],
             best["log_targets"],
             best["calibration_folds"],
             best["noise_draws"],
@@ -286,7 +287,7 @@ def variant_spec(name, dataset=None):
     if name.startswith("learner_"):
         return _variant(
             name[len("learner_") :],
-            best_features(dataset),
+            best["features"],
             best["log_targets"],
             0,
             best["noise_draws"],
@@ -323,7 +324,9 @@ def learner_variant(learner):
 
 def ablation_variant(feature_set, dataset):
     return (
-        "best" if feature_set == best_features(dataset) else f"features_{feature_set}"
+        "best"
+        if feature_set == best_spec(dataset)["features"]
+        else f"features_{feature_set}"
     )
 
 
@@ -1013,9 +1016,11 @@ def report_notes():
 
 def headline_variants():
     """The headline configurations' variant specs (variant_spec), for rule configurations;
-    best's also names its feature set on pushes that start in contact at rest."""
+    best's also names what it changes on pushes that start in contact at rest."""
     variants = {name: variant_spec(name) for name in HEADLINE}
-    variants["best"]["feature_set_from_rest"] = COMPARE["best"]["features_from_rest"]
+    from_rest = COMPARE["best"]["from_rest"]
+    variants["best"]["feature_set_from_rest"] = from_rest["features"]
+    variants["best"]["calibration_groups_from_rest"] = from_rest["calibration_groups"]
     return variants
 
 

@@ -706,13 +706,29 @@ properties:
               (the cubes' protocol: a gap closed at the push speed). Unit: none (name).
             $ref: "#/$defs/feature_set"
             default: physics_wrench_means
-          features_from_rest:
+          from_rest:
             description: >-
-              Its feature set on datasets whose pushes start in contact at rest (the M-Cube
-              protocol: the datasets the M-Cube reader reads, simulated or real); their start is
-              the robot's acceleration and the contact's onset, not an impact. Unit: none (name).
-            $ref: "#/$defs/feature_set"
-            default: physics_wrench_means_no_onset
+              What it changes on datasets whose pushes start in contact at rest (the M-Cube
+              protocol: the datasets the M-Cube reader reads, simulated or real, whose models
+              serve real pushes); the cubes start with an impact (a gap closed at the push speed)
+              and keep the keys above. Unit: none (mapping).
+            type: object
+            additionalProperties: false
+            default: {features: physics_wrench_means_no_onset, calibration_groups: surface}
+            required: [features, calibration_groups]
+            properties:
+              features:
+                description: >-
+                  Its feature set there: their start is the robot's acceleration and the
+                  contact's onset, not an impact. Unit: none (name).
+                $ref: "#/$defs/feature_set"
+                default: physics_wrench_means_no_onset
+              calibration_groups:
+                description: >-
+                  What its calibration folds hold out whole there (as model.calibration_groups):
+                  a real push is on a surface the simulation never saw. Unit: none (name).
+                $ref: "#/$defs/calibration_group"
+                default: surface
           log_targets:
             description: "Fit log M, log Izz and log μ. Unit: none (flag)."
             type: boolean
@@ -752,7 +768,7 @@ properties:
         type: array
         uniqueItems: true
         items: {$ref: "#/$defs/feature_set"}
-        default: [forces, kinematics, no_window1, paper72, physics, physics_start]
+        default: [forces, kinematics, no_window1, paper72, physics, physics_start, physics_wrench_means, physics_wrench_means_no_onset]
 
   sim_plates:
     description: >-

@@ -20,38 +20,56 @@ LABELS_OF = {
 METHOD = ("random_forest", "paper72")
 
 
-def from_rest(variant: dict) -> str:
-    """The feature set a configuration reads on pushes that start in contact at rest (the
-    spec's feature_set_from_rest; without one, its feature_set everywhere)."""
-    return variant.get("feature_set_from_rest") or variant["feature_set"]
+#: how a configuration's description names the folds its intervals calibrate on
+CALIBRATION_FOLDS = {
+    None: "random folds",
+    "surface": "folds that hold out whole surfaces",
+    "friction": "folds that hold out whole μ ranges",
+    "object": "folds that hold out whole objects",
+}
+
+
+def from_rest(variant: dict) -> dict:
+    """The feature set and calibration groups a configuration has on pushes that start in
+    contact at rest (the spec's *_from_rest keys; without them, its own everywhere)."""
+    return {
+        "feature_set": variant.get("feature_set_from_rest") or variant["feature_set"],
+        "calibration_groups": variant.get("calibration_groups_from_rest", variant.get("calibration_groups")),
+    }
 
 
 def describe(variant: dict) -> str:
-    """One line naming a configuration: learner, feature set (and the one on pushes from rest
-    where it differs), targets, any linear base (from the learner's parameters, the spec's
-    `params`), over the outputs it fits (μ only with friction_output), and its noise draws if
-    more than one."""
+    """One line naming a configuration: learner, feature set, targets, any linear base (from
+    the learner's parameters, the spec's `params`), over the outputs it fits (μ only with
+    friction_output), its noise draws if more than one, and what differs on pushes that start
+    in contact at rest."""
     fitted = parameter_columns(bool(variant.get("friction_output", True)))
     logged = [SYMBOLS[p] for p in LOG_SCALE if p in fitted]
     targets = ", ".join(f"log {s}" for s in logged) if variant.get("log_targets") else "raw targets"
     learner = variant["learner"]
-    features = f"{variant['feature_set']} features"
-    if from_rest(variant) != variant["feature_set"]:
-        features += f" ({from_rest(variant)} on pushes that start in contact at rest)"
-    text = f"{learner}, {features}, {targets}"
+    text = f"{learner}, {variant['feature_set']} features, {targets}"
     under = [p for p in linear_base_outputs(learner, variant.get("params")) if p in fitted]
     if under:
         text += f", a ridge regression under {', '.join(LABELS[p] for p in under)}"
     draws = int(variant.get("noise_draws", 1))
     if draws > 1:
         text += f", {draws} noise draws of each training push"
+    rest = from_rest(variant)
+    differs = []
+    if rest["feature_set"] != variant["feature_set"]:
+        differs.append(f"{rest['feature_set']} features")
+    if rest["calibration_groups"] != variant.get("calibration_groups"):
+        differs.append(f"intervals from {CALIBRATION_FOLDS[rest['calibration_groups']]}")
+    if differs:
+        text += f"; on pushes that start in contact at rest, {' and '.join(differs)}"
     return text
 
 
 def configurations(variants: dict[str, dict]) -> pd.DataFrame:
     """One row per configuration (variant name -> spec): its name, the report's label, the
     one-line description, whether it is the method's estimator, and the spec's learner,
-    feature sets (with an impact, from rest), log targets and noise draws."""
+    feature sets (with an impact, from rest), calibration groups from rest, log targets and noise
+    draws."""
     rows = [
         {
             "configuration": name,
@@ -60,7 +78,8 @@ def configurations(variants: dict[str, dict]) -> pd.DataFrame:
             "is_method": (spec["learner"], spec["feature_set"]) == METHOD,
             "learner": spec["learner"],
             "feature_set": spec["feature_set"],
-            "feature_set_from_rest": from_rest(spec),
+            "feature_set_from_rest": from_rest(spec)["feature_set"],
+            "calibration_groups_from_rest": from_rest(spec)["calibration_groups"],
             "log_targets": bool(spec.get("log_targets")),
             "noise_draws": int(spec.get("noise_draws", 1)),
         }

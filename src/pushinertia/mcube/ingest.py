@@ -159,6 +159,10 @@ class IngestSettings:
     tool_mass_kg: float = 0.0
     start_windows: int = 4
 
+    def frozen(self, repeat_fraction: float) -> bool:
+        """Whether an F/T stream whose samples repeat their predecessor in this share is frozen."""
+        return repeat_fraction > self.max_ft_repeat_fraction
+
     @property
     def min_samples(self) -> int:
         # a store's usable push must also serve the features: an 11-sample push (a 0.4 m/s
@@ -341,7 +345,7 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
     rest = ft_rest(streams, row["face_angle_rad"])
     repeats = ft_repeat_fraction(streams["ft_wrench"])
     offset = ft_offset(rest, settings.rod_friction, settings.contact_force_n, settings.ft_offset_min_rest_s)
-    frozen = repeats > settings.max_ft_repeat_fraction
+    frozen = settings.frozen(repeats)
     if frozen:  # a frozen stream (ft_frozen) measures no offset: its rest's live samples are spikes
         offset = np.full(3, np.nan)
     if np.isfinite(offset).all():
@@ -416,7 +420,7 @@ def judge_push(
     level = contact_level(rest, settings)
     lost = float(np.mean(force <= level)) if len(force) else 1.0
     status, reason = "ok", ""
-    if repeat_fraction > settings.max_ft_repeat_fraction:
+    if settings.frozen(repeat_fraction):
         status = "ft_frozen"
         reason = (
             f"the F/T reading repeats its previous sample exactly in {repeat_fraction:.0%} of the samples "
