@@ -1,4 +1,4 @@
-"""Intervals calibrated for a shift: random-fold residuals against folds grouped by surface, μ, object.
+"""Intervals calibrated for a shift: random-fold residuals against folds that hold out whole groups.
 
     python bench/shift_calibration.py [--run RUN] [--engines /tmp/engine_transfer] [--cache /tmp/shiftcal]
     python bench/shift_calibration.py --run RUN --dataset sim --schemes random friction --no-engine
@@ -6,7 +6,7 @@
 The 90 % intervals are split-conformal on out-of-fold residuals (evaluation.train_bundle). From
 random folds (the paper protocol's) those are residuals of pushes on surfaces, μ levels and
 objects the fold's model saw; a user's push is on a surface of its own. Here the same final
-fit gets its intervals' residuals from four sets of folds (protocols.group_calibration_folds), all else
+fit gets its intervals' residuals from these folds (protocols.group_calibration_folds), all else
 equal (the speed groups, calibration_folds, min_calibration_pushes of the config), as
 train_bundle's calibration_groups (config model.calibration_groups) sets them:
 
@@ -14,6 +14,9 @@ train_bundle's calibration_groups (config model.calibration_groups) sets them:
     surface     each fold holds out whole surfaces
     friction    each fold holds out a contiguous bin of μ levels
     object      each fold holds out whole objects
+    engine      each fold holds out a whole engine (a set of one engine: the folds as random)
+    engine+surface  each fold holds out one engine × surface, and its fit leaves out every push
+                of that engine or that surface (one engine: as surface)
 
 for the method's MORRF (config model) and the best configuration (config compare.best). Each
 row gives, per output (mass, Izz, CoM x), the coverage (%) of the 90 % intervals and their mean

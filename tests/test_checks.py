@@ -369,6 +369,10 @@ def test_a_configuration_is_described_by_the_outputs_it_fits():
     )
     same = dict(plain, feature_set_from_rest="paper72", calibration_groups_from_rest=None)
     assert configurations.describe(same) == configurations.describe(plain)
+    # every grouping a config may name has its words
+    from pushinertia.protocols import CALIBRATION_GROUPS
+
+    assert set(configurations.CALIBRATION_FOLDS) == {None, *CALIBRATION_GROUPS}
 
 
 def test_the_configurations_table_labels_each_headline_configuration():

@@ -510,3 +510,31 @@ def test_a_variant_spec_passes_its_calibration_groups_and_an_older_one_none():
     assert spec_variant(dict(spec, calibration_groups="friction"))[3] == "friction"
     variant, _, _, groups = spec_variant(spec)  # a card written before the key
     assert groups is None and variant == Variant("random_forest", RF)
+
+
+def test_engine_surface_calibration_fits_leave_out_every_push_of_the_held_out_engine_or_surface():
+    feats, pushes, folds = _three_mu_problem()
+    pushes["engine"] = np.array(["pybullet", "mujoco"])[np.arange(len(pushes)) % 2]
+    pushes["surface"] = np.array(["abs", "delrin", "plywood"])[(np.arange(len(pushes)) // 2) % 3]
+    bundle, _ = evaluation.train_bundle(
+        feats, pushes, folds, _variant(), 1, 0, 0.9, calibration_groups="engine+surface"
+    )
+    calibrated = [f for f in bundle.fits if f["fold"] >= 0]
+    grouped = protocols.group_calibration_folds(folds, pushes, "engine+surface", 0).merge(pushes)
+    assert len(calibrated) == 6 and bundle.n_calibration == 500
+    for fit in calibrated:
+        held = grouped[grouped["fold"] == fit["fold"]]
+        (engine,), (surface,) = held["engine"].unique(), held["surface"].unique()
+        apart = (grouped["engine"] != engine) & (grouped["surface"] != surface)
+        assert fit["n_predicted"] == len(held) and fit["n_train"] == apart.sum()
+
+
+def test_a_joint_fold_that_leaves_nothing_to_train_on_is_an_error_naming_it():
+    feats, pushes, folds = _three_mu_problem()
+    # mujoco on abs only, pybullet on abs and delrin: holding out (pybullet, abs) leaves no push
+    pushes["engine"] = np.where(np.arange(len(pushes)) % 3 == 0, "mujoco", "pybullet")
+    pushes["surface"] = np.where(np.arange(len(pushes)) % 3 == 2, "delrin", "abs")
+    with pytest.raises(ValueError, match="engine\\+surface calibration fold .*no push to train on"):
+        evaluation.train_bundle(
+            feats, pushes, folds, _variant(), 1, 0, 0.9, calibration_groups="engine+surface"
+        )

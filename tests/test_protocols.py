@@ -347,3 +347,31 @@ def test_calibration_folds_of_one_group_are_the_folds_as_given(split, pushes):
     assert protocols.group_calibration_folds(paper, one, "surface", seed=1).equals(paper)
     with pytest.raises(ValueError, match="unknown calibration group 'shape'"):
         protocols.group_calibration_folds(paper, pushes, "shape", seed=1)
+
+
+def _engine_surface_rows(n: int = 120) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(pushes, random folds): two engines × three surfaces, every combination 20 pushes."""
+    rows = push_rows(range(n))
+    rows["engine"] = np.array(["pybullet", "mujoco"])[np.arange(n) % 2]
+    rows["surface"] = np.array(["abs", "delrin", "plywood"])[(np.arange(n) // 2) % 3]
+    folds = pd.DataFrame({"push_id": rows["push_id"], "role": "cv", "fold": np.arange(n) % 5})
+    return rows, folds
+
+
+def test_engine_surface_calibration_folds_hold_out_one_combination_each_and_keep_both_apart():
+    rows, folds = _engine_surface_rows()
+    grouped = protocols.group_calibration_folds(folds, rows, "engine+surface", seed=1).merge(rows)
+    per_fold = grouped.groupby("fold")[["engine", "surface"]].nunique()
+    assert len(per_fold) == 6 and (per_fold == 1).all().all()  # six folds, one combination each
+    apart = protocols.calibration_apart(folds, rows, "engine+surface")
+    assert apart.shape == (120, 2)
+    assert (apart[:, 0] == rows["engine"]).all() and (apart[:, 1] == rows["surface"]).all()
+
+
+def test_a_joint_grouping_of_one_engine_is_the_grouping_by_surface():
+    rows, folds = _engine_surface_rows()
+    rows["engine"] = "pybullet"
+    joint = protocols.group_calibration_folds(folds, rows, "engine+surface", seed=1)
+    assert joint.equals(protocols.group_calibration_folds(folds, rows, "surface", seed=1))
+    assert protocols.calibration_apart(folds, rows, "engine+surface") is None
+    assert protocols.calibration_apart(folds, rows, "surface") is None  # whole surfaces suffice

@@ -456,8 +456,8 @@ def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trai
 def test_pushes_from_rest_train_the_best_configuration_without_the_onset_on_surface_folds(tiny_run):
     """compare.best.from_rest: the M-Cube-format datasets (pushes that start in contact at rest)
     train the best configuration without the onset scalars and calibrate its intervals on folds
-    of whole surfaces, the cubes with the onset and random folds; the configurations table
-    names both."""
+    that hold out an engine and a surface at once (the stand-in, of one engine: whole surfaces),
+    the cubes with the onset and random folds; the configurations table names both."""
     import json
 
     from pushinertia import feature_sets
@@ -478,13 +478,13 @@ def test_pushes_from_rest_train_the_best_configuration_without_the_onset_on_surf
         "physics_wrench_means",
         "physics_wrench_means_no_onset",
     )
-    assert best["calibration_groups_from_rest"] == "surface"
+    assert best["calibration_groups_from_rest"] == "engine+surface"
     assert best["description"].endswith(
         "; on pushes that start in contact at rest, physics_wrench_means_no_onset features and "
-        "intervals from folds that hold out whole surfaces"
+        "intervals from folds that hold out an engine and a surface at once"
     )
     calibrated = (standin["variant"]["calibration_groups"], cubes["variant"]["calibration_groups"])
-    assert calibrated == ("surface", None)
+    assert calibrated == ("engine+surface", None)
 
 
 def test_a_missing_real_copy_or_only_real_datasets_stop_the_run_naming_the_key(tmp_path):

@@ -19,6 +19,7 @@ from .model import Regressor, Variant
 from .protocols import (
     GROUP_FEATURE,
     assign_groups,
+    calibration_apart,
     fold_intervals,
     group_calibration_folds,
     group_edges,
@@ -196,18 +197,25 @@ def _training(X, Y, train: np.ndarray, copies):
     return np.vstack([X[train], rows[keep]]), np.vstack([Y[train], Y[of[keep]]])
 
 
-def _fold_rows(role: np.ndarray, fold: np.ndarray, k) -> tuple[np.ndarray, np.ndarray]:
-    """(the pushes fold k's model trains on, the pushes it predicts), as bool masks."""
-    return (role == "train") | ((role == "cv") & (fold != k)), (role == "cv") & (fold == k)
+def _fold_rows(role: np.ndarray, fold: np.ndarray, k, apart=None) -> tuple[np.ndarray, np.ndarray]:
+    """(the pushes fold k's model trains on, the pushes it predicts), as bool masks; apart
+    (rows, columns; protocols.calibration_apart) leaves out of the training every push that
+    shares a column's value with a predicted push."""
+    train, held = (role == "train") | ((role == "cv") & (fold != k)), (role == "cv") & (fold == k)
+    for column in () if apart is None else apart.T:
+        train &= ~np.isin(column, column[held])
+    return train, held
 
 
-def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None, label="fold"):
+def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None, label="fold", apart=None):
     """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records;
-    label names the folds in the log."""
+    label names the folds in the log; apart as _fold_rows'."""
     oof = np.full(Y.shape, np.nan)
     fits = []
     for k in use_folds:
-        train, held = _fold_rows(role, fold, k)
+        train, held = _fold_rows(role, fold, k, apart)
+        if not train.any():
+            raise ValueError(f"{label} {k}: no push to train on without those sharing its held-out groups")
         rows, targets = _training(X, Y, train, copies)
         est = Regressor(variant, n_jobs, seed).fit(rows, targets)
         oof[held] = est.predict(X[held])
@@ -292,10 +300,11 @@ def train_bundle(
         `draw` column), added to every fit beside their push; pushes are validated and
         tested with their own draw only.
     calibration_groups : None (the folds as given: random under the paper protocol) or a
-        push-table column of protocols.CALIBRATION_GROUPS: the cross-validation's folds then
-        hold out whole groups (protocols.group_calibration_folds), so the residuals that set
-        the intervals are of pushes on a surface, μ or object the fold's model never saw, as a
-        user's are (and the domain score's threshold is set on their out-of-fold scores). That
+        grouping of protocols.CALIBRATION_GROUPS: the cross-validation's folds then hold out
+        whole groups (protocols.group_calibration_folds; a joint one's fits also leave out the
+        pushes that share a held-out value, protocols.calibration_apart), so the residuals that
+        set the intervals are of pushes on a surface, μ, object or engine the fold's model
+        never saw, as a user's are (and the domain score's threshold is set on their out-of-fold scores). That
         is a second cross-fit beside the folds as given, which keep the per-fold table the
         method's; the bundle's fits are those behind it (calibration folds, final fit). The
         final fit is the same either way.
@@ -311,10 +320,11 @@ def train_bundle(
     use = _validated_folds(role, fold, calibration_folds, min_calibration)
     oof, fits = _cross_fit(X, Y, role, fold, variant, use, n_jobs, seed, extra)
     table = _fold_table(fits, ids, role, fold, Y, oof, variant.parameters, pushes)
-    calibration = fold
+    calibration, apart = fold, None
     if calibration_groups:
         grouped = group_calibration_folds(folds, pushes, calibration_groups, seed)
         calibration = grouped["fold"].to_numpy(dtype=int)
+        apart = calibration_apart(folds, pushes, calibration_groups)
     if not np.array_equal(calibration, fold):  # a second cross-fit, on folds of whole groups
         use = _validated_folds(role, calibration, calibration_folds, min_calibration)
         log.info(
@@ -323,7 +333,7 @@ def train_bundle(
             len(use),
         )
         label = f"{calibration_groups} calibration fold"
-        oof, fits = _cross_fit(X, Y, role, calibration, variant, use, n_jobs, seed, extra, label)
+        oof, fits = _cross_fit(X, Y, role, calibration, variant, use, n_jobs, seed, extra, label, apart)
     done = ~np.isnan(oof).any(axis=1)
     res = residuals(variant.parameters, Y[done], oof[done])
     edges, groups = _speed_groups(features, ids[done], interval_groups)

@@ -156,39 +156,68 @@ def protocol_folds(
 
 #: what group_calibration_folds can group the cross-validated pushes by (config
 #: model.calibration_groups): the push-table column each reads (friction in contiguous bins of
-#: its levels)
-CALIBRATION_GROUPS = ("surface", "friction", "object")
+#: its levels); "a+b" holds out one combination of a's and b's values a fold, and that fold's
+#: fit leaves out every push that shares either (calibration_apart). engine+surface: a real rig
+#: is a contact model and a surface the simulation never saw, both at once
+CALIBRATION_GROUPS = ("surface", "friction", "object", "engine", "engine+surface")
+
+
+def _varied(folds: pd.DataFrame, pushes: pd.DataFrame, by: str) -> tuple[np.ndarray, pd.DataFrame]:
+    """(mask of the "cv" rows, their values of the columns of `by` that take two or more)."""
+    if by not in CALIBRATION_GROUPS:
+        raise ValueError(f"unknown calibration group {by!r}; known: {list(CALIBRATION_GROUPS)}")
+    cv = (folds["role"] == "cv").to_numpy()
+    values = pushes.set_index("push_id").loc[folds.loc[cv, "push_id"], by.split("+")].reset_index(drop=True)
+    one = [c for c in values if values[c].nunique() < 2]
+    if one and len(one) < values.shape[1]:
+        log.warning("calibration groups %r: %s take one value among the cross-validated pushes", by, one)
+    return cv, values.drop(columns=one)
 
 
 def group_calibration_folds(folds: pd.DataFrame, pushes: pd.DataFrame, by: str, seed: int) -> pd.DataFrame:
     """The folds with their "cv" pushes re-folded so that each fold holds out whole groups of
     `by` (CALIBRATION_GROUPS); "test" and "train" rows as they were.
 
-    As many folds as before (fewer if there are fewer groups): surfaces and objects assigned
-    to folds as heldout_objects assigns objects, μ in contiguous bins of its sorted levels
-    (each fold holds out a range of μ, so its model extrapolates or interpolates in μ). The
-    out-of-fold residuals are then those of pushes whose surface, μ or object the fold's model
-    never saw, as a user's push on a surface of its own is: shift-aware split-conformal. With
-    one group only there is no shift to measure: the folds are returned as they were (logged).
+    As many folds as before (fewer if there are fewer groups): surfaces, objects and engines
+    assigned to folds as heldout_objects assigns objects, μ in contiguous bins of its sorted
+    levels (each fold holds out a range of μ, so its model extrapolates or interpolates in μ).
+    A joint grouping ("engine+surface") makes one fold of each combination its pushes show.
+    The out-of-fold residuals are then those of pushes whose surface, μ, object or engine the
+    fold's model never saw, as a user's push on a surface of its own is: shift-aware
+    split-conformal. A column of one value drops out of a joint grouping (a one-engine set is
+    grouped by surface); with no column left there is no shift to measure: the folds are
+    returned as they were (logged).
     """
-    if by not in CALIBRATION_GROUPS:
-        raise ValueError(f"unknown calibration group {by!r}; known: {list(CALIBRATION_GROUPS)}")
-    cv = (folds["role"] == "cv").to_numpy()
+    cv, values = _varied(folds, pushes, by)
     n_folds = folds.loc[cv, "fold"].nunique()
-    values = pushes.set_index("push_id").loc[folds.loc[cv, "push_id"], by].reset_index(drop=True)
-    n = min(n_folds, values.nunique())
-    if n < 2:
+    if values.shape[1] > 1:
+        fold = values.groupby(list(values), sort=True).ngroup().to_numpy(dtype=int)
+    elif values.shape[1] == 0 or min(n_folds, values.iloc[:, 0].nunique()) < 2:
         log.warning("calibration groups %r: one value among the cross-validated pushes, folds kept", by)
         return folds
-    if by == "friction":
-        levels = np.unique(values.to_numpy(dtype=float))
+    elif values.columns[0] == "friction":
+        column = values.iloc[:, 0].to_numpy(dtype=float)
+        levels = np.unique(column)
+        n = min(n_folds, len(levels))
         bin_of = dict(zip(levels, np.arange(len(levels)) * n // len(levels), strict=True))
-        fold = values.map(bin_of).to_numpy(dtype=int)
+        fold = pd.Series(column).map(bin_of).to_numpy(dtype=int)
     else:
-        fold = _group_folds(values.astype(str), n, seed)
+        column = values.iloc[:, 0].astype(str)
+        fold = _group_folds(column, min(n_folds, column.nunique()), seed)
     out = folds.copy()
     out.loc[cv, "fold"] = fold
     return out
+
+
+def calibration_apart(folds: pd.DataFrame, pushes: pd.DataFrame, by: str) -> np.ndarray | None:
+    """(rows of folds, columns) the values a joint grouping's fits keep apart: a fold's fit
+    leaves out every push that shares any of them with the fold's held-out pushes (a push of
+    the held-out engine on another surface has seen that engine). None where the folds alone
+    keep them apart (one column of two or more values)."""
+    _, values = _varied(folds, pushes, by)
+    if values.shape[1] < 2:
+        return None
+    return pushes.set_index("push_id").loc[folds["push_id"], list(values)].astype(str).to_numpy()
 
 
 def residuals(parameters: list[str], truth: np.ndarray, pred: np.ndarray) -> np.ndarray:

@@ -38,9 +38,11 @@ $defs:
     description: >-
       What the folds whose residuals set a configuration's intervals hold out whole
       (pushinertia.protocols.CALIBRATION_GROUPS): surface, friction (contiguous bins of the μ
-      levels) or object; null keeps the paper protocol's random folds. Unit: none (name).
+      levels), object or engine; engine+surface holds out one combination a fold, whose fit
+      leaves out every push of that engine or that surface; null keeps the paper protocol's
+      random folds. Unit: none (name).
     type: [string, "null"]
-    enum: [surface, friction, object, null]
+    enum: [surface, friction, object, engine, engine+surface, null]
   per_output:
     description: >-
       Per-output overrides of a one-model-per-output learner's block (output name ->
@@ -714,7 +716,7 @@ properties:
               and keep the keys above. Unit: none (mapping).
             type: object
             additionalProperties: false
-            default: {features: physics_wrench_means_no_onset, calibration_groups: surface}
+            default: {features: physics_wrench_means_no_onset, calibration_groups: engine+surface}
             required: [features, calibration_groups]
             properties:
               features:
@@ -726,9 +728,10 @@ properties:
               calibration_groups:
                 description: >-
                   What its calibration folds hold out whole there (as model.calibration_groups):
-                  a real push is on a surface the simulation never saw. Unit: none (name).
+                  a real push is on a contact model and a surface the simulation never saw, at
+                  once; a set of one engine is grouped by surface. Unit: none (name).
                 $ref: "#/$defs/calibration_group"
-                default: surface
+                default: engine+surface
           log_targets:
             description: "Fit log M, log Izz and log μ. Unit: none (flag)."
             type: boolean

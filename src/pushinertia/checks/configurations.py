@@ -26,6 +26,8 @@ CALIBRATION_FOLDS = {
     "surface": "folds that hold out whole surfaces",
     "friction": "folds that hold out whole μ ranges",
     "object": "folds that hold out whole objects",
+    "engine": "folds that hold out whole engines",
+    "engine+surface": "folds that hold out an engine and a surface at once",
 }
 
 
