@@ -276,3 +276,13 @@ def test_predict_help_states_the_known_surface_columns(capsys):
     for column in cli.SURFACE_OUTPUTS:
         assert column in text
     assert "--surface" in text and "--friction" in text
+
+
+def test_a_cards_calibration_grouping_says_how_it_was_applied_where_that_differs():
+    configured = {"calibration_groups": "engine+surface"}
+    assert cli._grouping(configured) == "engine+surface"  # a card from before the applied one
+    assert cli._grouping(dict(configured, calibration_groups_applied="engine+surface")) == "engine+surface"
+    one_engine = cli._grouping(dict(configured, calibration_groups_applied="surface"))
+    assert one_engine == "engine+surface (as applied to its pushes: surface)"
+    none = cli._grouping({"calibration_groups": "engine", "calibration_groups_applied": None})
+    assert none == "engine (as applied to its pushes: none, the folds as given)"

@@ -375,3 +375,12 @@ def test_a_joint_grouping_of_one_engine_is_the_grouping_by_surface():
     assert joint.equals(protocols.group_calibration_folds(folds, rows, "surface", seed=1))
     assert protocols.calibration_apart(folds, rows, "engine+surface") is None
     assert protocols.calibration_apart(folds, rows, "surface") is None  # whole surfaces suffice
+
+
+def test_the_applied_grouping_names_what_the_folds_hold_out():
+    rows, folds = _engine_surface_rows()
+    assert protocols.applied_grouping(folds, rows, "engine+surface") == "engine+surface"
+    assert protocols.applied_grouping(folds, rows, None) is None
+    rows["engine"] = "pybullet"
+    assert protocols.applied_grouping(folds, rows, "engine+surface") == "surface"
+    assert protocols.applied_grouping(folds, rows, "engine") is None  # one engine: folds as given

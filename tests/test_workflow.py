@@ -485,6 +485,12 @@ def test_pushes_from_rest_train_the_best_configuration_without_the_onset_on_surf
     )
     calibrated = (standin["variant"]["calibration_groups"], cubes["variant"]["calibration_groups"])
     assert calibrated == ("engine+surface", None)
+    # the stand-in is of one engine: its folds held out whole surfaces, and its card says so
+    applied = (
+        standin["variant"]["calibration_groups_applied"],
+        cubes["variant"]["calibration_groups_applied"],
+    )
+    assert applied == ("surface", None)
 
 
 def test_a_missing_real_copy_or_only_real_datasets_stop_the_run_naming_the_key(tmp_path):

@@ -593,6 +593,16 @@ def _with_model(table: pd.DataFrame, seen: pd.DataFrame) -> pd.DataFrame:
     return merged[[c for c in merged if c != "warnings"] + ["warnings"]]
 
 
+def _grouping(variant: dict) -> str:
+    """A card's calibration grouping as configured, and as applied where that differs (a card
+    saved before the applied one was recorded: as configured)."""
+    configured = variant["calibration_groups"]
+    applied = variant.get("calibration_groups_applied", configured)
+    if applied == configured:
+        return configured
+    return f"{configured} (as applied to its pushes: {applied or 'none, the folds as given'})"
+
+
 def _card_text(card: dict) -> str:
     variant = card.get("variant", {})
     intervals = card.get("intervals", {})
@@ -612,7 +622,7 @@ def _card_text(card: dict) -> str:
             f"{intervals.get('coverage', math.nan):.0%} conformal, {len(widths)} group(s) of "
             f"{intervals.get('group_feature')} (edges {intervals.get('group_edges')}), residuals "
             + (
-                f"from folds that hold out whole groups of {variant['calibration_groups']}"
+                f"from folds that hold out whole groups of {_grouping(variant)}"
                 if variant.get("calibration_groups")
                 else "from the paper protocol's folds"
             )

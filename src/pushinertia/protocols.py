@@ -209,6 +209,18 @@ def group_calibration_folds(folds: pd.DataFrame, pushes: pd.DataFrame, by: str, 
     return out
 
 
+def applied_grouping(folds: pd.DataFrame, pushes: pd.DataFrame, by: str | None) -> str | None:
+    """The grouping group_calibration_folds applies to these folds: the columns of `by` that
+    take two or more values ("engine+surface" on a one-engine set is "surface"), None where
+    it keeps the folds as given."""
+    if not by:
+        return None
+    cv, values = _varied(folds, pushes, by)
+    if values.shape[1] == 1 and min(folds.loc[cv, "fold"].nunique(), values.iloc[:, 0].nunique()) < 2:
+        return None
+    return "+".join(values.columns) or None
+
+
 def calibration_apart(folds: pd.DataFrame, pushes: pd.DataFrame, by: str) -> np.ndarray | None:
     """(rows of folds, columns) the values a joint grouping's fits keep apart: a fold's fit
     leaves out every push that shares any of them with the fold's held-out pushes (a push of

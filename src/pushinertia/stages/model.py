@@ -11,6 +11,7 @@ from .. import evaluation, store
 from .. import features as feats
 from ..model import Variant
 from ..model_file import save_bundle
+from ..protocols import applied_grouping
 from . import load_model, log, read_csv
 
 
@@ -131,7 +132,10 @@ def train(
         protocol="paper",
         noise_level=noise_level,
         settings=settings,
-        variant=dict(variant, name=name),
+        # the grouping as applied: a one-engine set's engine+surface is surface
+        variant=dict(
+            variant, name=name, calibration_groups_applied=applied_grouping(folds, pushes, calibration_groups)
+        ),
         columns=bundle.columns,
         coverage=coverage,
         widths=bundle.widths,
