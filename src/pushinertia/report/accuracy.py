@@ -228,7 +228,8 @@ def cv_section(summary: pd.DataFrame, labels: Mapping[str, str]) -> str:
         "more where they validate fewer than model.min_calibration_pushes pushes. The folds are "
         "the paper's random folds also for a configuration with calibration_groups "
         "(model.calibration_groups), whose intervals come from a second cross-validation on folds "
-        "that hold out whole groups (μ ranges, surfaces or objects).</p>"
+        "that hold out whole groups (μ ranges, surfaces, objects, engines, or an engine and a "
+        "surface at once).</p>"
     )
     header = [
         "Dataset",
