@@ -304,10 +304,10 @@ def train_bundle(
         whole groups (protocols.group_calibration_folds; a joint one's fits also leave out the
         pushes that share a held-out value, protocols.calibration_apart), so the residuals that
         set the intervals are of pushes on a surface, μ, object or engine the fold's model
-        never saw, as a user's are (and the domain score's threshold is set on their out-of-fold scores). That
-        is a second cross-fit beside the folds as given, which keep the per-fold table the
-        method's; the bundle's fits are those behind it (calibration folds, final fit). The
-        final fit is the same either way.
+        never saw, as a user's are (and the domain score's threshold is set on their
+        out-of-fold scores). That is a second cross-fit beside the folds as given, which keep
+        the per-fold table the method's; the bundle's fits are those behind it (calibration
+        folds, final fit). The final fit is the same either way.
 
     Returns the bundle and the per-fold table of the folds as given (metrics.summarize of each
     validated fold, with the fold's fit time); calibration_folds and min_calibration choose its

@@ -162,16 +162,20 @@ def protocol_folds(
 CALIBRATION_GROUPS = ("surface", "friction", "object", "engine", "engine+surface")
 
 
-def _varied(folds: pd.DataFrame, pushes: pd.DataFrame, by: str) -> tuple[np.ndarray, pd.DataFrame]:
-    """(mask of the "cv" rows, their values of the columns of `by` that take two or more)."""
+def _grouping_values(
+    folds: pd.DataFrame, pushes: pd.DataFrame, by: str
+) -> tuple[np.ndarray, pd.DataFrame | None]:
+    """(mask of the "cv" rows, their values of the columns of `by` that take two or more; None
+    where no grouping applies: no such column, or one whose groups make fewer than two folds)."""
     if by not in CALIBRATION_GROUPS:
         raise ValueError(f"unknown calibration group {by!r}; known: {list(CALIBRATION_GROUPS)}")
     cv = (folds["role"] == "cv").to_numpy()
     values = pushes.set_index("push_id").loc[folds.loc[cv, "push_id"], by.split("+")].reset_index(drop=True)
-    one = [c for c in values if values[c].nunique() < 2]
-    if one and len(one) < values.shape[1]:
-        log.warning("calibration groups %r: %s take one value among the cross-validated pushes", by, one)
-    return cv, values.drop(columns=one)
+    values = values[[c for c in values if values[c].nunique() > 1]]
+    n_folds = folds.loc[cv, "fold"].nunique()
+    if values.shape[1] == 0 or (values.shape[1] == 1 and min(n_folds, values.iloc[:, 0].nunique()) < 2):
+        return cv, None
+    return cv, values
 
 
 def group_calibration_folds(folds: pd.DataFrame, pushes: pd.DataFrame, by: str, seed: int) -> pd.DataFrame:
@@ -185,25 +189,26 @@ def group_calibration_folds(folds: pd.DataFrame, pushes: pd.DataFrame, by: str, 
     The out-of-fold residuals are then those of pushes whose surface, μ, object or engine the
     fold's model never saw, as a user's push on a surface of its own is: shift-aware
     split-conformal. A column of one value drops out of a joint grouping (a one-engine set is
-    grouped by surface); with no column left there is no shift to measure: the folds are
-    returned as they were (logged).
+    grouped by surface, applied_grouping); with no column left there is no shift to measure:
+    the folds are returned as they were. Either is logged.
     """
-    cv, values = _varied(folds, pushes, by)
-    n_folds = folds.loc[cv, "fold"].nunique()
-    if values.shape[1] > 1:
-        fold = values.groupby(list(values), sort=True).ngroup().to_numpy(dtype=int)
-    elif values.shape[1] == 0 or min(n_folds, values.iloc[:, 0].nunique()) < 2:
+    cv, values = _grouping_values(folds, pushes, by)
+    if values is None:
         log.warning("calibration groups %r: one value among the cross-validated pushes, folds kept", by)
         return folds
-    elif values.columns[0] == "friction":
-        column = values.iloc[:, 0].to_numpy(dtype=float)
-        levels = np.unique(column)
+    if list(values) != by.split("+"):
+        log.warning("calibration groups %r: grouped by %s, the others take one value", by, list(values))
+    n_folds = folds.loc[cv, "fold"].nunique()
+    column = values.iloc[:, 0]
+    if values.shape[1] > 1:
+        fold = values.groupby(list(values), sort=True).ngroup().to_numpy(dtype=int)
+    elif column.name == "friction":
+        levels = np.unique(column.to_numpy(dtype=float))
         n = min(n_folds, len(levels))
         bin_of = dict(zip(levels, np.arange(len(levels)) * n // len(levels), strict=True))
-        fold = pd.Series(column).map(bin_of).to_numpy(dtype=int)
+        fold = column.astype(float).map(bin_of).to_numpy(dtype=int)
     else:
-        column = values.iloc[:, 0].astype(str)
-        fold = _group_folds(column, min(n_folds, column.nunique()), seed)
+        fold = _group_folds(column.astype(str), min(n_folds, column.nunique()), seed)
     out = folds.copy()
     out.loc[cv, "fold"] = fold
     return out
@@ -213,21 +218,17 @@ def applied_grouping(folds: pd.DataFrame, pushes: pd.DataFrame, by: str | None) 
     """The grouping group_calibration_folds applies to these folds: the columns of `by` that
     take two or more values ("engine+surface" on a one-engine set is "surface"), None where
     it keeps the folds as given."""
-    if not by:
-        return None
-    cv, values = _varied(folds, pushes, by)
-    if values.shape[1] == 1 and min(folds.loc[cv, "fold"].nunique(), values.iloc[:, 0].nunique()) < 2:
-        return None
-    return "+".join(values.columns) or None
+    values = _grouping_values(folds, pushes, by)[1] if by else None
+    return None if values is None else "+".join(values)
 
 
 def calibration_apart(folds: pd.DataFrame, pushes: pd.DataFrame, by: str) -> np.ndarray | None:
     """(rows of folds, columns) the values a joint grouping's fits keep apart: a fold's fit
     leaves out every push that shares any of them with the fold's held-out pushes (a push of
     the held-out engine on another surface has seen that engine). None where the folds alone
-    keep them apart (one column of two or more values)."""
-    _, values = _varied(folds, pushes, by)
-    if values.shape[1] < 2:
+    keep them apart (a grouping of one column, or none)."""
+    values = _grouping_values(folds, pushes, by)[1]
+    if values is None or values.shape[1] < 2:
         return None
     return pushes.set_index("push_id").loc[folds["push_id"], list(values)].astype(str).to_numpy()
 
