@@ -72,7 +72,8 @@ def plate_records(engine: str = "pybullet") -> dict[str, np.ndarray]:
     records = {}
     for name, row in PLATE_PUSHES.items():
         push = pd.Series(row | PLATE_PROTOCOL | PLATE_POSE)
-        params = standin.SynthParams(engine=engine)
+        # the hull's support, as the golden rows were recorded (SynthParams.support)
+        params = standin.SynthParams(engine=engine, support="hull")
         records[name] = standin.simulate_plate_push(push, objects[push["shape"]], params)
     return records
 

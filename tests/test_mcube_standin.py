@@ -77,13 +77,16 @@ def test_a_randomised_plan_draws_both_engines_and_contact_parameters_within_thei
     plain = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams())
     mixed = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams(randomise=True))
     assert set(plain["engine"]) == {"pybullet"} and set(plain["rod_friction"]) == {standin.ROD_FRICTION}
+    assert set(plain["support_spread"]) == {1.0}  # the uniform footprint
+    top = standin.FEET_PER_SIDE / (standin.FEET_PER_SIDE - 1)  # the outer feet on the rim
+    assert mixed["support_spread"].between(1.0, top).all() and mixed["support_spread"].std() > (top - 1) / 5
     assert 0.4 < (mixed["engine"] == "mujoco").mean() < 0.6  # evenly, of engines.ENGINES
     lo, hi = standin.ROD_FRICTION_RANGE
     assert mixed["rod_friction"].between(lo, hi).all() and mixed["rod_friction"].std() > (hi - lo) / 5
     for surface, part in mixed.groupby("surface"):
         assert part["friction"].between(*SURFACES[surface]).all()  # μ within the listed range
     # the randomisation draws from its own stream: every other column of a push is the same
-    same = [c for c in plain.columns if c not in ("engine", "rod_friction")]
+    same = [c for c in plain.columns if c not in ("engine", "rod_friction", "support_spread")]
     pd.testing.assert_frame_equal(plain[same], mixed[same])
 
 

@@ -272,7 +272,7 @@ def friction_of(steady_force_n: float, mass_kg: float) -> float:
 # ----------------------------------------------------------------------------- gyration factor
 
 
-def _inside(points: np.ndarray, outline: np.ndarray) -> np.ndarray:
+def inside_polygon(points: np.ndarray, outline: np.ndarray) -> np.ndarray:
     """Points (n, 2) inside a closed polygon (k, 2), by the even-odd crossing rule."""
     x, y = points[:, :1], points[:, 1:]
     x0, y0 = outline[:, 0], outline[:, 1]
@@ -293,7 +293,7 @@ def gyration_factor(outline_m: np.ndarray, n: int = 400) -> float:
     lo, hi = outline.min(axis=0), outline.max(axis=0)
     axes = [(np.arange(n) + 0.5) / n * (b - a) + a for a, b in zip(lo, hi, strict=True)]
     grid = np.stack([g.ravel() for g in np.meshgrid(*axes)], axis=1)
-    points = grid[_inside(grid, outline)]
+    points = grid[inside_polygon(grid, outline)]
     r = np.hypot(*(points - points.mean(axis=0)).T)
     return float(r.mean() / np.sqrt(np.mean(r * r)))
 
@@ -319,6 +319,7 @@ __all__ = [
     "estimate",
     "friction_of",
     "gyration_factor",
+    "inside_polygon",
     "rectangle",
     "regular_polygon",
 ]

@@ -33,6 +33,9 @@ FACE_ANGLE_RAD = 0.0  # the cube's pushed face's inward normal is the cube's +x 
 # A light tip lags its constraint target under load (15 mm at 29 N with 0.05 kg in Bullet): the
 # solver converges poorly across a large mass ratio. 1 kg keeps the lag well under a millimetre.
 TIP_MASS_KG = 1.0
+#: a plate's feet (Plate.support_xy) are spheres of this radius; the outline is lifted by their
+#: diameter, so the table touches the feet only and the rod, at mid-plane, the outline only
+FOOT_RADIUS_M = 0.001
 
 
 # ----------------------------------------------------------------------------- bodies
@@ -110,6 +113,10 @@ class Plate:
         plate: (Izz/2, Izz/2, Izz) about the CoM, kg·m².
     name : names the pieces (an engine may cache what it builds from them under it).
     collision_margin_m : Bullet pads convex meshes with a ~1 mm shell; this shrinks it (Bullet only).
+    support_xy : where the plate rests on the table, tracked frame, m: feet (FOOT_RADIUS_M
+        spheres) spread over its footprint, so the table carries its weight there. Empty: the
+        outline's hull rests on the table, and both engines then carry it on a few of the hull's
+        rim vertices (a corner support no flat plate on a flat table has; docs/engines.md).
     """
 
     name: str
@@ -122,9 +129,15 @@ class Plate:
     xy: tuple[float, float]
     yaw_rad: float
     collision_margin_m: float | None = None
+    support_xy: tuple[tuple[float, float], ...] = ()
 
     def inertia(self) -> tuple[float, float, float]:
         return self.izz_kgm2 / 2, self.izz_kgm2 / 2, self.izz_kgm2
+
+    @property
+    def lift_m(self) -> float:
+        """How far the outline's bottom sits above the table: the feet's diameter, or 0."""
+        return 2 * FOOT_RADIUS_M if self.support_xy else 0.0
 
     def tracked(self, com_x, com_y, yaw):
         """The tracked frame's (x, y, yaw) from the CoM's (floats or arrays): off it by the CoM offset."""

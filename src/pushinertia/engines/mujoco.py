@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..quasi_static import limit_surface_c
-from .base import TIP_MASS_KG, Cube, Plate, PushPlan, Samples, World
+from .base import FOOT_RADIUS_M, TIP_MASS_KG, Cube, Plate, PushPlan, Samples, World
 
 if TYPE_CHECKING:
     from . import SimParams
@@ -180,8 +180,8 @@ def _yaw_and_tilt(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return yaw, np.maximum(np.abs(roll), np.abs(pitch))
 
 
-def _mesh_vertices(piece: np.ndarray, half: float) -> str:
-    return " ".join(f"{x:.17g} {y:.17g} {z:.17g}" for z in (-half, half) for x, y in piece)
+def _mesh_vertices(piece: np.ndarray, half: float, lift: float = 0.0) -> str:
+    return " ".join(f"{x:.17g} {y:.17g} {z:.17g}" for z in (-half + lift, half) for x, y in piece)
 
 
 def plate_xml(p: SimParams, plate: Plate, pusher, tip_xyz) -> str:
@@ -191,7 +191,8 @@ def plate_xml(p: SimParams, plate: Plate, pusher, tip_xyz) -> str:
 
     Each convex piece of the outline is a mesh (MuJoCo collides its hull) resting on the table
     with the plate's μ, the rod touching it with the rod's friction; the rod never touches the
-    table.
+    table. With plate.support_xy the outline is lifted onto sphere feet: the table touches the
+    feet only (the plate's μ), the rod the outline only.
     """
     half, dt = plate.thickness_m / 2, p.mujoco_timestep_s
     solref = f'solref="{CONTACT_TIME_STEPS * dt:g} 1" solimp="{SOLIMP}"'
@@ -199,16 +200,31 @@ def plate_xml(p: SimParams, plate: Plate, pusher, tip_xyz) -> str:
     (cx, cy), (ixx, iyy, izz) = plate.com_xy, plate.inertia()
     quat = f"{np.cos(plate.yaw_rad / 2):.17g} 0 0 {np.sin(plate.yaw_rad / 2):.17g}"
     n = len(plate.pieces)
+    lift, feet, foot_z = plate.lift_m, plate.support_xy, -half + FOOT_RADIUS_M
     meshes = "".join(
-        f'<mesh name="m{i}" vertex="{_mesh_vertices(piece, half)}"/>' for i, piece in enumerate(plate.pieces)
+        f'<mesh name="m{i}" vertex="{_mesh_vertices(piece, half, lift)}"/>'
+        for i, piece in enumerate(plate.pieces)
     )
     geoms = "".join(
         f'<geom name="p{i}" type="mesh" mesh="m{i}" contype="0" conaffinity="0"/>' for i in range(n)
+    ) + "".join(
+        f'<geom name="f{j}" type="sphere" size="{FOOT_RADIUS_M:g}" pos="{x:.17g} {y:.17g} {foot_z:.17g}"'
+        ' contype="0" conaffinity="0"/>'
+        for j, (x, y) in enumerate(feet)
     )
-    pairs = "".join(
-        f'<pair geom1="p{i}" geom2="table" condim="3" friction="{mu:g} {mu:g} 0 0 0" {solref}/>'
+    table_pairs = [
+        f'<pair geom1="{g}" geom2="table" condim="3" friction="{mu:g} {mu:g} 0 0 0" {solref}/>'
+        for g in [f"f{j}" for j in range(len(feet))] or [f"p{i}" for i in range(n)]
+    ]
+    rod_pairs = [
         f'<pair geom1="tip" geom2="p{i}" condim="3" friction="{rod_mu:g} {rod_mu:g} 0 0 0" {solref}/>'
         for i in range(n)
+    ]
+    # without feet, each piece's two pairs side by side (the order MuJoCo's contacts were tested in)
+    pairs = (
+        "".join(table_pairs + rod_pairs)
+        if feet
+        else "".join(a + b for a, b in zip(table_pairs, rod_pairs, strict=True))
     )
     if pusher.shape == "sphere":
         tip_geom = f'type="sphere" size="{pusher.radius_m:g}"'

@@ -14,7 +14,14 @@ from pathlib import Path
 import numpy as np
 import pybullet as pb
 
-from .base import Cube, Plate, PushPlan, Samples, World
+from .base import FOOT_RADIUS_M, Cube, Plate, PushPlan, Samples, World
+
+MAX_SHAPES = 16  # the shapes pybullet's createCollisionShapeArray keeps (it drops the rest)
+FOOT_MASS_KG = 1e-6  # a foot link's mass: Bullet's links need one; the plate's is M's
+# Rigid feet leave the weight's split among them to the solver, which puts it on a few (a
+# support no flat plate has); compliant feet share it as springs do: ~0.03 mm under a 0.3 N foot
+FOOT_STIFFNESS_N_PER_M = 1e4
+FOOT_DAMPING_NS_PER_M = 30.0
 
 # Planar pushing: the tip's friction acts in the table plane. With full vertical friction the
 # solver leaves a sticking tip pressing the cube down by 5-10% of Mg, so |f| exceeds μMg; scaling
@@ -94,10 +101,11 @@ def contact_wrench(client: int, body: int, tip: int, tip_x: float, tip_y: float)
     return fx, fy, moment, point
 
 
-def prism_obj(path: Path, outline: np.ndarray, half_thickness: float) -> None:
-    """A convex outline extruded to ±half_thickness, as a Wavefront .obj file."""
+def prism_obj(path: Path, outline: np.ndarray, half_thickness: float, lift: float = 0.0) -> None:
+    """A convex outline extruded to ±half_thickness (its bottom raised by lift), as a Wavefront .obj file."""
     k = len(outline)
-    lines = [f"v {x:.6f} {y:.6f} {z:.6f}" for z in (-half_thickness, half_thickness) for x, y in outline]
+    heights = (-half_thickness + lift, half_thickness)
+    lines = [f"v {x:.6f} {y:.6f} {z:.6f}" for z in heights for x, y in outline]
     lines += ["f " + " ".join(str(i + 1) for i in reversed(range(k)))]  # bottom
     lines += ["f " + " ".join(str(k + i + 1) for i in range(k))]  # top
     lines += [f"f {i + 1} {(i + 1) % k + 1} {(i + 1) % k + k + 1} {i + k + 1}" for i in range(k)]
@@ -166,20 +174,27 @@ class PybulletWorld(World):
         return body
 
     def _plate_shape(self, plate: Plate) -> int:
-        """The hull of a one-piece outline; a non-convex outline as its convex pieces' meshes."""
-        c, half = self.client, plate.thickness_m / 2
+        """The hull of a one-piece outline; a non-convex outline as its convex pieces' meshes
+        (at most 16: pybullet's createCollisionShapeArray keeps no more). Lifted onto its feet,
+        if it has feet."""
+        c, half, lift = self.client, plate.thickness_m / 2, plate.lift_m
         if len(plate.pieces) == 1:
-            points = [(x, y, z) for x, y in plate.pieces[0] for z in (-half, half)]
+            points = [(x, y, z) for x, y in plate.pieces[0] for z in (-half + lift, half)]
             return pb.createCollisionShape(pb.GEOM_MESH, vertices=points, physicsClientId=c)
-        files = self._meshes.get(plate.name)
+        if len(plate.pieces) > MAX_SHAPES:
+            raise ValueError(
+                f"plate {plate.name}: {len(plate.pieces)} convex pieces; pybullet keeps {MAX_SHAPES}"
+            )
+        key = f"{plate.name}_lift{lift:g}"
+        files = self._meshes.get(key)
         if files is None:  # the same pieces for every push: written once per world, not per push
             if self._workdir is None:
                 self._workdir = tempfile.TemporaryDirectory()
             files = []
             for k, piece in enumerate(plate.pieces):
-                files.append(str(Path(self._workdir.name) / f"{plate.name}_{k:02d}.obj"))
-                prism_obj(Path(files[-1]), piece, half)
-            self._meshes[plate.name] = files
+                files.append(str(Path(self._workdir.name) / f"{key}_{k:02d}.obj"))
+                prism_obj(Path(files[-1]), piece, half, lift)
+            self._meshes[key] = files
         return pb.createCollisionShapeArray(
             [pb.GEOM_MESH] * len(files),
             fileNames=files,
@@ -187,10 +202,41 @@ class PybulletWorld(World):
             physicsClientId=c,
         )
 
+    def _feet(self, plate: Plate) -> dict:
+        """createMultiBody's link arguments of the plate's feet: sphere compounds of at most
+        MAX_SHAPES feet each, fixed to the plate, of FOOT_MASS_KG each (the plate keeps its mass)."""
+        c, z = self.client, -plate.thickness_m / 2 + FOOT_RADIUS_M
+        feet = [plate.support_xy[k : k + MAX_SHAPES] for k in range(0, len(plate.support_xy), MAX_SHAPES)]
+        shapes = [
+            pb.createCollisionShapeArray(
+                [pb.GEOM_SPHERE] * len(group),
+                radii=[FOOT_RADIUS_M] * len(group),
+                collisionFramePositions=[[x, y, z] for x, y in group],
+                physicsClientId=c,
+            )
+            for group in feet
+        ]
+        n = len(shapes)
+        return {
+            "linkMasses": [FOOT_MASS_KG] * n,
+            "linkCollisionShapeIndices": shapes,
+            "linkVisualShapeIndices": [-1] * n,
+            "linkPositions": [[0.0, 0.0, 0.0]] * n,  # from the base's link frame, the tracked frame
+            "linkOrientations": [[0, 0, 0, 1]] * n,
+            "linkInertialFramePositions": [[0, 0, 0]] * n,
+            "linkInertialFrameOrientations": [[0, 0, 0, 1]] * n,
+            "linkParentIndices": [0] * n,
+            "linkJointTypes": [pb.JOINT_FIXED] * n,
+            "linkJointAxis": [[0, 0, 1]] * n,
+        }
+
     def _plate(self, plate: Plate) -> int:
         """The plate with its mass, CoM and Izz, its tracked frame at plate.xy (Bullet's base
-        frame is the CoM's: baseInertialFramePosition puts the outline's origin com_xy from it)."""
+        frame is the CoM's: baseInertialFramePosition puts the outline's origin com_xy from it);
+        its feet, if any, as links fixed to it (a link's shapes are its own compound, so the
+        outline keeps its thin collision shell, which a URDF's meshes would not)."""
         c = self.client
+        feet = self._feet(plate) if plate.support_xy else {}
         body = pb.createMultiBody(
             plate.mass_kg,
             self._plate_shape(plate),
@@ -198,11 +244,21 @@ class PybulletWorld(World):
             baseOrientation=pb.getQuaternionFromEuler([0, 0, plate.yaw_rad]),
             baseInertialFramePosition=[plate.com_xy[0], plate.com_xy[1], 0.0],
             physicsClientId=c,
+            **feet,
         )
         # Bullet would take the inertia of the hull's bounding box: set the published Izz (thin plate).
         pb.changeDynamics(body, -1, localInertiaDiagonal=list(plate.inertia()), physicsClientId=c)
         margin = {} if plate.collision_margin_m is None else {"collisionMargin": plate.collision_margin_m}
         pb.changeDynamics(body, -1, lateralFriction=plate.friction, **margin, physicsClientId=c)
+        for link in range(len(feet.get("linkMasses", ()))):
+            pb.changeDynamics(
+                body,
+                link,
+                lateralFriction=plate.friction,
+                contactStiffness=FOOT_STIFFNESS_N_PER_M,
+                contactDamping=FOOT_DAMPING_NS_PER_M,
+                physicsClientId=c,
+            )
         return body
 
     def inertia_diagonal(self, body: int | None = None) -> tuple[float, float, float]:

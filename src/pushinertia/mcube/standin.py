@@ -42,6 +42,7 @@ import numpy as np
 import pandas as pd
 
 from ..engines import ENGINES, Plate, Pusher, PushPlan, SimParams, World, open_world
+from ..physics import inside_polygon
 from ..signals import rotate
 from . import geometry as geo
 from . import protocol as proto
@@ -55,6 +56,10 @@ ROD_FRICTION = 0.25  # rod–plate friction of the stand-in
 #: ABS, delrin or pu plates is not recorded; dry steel on polymers and wood lies in about 0.15–0.35
 ROD_FRICTION_RANGE = (0.15, 0.35)
 ROD_LENGTH_M = 0.02  # the rod's simulated length, centred on the plate's mid-plane
+#: how a stand-in plate rests on the table (SynthParams.support): on feet over its footprint, or
+#: on its outline's hull, which both engines carry on a few rim vertices (bench/plate_support.py)
+SUPPORTS = ("footprint", "hull")
+FEET_PER_SIDE = 5  # footprint feet: the centres of a 5 × 5 grid over the outline's box, inside it
 EPOCH_START_S = 1.47e9  # mid-2016, when the dataset was recorded
 #: what synth_plan draws per push from the recorded protocol (plan column -> its quantity)
 PLAN_FIGURES = {
@@ -79,9 +84,15 @@ class SynthParams:
     reads the inertial force of that much tool below it, as the rig's does (mcube.tool: the
     reader removes it with the same config value, mcube.tool_mass_kg); 0, none.
 
+    support: how the plates rest on the table (SUPPORTS): "footprint", on feet over the
+    footprint, which share the weight as a flat plate on a flat table does (c / ρ 0.78–0.85,
+    the uniform square's 0.94; the real rect1 pushes give 1.03: bench/plate_support.py), or
+    "hull", the outline's hull, which both engines carry on a few rim vertices (1.03–1.29).
+
     randomise: domain randomisation, for a training set that no one engine's contact model
-    shapes: each push is simulated in an engine drawn from ENGINES (evenly) and with a rod–plate
-    friction drawn from ROD_FRICTION_RANGE (`engine` is then unused). The plate–table μ is always
+    shapes: each push is simulated in an engine drawn from ENGINES (evenly), with a rod–plate
+    friction drawn from ROD_FRICTION_RANGE and its feet's spread (footprint_feet) from between
+    the uniform footprint's and the rim's (`engine` is then unused). The plate–table μ is always
     drawn within the surface's listed range, and the sensors' rates, noise and offsets from the
     recorded protocol; neither engine here exposes its contact softness per push, so it is not drawn.
     """
@@ -104,10 +115,13 @@ class SynthParams:
     jump_fraction: float = 0.005
     randomise: bool = False
     tool_mass_kg: float = 0.0
+    support: str = "footprint"
 
     def __post_init__(self):
         if self.engine not in ENGINES:
             raise ValueError(f"stand-in engine {self.engine!r} is not one of {list(ENGINES)}")
+        if self.support not in SUPPORTS:
+            raise ValueError(f"stand-in support {self.support!r} is not one of {list(SUPPORTS)}")
 
     @property
     def recorded(self) -> RecordedProtocol:
@@ -175,12 +189,14 @@ def _rep(value):
 
 
 def _contact_draw(rng: np.random.Generator, params: SynthParams) -> dict:
-    """The push's engine and rod–plate friction: drawn if params.randomise, else params' own."""
+    """The push's engine, rod–plate friction and support spread: drawn if params.randomise,
+    else params' own (and the footprint's own spread, 1)."""
     if not params.randomise:
-        return {"engine": params.engine, "rod_friction": ROD_FRICTION}
+        return {"engine": params.engine, "rod_friction": ROD_FRICTION, "support_spread": 1.0}
     return {
         "engine": str(rng.choice(sorted(ENGINES))),
         "rod_friction": float(rng.uniform(*ROD_FRICTION_RANGE)),
+        "support_spread": float(rng.uniform(1.0, FEET_PER_SIDE / (FEET_PER_SIDE - 1))),
     }
 
 
@@ -226,7 +242,7 @@ def _clip(points: np.ndarray, y_min: float, y_max: float) -> np.ndarray:
     return points
 
 
-def convex_strips(outline: np.ndarray, n_strips: int = 24) -> list[np.ndarray]:
+def convex_strips(outline: np.ndarray, n_strips: int = 16) -> list[np.ndarray]:
     """A non-convex outline as the convex hulls of n_strips horizontal strips (the engines
     collide convex pieces only); each strip's hull is as (k, 2) counter-clockwise points."""
     from scipy.spatial import ConvexHull
@@ -240,13 +256,36 @@ def convex_strips(outline: np.ndarray, n_strips: int = 24) -> list[np.ndarray]:
     return pieces
 
 
-def plate(spec: geo.ObjectSpec, friction: float, position, yaw: float, params: SynthParams) -> Plate:
+def footprint_feet(
+    outline: np.ndarray, spread: float = 1.0, per_side: int = FEET_PER_SIDE
+) -> tuple[tuple[float, float], ...]:
+    """Where a plate of this outline (k, 2) rests: the centres of a per_side × per_side grid over
+    its bounding box that lie inside it, so the feet share its weight over the whole footprint
+    (a uniform support), moved `spread` times as far from the box's centre: up to
+    per_side / (per_side − 1), which puts the outer feet on the box's edges (a plate resting more
+    on its rim, as a slightly warped one does). A moved foot that leaves the outline stays put."""
+    lo, hi = outline.min(axis=0), outline.max(axis=0)
+    axes = [lo[i] + (np.arange(per_side) + 0.5) / per_side * (hi[i] - lo[i]) for i in range(2)]
+    grid = np.stack([g.ravel() for g in np.meshgrid(*axes)], axis=1)
+    grid = grid[inside_polygon(grid, outline)]
+    centre = (lo + hi) / 2
+    moved = centre + spread * (grid - centre)
+    keep = inside_polygon(moved, outline)
+    feet = np.where(keep[:, None], moved, grid)
+    return tuple((float(x), float(y)) for x, y in feet)
+
+
+def plate(
+    spec: geo.ObjectSpec, friction: float, position, yaw: float, params: SynthParams, spread: float = 1.0
+) -> Plate:
     """The object as an engine-neutral plate: the published mass, Izz and CoM, its tracked frame
-    at position (m) with yaw (rad); the hull of its outline, the non-convex butterfly as convex strips."""
+    at position (m) with yaw (rad); the hull of its outline, the non-convex butterfly as convex
+    strips; resting on footprint_feet with that spread, or on the hull (params.support)."""
     if spec.kind != "butterfly":
         pieces = (geo.outline(spec, n_points=96),)
     else:
         pieces = tuple(convex_strips(geo.vertices(spec)))
+    feet = footprint_feet(geo.vertices(spec) if spec.kind == "butterfly" else pieces[0], spread)
     return Plate(
         name=spec.shape,
         pieces=pieces,
@@ -258,6 +297,7 @@ def plate(spec: geo.ObjectSpec, friction: float, position, yaw: float, params: S
         xy=(position[0], position[1]),
         yaw_rad=yaw,
         collision_margin_m=params.collision_margin_m,
+        support_xy=feet if params.support == "footprint" else (),
     )
 
 
@@ -346,7 +386,14 @@ def plate_plan(push, spec: geo.ObjectSpec, params: SynthParams) -> PushPlan:
         collision_margin_m=p.collision_margin_m,
     )
     return PushPlan(
-        body=plate(spec, push.friction, (push.x0_m, push.y0_m), push.yaw0_rad, p),
+        body=plate(
+            spec,
+            push.friction,
+            (push.x0_m, push.y0_m),
+            push.yaw0_rad,
+            p,
+            float(_value(push, "support_spread", 1.0)),
+        ),
         pusher=rod,
         start_xyz=(start[0], start[1], spec.thickness_m / 2),
         direction_xy=inward,
