@@ -50,7 +50,8 @@ def spread(store, label: str) -> pd.DataFrame:
             "set": label,
             "object": meta["object"],
             "c_over_rho": est["limit_surface_c_m"].to_numpy() / rho,
-            "fmax_over_mumg": est["limit_surface_force_n"].to_numpy() / (meta["mass_kg"] * 9.81 * meta["friction"]),
+            "fmax_over_mumg": est["limit_surface_force_n"].to_numpy()
+            / (meta["mass_kg"] * 9.81 * meta["friction"]),
         }
     )
 

@@ -78,8 +78,8 @@ def test_a_randomised_plan_draws_both_engines_and_contact_parameters_within_thei
     mixed = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams(randomise=True))
     assert set(plain["engine"]) == {"pybullet"} and set(plain["rod_friction"]) == {standin.ROD_FRICTION}
     assert set(plain["support_spread"]) == {1.0}  # the uniform footprint
-    top = standin.FEET_PER_SIDE / (standin.FEET_PER_SIDE - 1)  # the outer feet on the rim
-    assert mixed["support_spread"].between(1.0, top).all() and mixed["support_spread"].std() > (top - 1) / 5
+    lo, top = standin.SUPPORT_SPREAD_RANGE  # from the uniform footprint to the outer feet at the rim
+    assert mixed["support_spread"].between(lo, top).all() and mixed["support_spread"].std() > (top - lo) / 5
     assert 0.4 < (mixed["engine"] == "mujoco").mean() < 0.6  # evenly, of engines.ENGINES
     lo, hi = standin.ROD_FRICTION_RANGE
     assert mixed["rod_friction"].between(lo, hi).all() and mixed["rod_friction"].std() > (hi - lo) / 5

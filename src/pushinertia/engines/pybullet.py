@@ -152,6 +152,8 @@ class PybulletWorld(World):
         )
         if pusher.collision_margin_m is not None:
             pb.changeDynamics(tip, -1, collisionMargin=pusher.collision_margin_m, physicsClientId=c)
+        for link in range(pb.getNumJoints(body, physicsClientId=c)):  # a plate's feet: the table's alone
+            pb.setCollisionFilterPair(tip, body, -1, link, 0, physicsClientId=c)
         self.body = body
         return body, tip, constraint
 

@@ -60,6 +60,9 @@ ROD_LENGTH_M = 0.02  # the rod's simulated length, centred on the plate's mid-pl
 #: on its outline's hull, which both engines carry on a few rim vertices (bench/plate_support.py)
 SUPPORTS = ("footprint", "hull")
 FEET_PER_SIDE = 5  # footprint feet: the centres of a 5 × 5 grid over the outline's box, inside it
+#: the spread a randomised stand-in draws its feet's from (uniform, footprint_feet): from the
+#: uniform footprint's to the outer feet 0.98 of the way to the box's edges (a foot's radius in)
+SUPPORT_SPREAD_RANGE = (1.0, 0.98 * FEET_PER_SIDE / (FEET_PER_SIDE - 1))
 EPOCH_START_S = 1.47e9  # mid-2016, when the dataset was recorded
 #: what synth_plan draws per push from the recorded protocol (plan column -> its quantity)
 PLAN_FIGURES = {
@@ -196,7 +199,7 @@ def _contact_draw(rng: np.random.Generator, params: SynthParams) -> dict:
     return {
         "engine": str(rng.choice(sorted(ENGINES))),
         "rod_friction": float(rng.uniform(*ROD_FRICTION_RANGE)),
-        "support_spread": float(rng.uniform(1.0, FEET_PER_SIDE / (FEET_PER_SIDE - 1))),
+        "support_spread": float(rng.uniform(*SUPPORT_SPREAD_RANGE)),
     }
 
 
@@ -263,7 +266,8 @@ def footprint_feet(
     its bounding box that lie inside it, so the feet share its weight over the whole footprint
     (a uniform support), moved `spread` times as far from the box's centre: up to
     per_side / (per_side − 1), which puts the outer feet on the box's edges (a plate resting more
-    on its rim, as a slightly warped one does). A moved foot that leaves the outline stays put."""
+    on its rim, as a slightly warped one does; SUPPORT_SPREAD_RANGE). A moved foot that leaves
+    the outline stays put."""
     lo, hi = outline.min(axis=0), outline.max(axis=0)
     axes = [lo[i] + (np.arange(per_side) + 0.5) / per_side * (hi[i] - lo[i]) for i in range(2)]
     grid = np.stack([g.ravel() for g in np.meshgrid(*axes)], axis=1)
