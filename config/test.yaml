@@ -102,12 +102,14 @@ compare:
 # dataset sim_plates: the M-Cube plates simulated with the dataset's protocol (the stand-in's
 # simulator, its own seed, in the engine sim_plates.engine), read by the M-Cube reader: a
 # training set of the objects M-Cube tests
-sim_plates: {n_pushes: 66, engine: pybullet}
+sim_plates: {n_pushes: 66, engine: pybullet, support: hull}
 
 mcube:
   source: synthetic
   # the engine that pushes the stand-in (mcube.source synthetic): pybullet or mujoco
   engine: pybullet
+  # how the stand-in's plates rest on the table: hull, footprint or drawn (config/README.md)
+  support: hull
   root: null
   shards: 4
   n_pushes: 66
@@ -132,7 +134,7 @@ mcube:
 # dataset sim_plates_dr (not in this tiny run's datasets; the workflow test adds it): the plates
 # as sim_plates, each push's engine (pybullet, MuJoCo) and rod friction drawn (domain
 # randomisation); protocol heldout_engine, added for it, holds one out
-sim_plates_dr: {n_pushes: 132, randomise: true}
+sim_plates_dr: {n_pushes: 132, randomise: true, support: hull}
 
 # dataset mcube_real_sample: real M-Cube recordings no model trains on; every estimator trained on
 # a simulated dataset predicts its usable pushes (sim → real). root: the sample shipped here, or

@@ -77,7 +77,7 @@ def test_a_randomised_plan_draws_both_engines_and_contact_parameters_within_thei
     plain = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams())
     mixed = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams(randomise=True))
     assert set(plain["engine"]) == {"pybullet"} and set(plain["rod_friction"]) == {standin.ROD_FRICTION}
-    assert set(plain["support_spread"]) == {1.0}  # the uniform footprint
+    assert set(plain["support_spread"]) == {1.0} and set(plain["support"]) == {"hull"}  # the default
     lo, top = standin.SUPPORT_SPREAD_RANGE  # from the uniform footprint to the outer feet at the rim
     assert mixed["support_spread"].between(lo, top).all() and mixed["support_spread"].std() > (top - lo) / 5
     assert 0.4 < (mixed["engine"] == "mujoco").mean() < 0.6  # evenly, of engines.ENGINES
@@ -88,6 +88,11 @@ def test_a_randomised_plan_draws_both_engines_and_contact_parameters_within_thei
     # the randomisation draws from its own stream: every other column of a push is the same
     same = [c for c in plain.columns if c not in ("engine", "rod_friction", "support_spread")]
     pd.testing.assert_frame_equal(plain[same], mixed[same])
+    drawn = standin.synth_plan(400, 1, OBJECTS, SURFACES, standin.SynthParams(support=standin.DRAWN))
+    assert 0.4 < (drawn["support"] == "footprint").mean() < 0.6 and set(drawn["support"]) == set(
+        standin.SUPPORTS
+    )
+    pd.testing.assert_frame_equal(plain.drop(columns="support"), drawn.drop(columns="support"))
 
 
 def test_the_reader_stores_each_stand_in_push_with_the_engine_that_simulated_it(tmp_path):

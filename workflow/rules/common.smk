@@ -548,6 +548,12 @@ def table_entries(table):
     ]
 
 
+def standin_support(wildcards):
+    """How a stand-in's plates rest on the table: its standin_config section's support (hull
+    where the section names none; SynthParams.support)."""
+    return config[sheet(wildcards.mset, "standin_config")].get("support", "hull")
+
+
 def standin_randomise(wildcards):
     """Whether a stand-in draws each push's engine and rod friction (its section's
     randomise: domain randomisation, dataset sim_plates_dr)."""

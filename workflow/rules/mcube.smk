@@ -29,6 +29,7 @@ rule mcube_synthesize:
         seed=standin_seed,
         engine=standin_engine,
         randomise=standin_randomise,
+        support=standin_support,
         # the rig's tool below the F/T, as the reader removes it (mcube.tool_mass_kg)
         tool_mass_kg=MCUBE["tool_mass_kg"],
     script:

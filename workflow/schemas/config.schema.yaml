@@ -26,6 +26,15 @@ $defs:
       as variant baseline (pushinertia.model.LEARNERS, baseline=True). Unit: none (name).
     type: string
     enum: [constant]
+  plate_support:
+    description: >-
+      How a stand-in's plates rest on the table (pushinertia.mcube.standin.SynthParams.support):
+      hull, the outline's hull, which both engines carry on a few rim vertices; footprint, feet
+      over the footprint that share the weight as a flat plate does; drawn, either, push by push
+      (docs/engines.md, "How a plate rests on the table"). Optional. Unit: none (name).
+    type: string
+    enum: [hull, footprint, drawn]
+    default: hull
   feature_set:
     description: "A named feature set (pushinertia.feature_sets.FEATURE_SETS). Unit: none (name)."
     type: string
@@ -795,6 +804,7 @@ properties:
         type: string
         enum: [pybullet, mujoco]
         default: pybullet
+      support: {$ref: "#/$defs/plate_support"}
 
   sim_plates_dr:
     description: >-
@@ -815,6 +825,7 @@ properties:
         description: "Draw each push's engine and rod friction (domain randomisation). Unit: none (flag)."
         type: boolean
         default: true
+      support: {$ref: "#/$defs/plate_support"}
 
   mcube_real_sample:
     description: >-
@@ -891,6 +902,7 @@ properties:
         type: string
         enum: [pybullet, mujoco]
         default: pybullet
+      support: {$ref: "#/$defs/plate_support"}
       root:
         description: >-
           Root of a real M-Cube copy (<root>/<surface>/<shape>/...), used when source is

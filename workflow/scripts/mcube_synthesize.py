@@ -14,5 +14,6 @@ if __name__ == "__main__":
         engine=snakemake.params.engine,
         protocol_csv=snakemake.input.protocol,
         randomise=snakemake.params.randomise,
+        support=snakemake.params.support,
         tool_mass_kg=snakemake.params.tool_mass_kg,
     )

@@ -56,9 +56,10 @@ ROD_FRICTION = 0.25  # rod–plate friction of the stand-in
 #: ABS, delrin or pu plates is not recorded; dry steel on polymers and wood lies in about 0.15–0.35
 ROD_FRICTION_RANGE = (0.15, 0.35)
 ROD_LENGTH_M = 0.02  # the rod's simulated length, centred on the plate's mid-plane
-#: how a stand-in plate rests on the table (SynthParams.support): on feet over its footprint, or
-#: on its outline's hull, which both engines carry on a few rim vertices (bench/plate_support.py)
-SUPPORTS = ("footprint", "hull")
+#: how a stand-in plate rests on the table (SynthParams.support): on its outline's hull, which
+#: both engines carry on a few rim vertices, or on feet over its footprint (bench/plate_support.py)
+SUPPORTS = ("hull", "footprint")
+DRAWN = "drawn"  # SynthParams.support: each push's support drawn evenly from SUPPORTS
 FEET_PER_SIDE = 5  # footprint feet: the centres of a 5 × 5 grid over the outline's box, inside it
 #: the spread a randomised stand-in draws its feet's from (uniform, footprint_feet): from the
 #: uniform footprint's to the outer feet 0.98 of the way to the box's edges (a foot's radius in)
@@ -87,15 +88,17 @@ class SynthParams:
     reads the inertial force of that much tool below it, as the rig's does (mcube.tool: the
     reader removes it with the same config value, mcube.tool_mass_kg); 0, none.
 
-    support: how the plates rest on the table (SUPPORTS): "footprint", on feet over the
-    footprint, which share the weight as a flat plate on a flat table does (c / ρ 0.78–0.85,
-    the uniform square's 0.94; the real rect1 pushes give 1.03: bench/plate_support.py), or
-    "hull", the outline's hull, which both engines carry on a few rim vertices (1.03–1.29).
+    support: how the plates rest on the table (SUPPORTS, or DRAWN for either, push by push):
+    "hull", the outline's hull, which both engines carry on a few rim vertices, or "footprint",
+    feet over the footprint that share the weight as a flat plate on a flat table does. The real
+    rect1 pushes lie between (docs/engines.md, "How a plate rests on the table"); the hull is the
+    default because training on it transfers best to them (the footprint and DRAWN measured
+    worse on every real figure there, better across engines).
 
     randomise: domain randomisation, for a training set that no one engine's contact model
     shapes: each push is simulated in an engine drawn from ENGINES (evenly), with a rod–plate
-    friction drawn from ROD_FRICTION_RANGE and its feet's spread (footprint_feet) from between
-    the uniform footprint's and the rim's (`engine` is then unused). The plate–table μ is always
+    friction drawn from ROD_FRICTION_RANGE and, on feet, their spread (footprint_feet) from
+    SUPPORT_SPREAD_RANGE (`engine` is then unused). The plate–table μ is always
     drawn within the surface's listed range, and the sensors' rates, noise and offsets from the
     recorded protocol; neither engine here exposes its contact softness per push, so it is not drawn.
     """
@@ -118,13 +121,13 @@ class SynthParams:
     jump_fraction: float = 0.005
     randomise: bool = False
     tool_mass_kg: float = 0.0
-    support: str = "footprint"
+    support: str = "hull"
 
     def __post_init__(self):
         if self.engine not in ENGINES:
             raise ValueError(f"stand-in engine {self.engine!r} is not one of {list(ENGINES)}")
-        if self.support not in SUPPORTS:
-            raise ValueError(f"stand-in support {self.support!r} is not one of {list(SUPPORTS)}")
+        if self.support not in (*SUPPORTS, DRAWN):
+            raise ValueError(f"stand-in support {self.support!r} is not one of {[*SUPPORTS, DRAWN]}")
 
     @property
     def recorded(self) -> RecordedProtocol:
@@ -178,6 +181,7 @@ def synth_plan(n_pushes: int, seed: int, objects: dict, surfaces: dict, params: 
         }
         row |= {column: float(recorded.draw(q, rng)) for column, q in PLAN_FIGURES.items()}
         row |= _contact_draw(np.random.default_rng([seed, k, 2]), params)
+        row |= _support_draw(np.random.default_rng([seed, k, 3]), params)
         rows.append(row)
     plan = pd.DataFrame(rows)
     plan["name"] = [
@@ -192,15 +196,21 @@ def _rep(value):
 
 
 def _contact_draw(rng: np.random.Generator, params: SynthParams) -> dict:
-    """The push's engine, rod–plate friction and support spread: drawn if params.randomise,
-    else params' own (and the footprint's own spread, 1)."""
+    """The push's engine and rod–plate friction: drawn if params.randomise, else params' own."""
     if not params.randomise:
-        return {"engine": params.engine, "rod_friction": ROD_FRICTION, "support_spread": 1.0}
+        return {"engine": params.engine, "rod_friction": ROD_FRICTION}
     return {
         "engine": str(rng.choice(sorted(ENGINES))),
         "rod_friction": float(rng.uniform(*ROD_FRICTION_RANGE)),
-        "support_spread": float(rng.uniform(*SUPPORT_SPREAD_RANGE)),
     }
+
+
+def _support_draw(rng: np.random.Generator, params: SynthParams) -> dict:
+    """The push's support (params', or drawn if DRAWN) and its feet's spread (drawn if
+    params.randomise, else the uniform footprint's 1), from a stream of their own."""
+    support = str(rng.choice(SUPPORTS)) if params.support == DRAWN else params.support
+    spread = float(rng.uniform(*SUPPORT_SPREAD_RANGE)) if params.randomise else 1.0
+    return {"support": support, "support_spread": spread}
 
 
 def _value(push, column: str, default):
@@ -368,7 +378,9 @@ def plate_plan(push, spec: geo.ObjectSpec, params: SynthParams) -> PushPlan:
     (push_figures' ramps at the push's speed, or its acceleration) at angle_rad from the inward
     normal, then rests final_rest_s.
     """
-    p = dataclasses.replace(params, engine=_value(push, "engine", params.engine))
+    p = dataclasses.replace(
+        params, engine=_value(push, "engine", params.engine), support=_value(push, "support", params.support)
+    )
     figures = push_figures(push, p)
     contact, normal_out = geo.contact_and_normal(spec, push.side, push.s)
     # touching as the engine sees it: Bullet collides at the plate's collision shell

@@ -22,13 +22,17 @@ def mcube_synthesize(
     protocol_csv: str | None = None,
     randomise: bool = False,
     tool_mass_kg: float = 0.0,
+    support: str = "hull",
 ) -> None:
     """The M-Cube stand-in, in the real dataset's layout under out_dir, pushed in `engine`
     (engines.ENGINES; pybullet unless the rule passes another), drawing the recorded protocol of
     protocol_csv (mcube.recorded; the packaged measurement unless the rule passes another);
     randomise: each push's engine and rod friction drawn (standin.SynthParams.randomise);
-    tool_mass_kg: the tool below the F/T whose inertia its F/T reads (SynthParams.tool_mass_kg)."""
-    params = standin.SynthParams(engine=engine, randomise=bool(randomise), tool_mass_kg=float(tool_mass_kg))
+    tool_mass_kg: the tool below the F/T whose inertia its F/T reads (SynthParams.tool_mass_kg);
+    support: how its plates rest on the table (SynthParams.support)."""
+    params = standin.SynthParams(
+        engine=engine, randomise=bool(randomise), tool_mass_kg=float(tool_mass_kg), support=str(support)
+    )
     if protocol_csv:
         params = dataclasses.replace(params, protocol_csv=str(protocol_csv))
     plan = standin.synthesize(out_dir, n_pushes, seed, objects_csv, surfaces_csv, params)
