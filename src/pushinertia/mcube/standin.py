@@ -93,7 +93,7 @@ class SynthParams:
     feet over the footprint that share the weight as a flat plate on a flat table does. The real
     rect1 pushes lie between (docs/engines.md, "How a plate rests on the table"); the hull is the
     default because training on it transfers best to them (the footprint and DRAWN measured
-    worse on every real figure there, better across engines).
+    worse on every real figure but CoM x there, better across engines).
 
     randomise: domain randomisation, for a training set that no one engine's contact model
     shapes: each push is simulated in an engine drawn from ENGINES (evenly), with a rod–plate
