@@ -20,24 +20,23 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from engine_transfer import simulated_store  # bench/: the stand-in read as a push store
 
 from pushinertia.inputs import store_pushes
 from pushinertia.mcube import standin
-from pushinertia.mcube.ingest import IngestSettings, build_group
-from pushinertia.mcube.protocol import GROUPS
-from pushinertia.store import merge_stores, read_store
+from pushinertia.store import read_store
 from pushinertia.surface import push_estimates
 
 REAL_STORE = Path("results/mcube_real_sample/pushes.h5")
 
 
 def simulated(root: Path, n_pushes: int, seed: int, params: standin.SynthParams) -> tuple[object, float]:
-    """The stand-in of n_pushes under root as a push store, and the seconds per push it took."""
+    """The stand-in of n_pushes under root as a push store, and the seconds per push its
+    simulation took (timed here; engine_transfer.simulated_store then only reads it)."""
     start = time.perf_counter()
     standin.synthesize(root, n_pushes, seed, params=params)
     per_push = (time.perf_counter() - start) / n_pushes
-    stores = [build_group(root, g, IngestSettings(), dataset="sim_plates")[0] for g in range(len(GROUPS))]
-    return merge_stores([s for s in stores if len(s)]), per_push
+    return simulated_store(root, n_pushes, seed, params), per_push
 
 
 def spread(store, label: str) -> pd.DataFrame:

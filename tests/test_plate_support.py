@@ -21,8 +21,7 @@ TOP_SPREAD = standin.SUPPORT_SPREAD_RANGE[1]
 
 
 def _outline(shape: str) -> np.ndarray:
-    spec = OBJECTS[shape]
-    return geometry.vertices(spec) if spec.kind == "butterfly" else geometry.outline(spec, n_points=96)
+    return standin.plate_outline(OBJECTS[shape])
 
 
 def _plan(shape: str, engine: str, support: str = "footprint", spread: float = 1.0):

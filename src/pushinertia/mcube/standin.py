@@ -289,20 +289,21 @@ def footprint_feet(
     return tuple((float(x), float(y)) for x, y in feet)
 
 
+def plate_outline(spec: geo.ObjectSpec) -> np.ndarray:
+    """The plate's outline (k, 2), m, tracked frame: the butterfly's vertices, else 96 points."""
+    return geo.vertices(spec) if spec.kind == "butterfly" else geo.outline(spec, n_points=96)
+
+
 def plate(
     spec: geo.ObjectSpec, friction: float, position, yaw: float, params: SynthParams, spread: float = 1.0
 ) -> Plate:
     """The object as an engine-neutral plate: the published mass, Izz and CoM, its tracked frame
     at position (m) with yaw (rad); the hull of its outline, the non-convex butterfly as convex
     strips; resting on footprint_feet with that spread, or on the hull (params.support)."""
-    if spec.kind != "butterfly":
-        pieces = (geo.outline(spec, n_points=96),)
-    else:
-        pieces = tuple(convex_strips(geo.vertices(spec)))
-    feet = footprint_feet(geo.vertices(spec) if spec.kind == "butterfly" else pieces[0], spread)
+    outline = plate_outline(spec)
     return Plate(
         name=spec.shape,
-        pieces=pieces,
+        pieces=tuple(convex_strips(outline)) if spec.kind == "butterfly" else (outline,),
         thickness_m=spec.thickness_m,
         mass_kg=spec.mass_kg,
         izz_kgm2=spec.izz_kgm2,
@@ -311,7 +312,7 @@ def plate(
         xy=(position[0], position[1]),
         yaw_rad=yaw,
         collision_margin_m=params.collision_margin_m,
-        support_xy=feet if params.support == "footprint" else (),
+        support_xy=footprint_feet(outline, spread) if params.support == "footprint" else (),
     )
 
 
