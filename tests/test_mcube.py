@@ -631,6 +631,38 @@ def test_files_with_the_wrench_sign_of_the_store_stop_the_ingest_naming_the_sign
         read(root)
 
 
+#: an 80° push: the rod slides along the face (the object moves mostly sideways) with a weak
+#: normal force that an F/T offset left in it turns against the motion
+STEEP = Motion(velocity_face_mps=(0.004, 0.02), force_face_n=(0.3, -0.15))
+
+
+def _write_steep(root, n, angle=1.396):
+    for k in range(n):
+        motion = replace(STEEP, s=0.2 + 0.1 * k)
+        write_push(root, push_name(side=motion.side, s=motion.s, angle=angle), streams(motion))
+
+
+def test_steep_pushes_failing_the_sign_are_data_not_a_wrong_convention(tmp_path):
+    root = _good_root(tmp_path, n=2)
+    _write_steep(root, 3)  # 3 of 5 files against the motion: more than half
+    _, result = read(root)
+    assert statuses(result) == {"ok": 2, "force_sign": 3}
+    steep = result.checks[result.checks["angle_rad"].abs() > 1.2]
+    assert len(steep) == 3 and (steep["status"] == "force_sign").all()
+    group = result.groups.iloc[0]
+    assert (group["n_force_sign"], group["n_sign_votes"], group["n_sign_against"]) == (3, 2, 0)
+
+
+def test_a_group_of_only_steep_pushes_votes_with_all_of_them(tmp_path):
+    root = tmp_path / "root"
+    _write_steep(root, 3)
+    with pytest.raises(ingest.ConventionError, match=r"abs/rect1: 3 of 3 files pushed within 60°"):
+        read(root)
+    # a 60° push still votes: the dataset's angles are rounded to 1.047 rad
+    votes = ingest.sign_voters(pd.DataFrame({"angle_rad": [1.047, -1.047, 1.396]}))
+    assert votes.tolist() == [True, True, False]
+
+
 def test_a_shifted_side_numbering_stops_the_ingest_naming_the_outline(tmp_path, monkeypatch):
     root = _good_root(tmp_path)
     original = geometry.vertices

@@ -52,6 +52,8 @@ HEADERS = {
     "n_contact_gap": "Gap over limit",
     "n_force_sign": "Force against motion",
     "share_force_sign": "Share against motion",
+    "n_sign_votes": "Sign votes (within 60°)",
+    "n_sign_against": "Votes against motion",
     "n_ft_frozen": "F/T frozen",
     "n_no_rest": "No rest for the F/T offset",
     "median_ft_offset_n": "Median F/T offset removed (N)",

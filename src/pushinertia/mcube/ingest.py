@@ -19,7 +19,8 @@ Then the inertial force of the tool below the F/T sensor is removed (tool.py,
 IngestSettings.tool_mass_kg).
 
 A file that fails gets its own status (contact_gap, force_sign) and a reason. If the median gap
-of a surface × shape exceeds the limit, or most of its files fail the sign check, the ingest
+of a surface × shape exceeds the limit, or most of its files pushed within 60° of the face normal
+fail the sign check (steeper pushes carry too little force along the motion to vote), the ingest
 stops with a ConventionError naming the convention that is wrong: one bad file is data, a whole
 object failing is a reader that does not follow the dataset.
 
@@ -90,6 +91,7 @@ CHECK_COLUMNS = [
     "path",
     "surface",
     "shape",
+    "angle_rad",
     "status",
     "gap_m",
     "force_along_n",
@@ -103,6 +105,11 @@ CHECK_COLUMNS = [
     "reason",
 ]
 SKIP_COLUMNS = ["path", "surface", "shape", "category", "reason"]
+#: pushes at most this far from the face normal (rad; the dataset's 0, ±20°, ±40°, ±60°) vote on
+#: the wrench sign convention: the force's share along the rod's motion is at least cos 60° = 0.5
+#: even on a frictionless face. Steeper pushes (±80°) slide along the face with ~cos 80° ≈ 0.17
+#: of their force along it, which an F/T offset can turn; they are still judged one by one.
+SIGN_VOTE_MAX_ANGLE_RAD = math.radians(60) + 1e-3
 
 
 class ConventionError(RuntimeError):
@@ -356,6 +363,7 @@ def read_push(entry: PushFile, objects, frictions, settings: IngestSettings):
         streams["ft_wrench"], streams["tip_pose"], settings.tool_mass_kg
     )
     check = {
+        "angle_rad": info["angle_rad"],
         "status": "ok",
         "gap_m": math.nan,
         "force_along_n": math.nan,
@@ -589,12 +597,15 @@ def check_summary(checks: pd.DataFrame, skipped: pd.DataFrame, surface: str, sha
 
     Columns: surface, shape, n_files (written to the store), n_ok, n_checked (with a push
     phase), median_gap_mm, max_gap_mm, n_contact_gap, n_force_sign, share_force_sign,
-    n_ft_frozen, n_no_rest, median_ft_offset_n, max_ft_offset_n (the F/T offset removed, N, over
-    the files it was measured in), n_files_flipped, n_flips, n_tracker_jump (skipped), n_skipped.
+    n_sign_votes and n_sign_against (the checked files that vote on the sign convention and
+    those of them failing it: `sign_voters`), n_ft_frozen, n_no_rest, median_ft_offset_n,
+    max_ft_offset_n (the F/T offset removed, N, over the files it was measured in),
+    n_files_flipped, n_flips, n_tracker_jump (skipped), n_skipped.
     """
     checked = checks[np.isfinite(checks["gap_m"].to_numpy(float))]
     n_checked = len(checked)
     n_sign = int((checks["status"] == "force_sign").sum())
+    voters = checked[sign_voters(checked)]
     # a check table written before the F/T offset was measured has no ft_offset_n
     offsets = checks.get("ft_offset_n", pd.Series(dtype=float)).astype(float)
     row = {
@@ -608,6 +619,8 @@ def check_summary(checks: pd.DataFrame, skipped: pd.DataFrame, surface: str, sha
         "n_contact_gap": int((checks["status"] == "contact_gap").sum()),
         "n_force_sign": n_sign,
         "share_force_sign": n_sign / n_checked if n_checked else math.nan,
+        "n_sign_votes": len(voters),
+        "n_sign_against": int((voters["status"] == "force_sign").sum()),
         "n_ft_frozen": int((checks["status"] == "ft_frozen").sum()),
         "n_no_rest": int((checks["status"] == "no_rest").sum()),
         "median_ft_offset_n": float(offsets.median()) if offsets.notna().any() else math.nan,
@@ -620,6 +633,15 @@ def check_summary(checks: pd.DataFrame, skipped: pd.DataFrame, surface: str, sha
     return pd.DataFrame([row])
 
 
+def sign_voters(checked: pd.DataFrame) -> np.ndarray:
+    """Which checked files vote on the wrench sign convention: those pushed within
+    SIGN_VOTE_MAX_ANGLE_RAD of the face normal, or all of them if none is (or the table,
+    written before the push angle was kept, has no angle_rad)."""
+    angle = checked.get("angle_rad", pd.Series(np.nan, index=checked.index)).to_numpy(float)
+    near = np.abs(angle) <= SIGN_VOTE_MAX_ANGLE_RAD
+    return near if near.any() else np.ones(len(checked), bool)
+
+
 def convention_check(groups: pd.DataFrame, max_gap_m: float, root) -> None:
     """Stop if a whole surface × shape contradicts a convention of the reader.
 
@@ -627,8 +649,8 @@ def convention_check(groups: pd.DataFrame, max_gap_m: float, root) -> None:
     ------
     ConventionError naming the surface × shape, the figure and the convention: a median
     first-contact gap above max_gap_m (the side numbering / outline of that shape in
-    mcube.geometry, or the pose frame), or most checked files failing the sign check (the
-    ft_wrench sign in mcube.streams).
+    mcube.geometry, or the pose frame), or most of the files that vote on the sign
+    (`sign_voters`) failing it (the ft_wrench sign in mcube.streams).
     """
     problems = []
     for g in groups.itertuples():
@@ -640,11 +662,13 @@ def convention_check(groups: pd.DataFrame, max_gap_m: float, root) -> None:
                 f"it, so the outline or side numbering of {g.shape} (pushinertia.mcube.geometry) or "
                 "the tracked frame does not match the data"
             )
-        if g.n_checked and g.n_force_sign > g.n_checked / 2:
+        if g.n_sign_votes and g.n_sign_against > g.n_sign_votes / 2:
             problems.append(
-                f"{where}: {g.n_force_sign} of {g.n_checked} files push with the force against the rod's "
-                "motion: the ft_wrench sign convention (pushinertia.mcube.streams.FT_TO_STORE_SIGN: "
-                "ft_wrench is the object's force on the rod) does not match the data"
+                f"{where}: {g.n_sign_against} of {g.n_sign_votes} files pushed within "
+                f"{math.degrees(SIGN_VOTE_MAX_ANGLE_RAD):.0f}° of the face normal push with the force "
+                "against the rod's motion: the ft_wrench sign convention "
+                "(pushinertia.mcube.streams.FT_TO_STORE_SIGN: ft_wrench is the object's force on the "
+                "rod) does not match the data"
             )
     if problems:
         raise ConventionError(
