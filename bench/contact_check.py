@@ -29,7 +29,7 @@ from pushinertia.mcube import GROUPS, geometry, ingest, streams
 from pushinertia.mcube.files import deduplicate, find_push_files
 from pushinertia.mcube.protocol import parse_name
 from pushinertia.mcube.standin import synthesize
-from pushinertia.signals import rotate
+from pushinertia.signals import pusher_speed_mps, rotate
 
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLE = ROOT / "resources" / "mcube_real_sample"
@@ -42,7 +42,7 @@ def former_lost(recording: dict) -> tuple[np.ndarray, np.ndarray]:
     """(lost, moving), (n,) bool each: the samples the former check judged (the rod faster than
     FORMER_SHARE of its median speed) and those of them it counted as lost contact."""
     t, x, y = recording["t_s"], recording["tip_x_m"], recording["tip_y_m"]
-    speed = streams.rod_speed_mps(t, x, y)
+    speed = pusher_speed_mps(t, x, y)
     moving = speed > FORMER_SHARE * np.median(speed) if len(t) >= 3 else np.ones(len(t), bool)
     return moving & (np.hypot(recording["fx_n"], recording["fy_n"]) <= FORMER_LEVEL_N), moving
 
@@ -102,7 +102,7 @@ def measure(root: Path, settings: ingest.IngestSettings) -> pd.DataFrame:
                 first = np.flatnonzero(lost)
                 row |= {
                     "speed_mps": float(
-                        np.median(streams.rod_speed_mps(t, recording["tip_x_m"], recording["tip_y_m"]))
+                        np.median(pusher_speed_mps(t, recording["tip_x_m"], recording["tip_y_m"]))
                     ),
                     "first_lost_after_stop_s": float(t[first[0]] - stop_s) if len(first) else math.nan,
                     "former_lost_in_push_proper": float(np.mean(lost[proper])),

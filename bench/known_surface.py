@@ -13,6 +13,10 @@ the other objects' mass and Izz mean |APD| (calibrated), each calibration push f
 (leave_one_push_out: the same object, so an optimistic figure), and μ as the surfaces table
 lists it (listed). No estimator is fitted to these files: the physics has no free parameter.
 
+With --store the same table of a push store the workflow wrote (e.g. the stand-in's
+results/mcube/pushes.h5, every shape on every surface at the dataset's ten speeds), pooled over
+the surfaces per push speed (μ as listed).
+
 With --sim the same table of simulated cubes in each engine (SIM_GRID: on each μ, the 1 kg
 cube of edge 0.1 m is the calibration object; 5 cm pushes at 5 cm/s from the face centre and
 off it), where the truth is exact and the support is the engine's.
@@ -32,7 +36,7 @@ from pushinertia.mcube.ingest import IngestSettings, build_group, judge_push, re
 from pushinertia.mcube.protocol import GROUP_ID_STRIDE, GROUPS, parse_name
 from pushinertia.mcube.streams import push_phase, resample
 from pushinertia.physics import G
-from pushinertia.store import from_recordings, merge_stores
+from pushinertia.store import from_recordings, merge_stores, read_store
 from pushinertia.surface import known_surface_table, store_estimates
 
 ROOT = Path(__file__).resolve().parents[1] / "resources" / "mcube_real_sample"
@@ -197,6 +201,33 @@ def simulated(engines: tuple[str, ...]) -> None:
         print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
 
 
+def of_store(path: Path, calibration_object: str) -> None:
+    """The known-surface table of a push store's usable pushes, then pooled per mode and speed."""
+    pushes = read_store(path)
+    estimates = store_estimates(pushes)
+    table = known_surface_table(estimates, calibration_object)
+    print(f"\n## {path}: {len(estimates)} usable pushes")
+    print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    speeds = pushes.pushes.set_index("push_id")["speed_mps"]
+    estimates["speed_mps"] = speeds.loc[estimates["push_id"]].to_numpy()
+    rows = []
+    for speed, at in estimates.groupby("speed_mps"):
+        # μ as listed: a calibration on one speed's few rect1 pushes would add its own noise
+        part = known_surface_table(at, calibration_object)
+        part = part[part["mode"] == "listed"]
+        n = part["n"].to_numpy(float)
+        rows.append(
+            {"speed_mps": speed, "n": int(n.sum())}
+            | {c: float(np.nansum(part[c] * n) / n.sum()) for c in POOLED}
+        )
+    print("\n## μ as listed, pooled over surfaces and objects (means weighted by pushes), per push speed")
+    print(pd.DataFrame(rows).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+
+
+#: the pooled columns of of_store
+POOLED = ("mass_abs_apd_pct", "limit_surface_mass_abs_apd_pct", "izz_abs_apd_pct")
+
+
 def _groups(text: str) -> list[tuple[str, str]]:
     return [tuple(part.split("/")) for part in text.split(",")]
 
@@ -216,8 +247,11 @@ if __name__ == "__main__":
         help="surface/shape groups, comma-separated (default: the sample's)",
     )
     parser.add_argument("--sim", action="store_true", help="simulated cubes in each engine instead")
+    parser.add_argument("--store", type=Path, help="a push store the workflow wrote, instead of a copy")
     args = parser.parse_args()
     if args.sim:
         simulated(ENGINE_NAMES)
+    elif args.store:
+        of_store(args.store, args.calibration_object)
     else:
         main(args.root, args.calibration_object, args.groups)

@@ -846,7 +846,7 @@ def test_a_force_that_drops_to_zero_only_in_the_rods_stop_is_ok():
     That is no lost contact."""
     recording, spec = pushed_plate(lambda t, d: np.where(t < braking_s(), 1.2, 0.0))
     t = recording["t_s"]
-    speed = st.rod_speed_mps(t, recording["tip_x_m"], recording["tip_y_m"])
+    speed = signals.pusher_speed_mps(t, recording["tip_x_m"], recording["tip_y_m"])
     moving = speed > 0.2 * SPEED_MPS
     # the stop holds more than the tolerated share of the samples in which the rod moves
     assert (moving & (t >= braking_s())).sum() > 0.05 * moving.sum()

@@ -146,6 +146,44 @@ def _sliding_start(mass_kg: float, mu: float, rate_hz: float = 1000.0, acc_s: fl
     }
 
 
+def _push_with_stop(mass_kg: float, mu: float, speed: float = 0.3, rate_hz: float = 100.0) -> dict:
+    """A fast M-Cube-like push along world x at 100 Hz: the rod ramps to `speed` in 50 ms
+    (F = μMg + Ma), holds it for 100 ms (F = μMg), then brakes in 50 ms, harder than μ g, so the
+    object slides on off the rod (F = 0) until friction stops it."""
+    t = np.arange(int(0.3 * rate_hz)) / rate_hz
+    ramp, hold, brake = 0.05, 0.15, speed / 0.05
+    rod_v = np.clip(np.minimum(speed * t / ramp, speed - brake * (t - hold)), 0.0, None)
+    object_v = np.where(t < hold, rod_v, np.clip(speed - mu * G * (t - hold), 0.0, None))
+    force = np.where(t < ramp, mu * mass_kg * G + mass_kg * speed / ramp, mu * mass_kg * G)
+    force = np.where(t < hold, force, 0.0)
+    dt = 1 / rate_hz
+    rod_x = np.concatenate([[0.0], np.cumsum((rod_v[1:] + rod_v[:-1]) / 2 * dt)])
+    object_x = np.concatenate([[0.0], np.cumsum((object_v[1:] + object_v[:-1]) / 2 * dt)]) + 0.05
+    zero = np.zeros_like(t)
+    return {
+        "t_s": t,
+        "tip_x_m": rod_x,
+        "tip_y_m": zero,
+        "tip_yaw_rad": zero,
+        "object_x_m": object_x,
+        "object_y_m": zero,
+        "object_yaw_rad": zero,
+        "fx_n": force,
+        "fy_n": zero,
+        "mz_nm": zero,
+    }
+
+
+def test_the_steady_force_is_read_where_the_rod_runs_at_its_speed_not_in_its_ramp_or_stop():
+    rec = _push_with_stop(mass_kg=0.8, mu=0.25)
+    n = len(rec["t_s"])
+    # the push's last half is mostly its stop, where the object has left the rod
+    assert np.median(rec["fx_n"][n // 2 :]) < 0.5 * 0.25 * 0.8 * G
+    est = physics.estimate(rec, 0.0, 0.25)
+    assert est.steady_force_n == pytest.approx(0.25 * 0.8 * G, rel=0.01)
+    assert est.mass_kg == pytest.approx(0.8, rel=0.01)
+
+
 def test_start_impulse_over_the_speed_gained_is_the_mass():
     rec = _sliding_start(mass_kg=1.5, mu=0.3)
     est = physics.estimate(rec, 0.0, 0.3)

@@ -80,7 +80,7 @@ OUTPUTS = {
 #: the known-surface columns predict adds with --surface or --friction
 SURFACE_OUTPUTS = {
     "surface_friction": "the surface's μ the columns below use (from --surface or --friction)",
-    "surface_steady_force_n": "F_steady: the median force along the object's motion, last half, N",
+    "surface_steady_force_n": "F_steady: the median force along the object's motion, steady part, N",
     "surface_mass_kg": "mass from the steady force, F_steady / (μ g), kg (empty: the object lags)",
     "surface_limit_mass_kg": (
         "mass from the limit surface, f_max / (μ g): also counts the friction resisting the turn, kg "
@@ -94,7 +94,10 @@ SURFACE_OUTPUTS = {
 }
 #: the per-push columns calibrate prints
 CALIBRATE_OUTPUTS = {
-    "steady_force_n": "F_steady: the median force along the object's motion over the push's last half, N",
+    "steady_force_n": (
+        "F_steady: the median force along the object's motion over the steady part (the last half "
+        "of the pusher's plateau), N"
+    ),
     "friction": "μ̂ of the push, F_steady / (M g) with M = --mass (empty: no steady force)",
 }
 
@@ -296,7 +299,8 @@ def _calibrate_parser(sub, formatter) -> None:
         description=(
             "Calibrate a surface: from pushes of one object of known mass M on it, each push's "
             "μ̂ = F_steady / (M g) (F_steady: the median force along the object's motion over the "
-            "push's last half, where the object moves at half the pusher's speed or more), and the "
+            "last half of the samples where the pusher runs at its plateau speed, its ramp and stop "
+            "left out, where the object moves at half the pusher's speed or more), and the "
             "surface's μ̂, their median, written to a surface file for `pushinertia predict "
             "--surface`. Inputs as predict reads them; no model is needed."
         ),
@@ -510,7 +514,7 @@ def calibrate(args) -> int:
     _write(_render(estimates[columns], args.format), None)
     for row in estimates[~np.isfinite(estimates["friction"])].itertuples():
         where = row.source if row.source.endswith(row.push) else f"{row.source} push {row.push}"
-        failures.append(Failure(where, "no steady force: the object lags the pusher in the push's last half"))
+        failures.append(Failure(where, "no steady force: the object lags the pusher in the steady part"))
     _report_failures(failures, surface.n_pushes, "calibrated")
     print(
         f"surface {surface.surface}: μ̂ {surface.friction:.4g} (interquartile range "

@@ -39,7 +39,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .signals import derive_signals, median
+from .signals import derive_signals, median, plateau, pusher_speed_mps
 
 G = 9.81  # m/s²
 #: c / ρ of a uniform square, (√2 + asinh 1) / 6 over 1 / √6: the default gyration factor
@@ -50,7 +50,10 @@ SQUARE_GYRATION_FACTOR = (math.sqrt(2.0) + math.asinh(1.0)) / 6.0 * math.sqrt(6.
 class PhysicsSettings:
     """How the physics estimators read a push (no config key: the defaults serve every dataset).
 
-    steady_fraction : the steady part is the last `steady_fraction` of the push's samples.
+    steady_fraction, plateau_share : the steady part is the last `steady_fraction` of the
+        samples in which the pusher runs at its plateau speed (signals.plateau: plateau_share of
+        it or faster). Its ramp accelerates the object (F = μMg + Ma), and in its stop the object
+        slides on, off the pusher (F → 0): at 0.3 m/s a 5 cm push's last half is mostly its stop.
     min_speed_fraction : samples where the object moves slower than this share of the pusher's
         median speed carry no direction of motion; they are left out of the steady force.
     min_fit_r2 : the least-squares ω |f| c² = m |v| must explain at least this share of the
@@ -60,6 +63,7 @@ class PhysicsSettings:
     """
 
     steady_fraction: float = 0.5
+    plateau_share: float = 0.9
     min_speed_fraction: float = 0.5
     min_fit_r2: float = 0.5
     gyration_factor: float = SQUARE_GYRATION_FACTOR
@@ -67,7 +71,7 @@ class PhysicsSettings:
     savgol_polyorder: int = 2
 
     def __post_init__(self):
-        for key in ("steady_fraction", "min_speed_fraction", "min_fit_r2"):
+        for key in ("steady_fraction", "plateau_share", "min_speed_fraction", "min_fit_r2"):
             if not 0 < getattr(self, key) <= 1:
                 raise ValueError(f"physics.{key} must lie in (0, 1]; got {getattr(self, key)}")
         if not self.gyration_factor > 0:
@@ -86,7 +90,7 @@ class PushPhysics:
         self.settings = settings
         sig = derive_signals(recording, face_angle_rad, settings.savgol_window_s, settings.savgol_polyorder)
         self.t = np.asarray(recording["t_s"], float)
-        self.n = n = len(self.t)
+        self.n = len(self.t)
         self.dt = float(median(np.diff(self.t)))
         self.fx, self.fy, self.ux, self.uy = sig["fx"], sig["fy"], sig["ux"], sig["uy"]
         self.omega = sig["omega"]
@@ -103,7 +107,11 @@ class PushPhysics:
         with np.errstate(invalid="ignore", divide="ignore"):
             #: the force along the object's direction of motion, N
             self.along = (self.fx * self.ux + self.fy * self.uy) / self.speed
-        self.steady = slice(min(int(round(n * (1 - settings.steady_fraction))), n - 1), n)
+        speed = pusher_speed_mps(self.t, recording["tip_x_m"], recording["tip_y_m"])
+        run = plateau(speed, settings.plateau_share)[1]
+        begin, end = run.start, max(run.stop, run.start + 1)
+        skip = min(int(round((end - begin) * (1 - settings.steady_fraction))), end - begin - 1)
+        self.steady = slice(begin + skip, end)
         self.moving = self.speed > settings.min_speed_fraction * self.pusher_speed
 
     def steady_force_n(self) -> float:

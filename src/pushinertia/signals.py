@@ -56,6 +56,31 @@ def stack_signals(signals: dict[str, np.ndarray] | np.ndarray) -> np.ndarray:
     return np.stack([np.asarray(signals[name], dtype=float) for name in SIGNALS])
 
 
+def pusher_speed_mps(t_s: np.ndarray, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+    """The pusher's speed at each sample of a recording, m/s (centred differences)."""
+    t = np.asarray(t_s, float)
+    if len(t) < 2:
+        return np.zeros(len(t))
+    return np.hypot(np.gradient(np.asarray(x_m, float), t), np.gradient(np.asarray(y_m, float), t))
+
+
+def plateau(speed: np.ndarray, share: float) -> tuple[float, slice]:
+    """(the pusher's plateau speed, the samples in which it runs at it), from its speed per sample.
+
+    The plateau speed is the median speed over the samples faster than half the fastest (the
+    ramps and rests left out). Its samples run from the first at `share` of it or faster to
+    before the last such sample: from that one on the pusher brakes (its centred speed there
+    holds the next interval's braking); empty if only one sample is that fast. A pusher that
+    never moves (or fewer than 3 samples): (0, all samples).
+    """
+    speed = np.asarray(speed, float)
+    if len(speed) < 3 or not speed.max() > 0:
+        return 0.0, slice(0, len(speed))
+    level = float(np.median(speed[speed > 0.5 * speed.max()]))
+    fast = np.flatnonzero(speed >= share * level)
+    return level, slice(int(fast[0]), int(fast[-1]))
+
+
 def contact_fraction(recording: dict[str, np.ndarray], contact_force_n: float) -> float:
     """Share of samples whose F/T force magnitude exceeds contact_force_n (N): a sensor-side check."""
     force = np.hypot(np.asarray(recording["fx_n"], float), np.asarray(recording["fy_n"], float))

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..signals import plateau, pusher_speed_mps
 from ..store import SAMPLE_COLUMNS
 
 ARRAYS = ("tip_pose", "object_pose", "ft_wrench")
@@ -211,22 +212,14 @@ def push_phase(tip_x_m: np.ndarray, tip_y_m: np.ndarray) -> slice | None:
     return slice(begin, max(stop, begin + 1) + 1)
 
 
-def rod_speed_mps(t_s: np.ndarray, tip_x_m: np.ndarray, tip_y_m: np.ndarray) -> np.ndarray:
-    """The rod's speed at each sample of a recording, m/s (centred differences)."""
-    t = np.asarray(t_s, float)
-    if len(t) < 2:
-        return np.zeros(len(t))
-    return np.hypot(np.gradient(np.asarray(tip_x_m, float), t), np.gradient(np.asarray(tip_y_m, float), t))
-
-
 def push_proper(
     t_s: np.ndarray, tip_x_m: np.ndarray, tip_y_m: np.ndarray, stop_speed_share: float
 ) -> np.ndarray:
     """(n,) bool: the samples of a push phase in which the rod drives the push, judged from the
     rod's own motion: from its motion onset to the last sample before its stop begins.
 
-    The rod's plateau speed is its median speed over the samples faster than half its fastest
-    (the ramps and rests left out). The push proper starts at the first sample faster than
+    The rod's plateau speed is signals.plateau's (the median over the samples faster than half
+    the fastest). The push proper starts at the first sample faster than
     MOVING_SHARE of the plateau (before it, the rod closes the last fraction of a millimetre) and
     ends before the last sample at which the rod still moves at stop_speed_share of the plateau:
     from that sample on the rod brakes (its centred speed there holds the next interval's
@@ -234,15 +227,14 @@ def push_proper(
     which then slides on, off the rod: a zero force there is the physics of a stop, no lost
     contact. All samples if the rod never moves.
     """
-    speed = rod_speed_mps(t_s, tip_x_m, tip_y_m)
+    speed = pusher_speed_mps(t_s, tip_x_m, tip_y_m)
+    level, run = plateau(speed, stop_speed_share)
     inside = np.zeros(len(speed), bool)
-    if len(speed) < 3 or not speed.max() > 0:
+    if not level > 0:
         inside[:] = True
         return inside
-    plateau = float(np.median(speed[speed > 0.5 * speed.max()]))
-    start = int(np.flatnonzero(speed > MOVING_SHARE * plateau)[0])
-    stop = int(np.flatnonzero(speed >= stop_speed_share * plateau)[-1])
-    inside[start : max(stop, start + 1)] = True
+    start = int(np.flatnonzero(speed > MOVING_SHARE * level)[0])
+    inside[start : max(run.stop, start + 1)] = True
     return inside
 
 
