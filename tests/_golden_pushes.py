@@ -2,7 +2,9 @@
 
 The values were written by the physics features' code before its features were declared one by
 one (each name beside its computation): the test asserts the declared features give the same
-values, in the same order, to the last bit.
+values, in the same order, to the last bit. Re-recorded once since, on purpose, when the late
+window moved onto the pusher's plateau (signals.steady_part): only the features it reads changed
+(steady_fx, steady_fy, steady_m, their ratios, the levers, mu_estimate and mu_estimate_turning).
 """
 
 from __future__ import annotations

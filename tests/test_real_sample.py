@@ -212,13 +212,28 @@ def test_a_rest_reading_kept_as_a_preload_pushes_into_the_face_and_is_gone_after
     assert kept >= 4
 
 
+#: real pushes whose steady push force is not sliding friction, each with what its data show;
+#: the test asserts that each still exceeds the bound, so an entry cannot outlive its cause
+NOT_SLIDING_FRICTION = {
+    "motion_surface=plywood_shape=hex_a=0_v=150_i=1.000_s=0.000_t=-0.349.json": (
+        "stick-slip: over the rod's plateau the force swings 0.4-9 N at about 11 Hz and its median "
+        "is 0.5 Mg, twice the surface's listed μ, while the plate's speed gains 0.02 m/s (M Δu / T "
+        "≈ 0.08 N); its rest offset is 0.03 N. The push phase's last half read 0.29 Mg only "
+        "because it held the rod's stop (docs/estimator.md)"
+    ),
+}
+
+
 def test_after_the_offset_the_steady_push_force_is_at_most_sliding_friction(sample):
     """Quasi-static pushing: the table's friction on a sliding plate is at most μMg, so is the
-    push's normal force (phys_steady_fx, over the second half). Tolerance 10 %: the listed μ
-    ranges are the authors' ±7-8 %."""
-    stores, _ = sample
+    push's normal force (phys_steady_fx, over the steady part: the last half of the rod's
+    plateau). Tolerance 10 %: the listed μ ranges are the authors' ±7-8 %. The pushes of
+    NOT_SLIDING_FRICTION are not quasi-static; they must still break the bound."""
+    stores, checks = sample
+    files = dict(zip(checks["push_id"], checks["file"], strict=True))
     surfaces = load_surfaces()
     k = physics_names(4).index("phys_steady_fx")
+    excepted = set()
     for (surface, _shape), pushes in stores.items():
         mu_max = surfaces[surface][1]
         ratios = []
@@ -227,11 +242,18 @@ def test_after_the_offset_the_steady_push_force_is_at_most_sliding_friction(samp
                 continue
             recording = {c: np.asarray(v, float) for c, v in pushes.recording(i).items()}
             derived = signals.derive_signals(recording, row.face_angle_rad)
-            ratios.append(physics_features(derived, recording["t_s"])[k] / (row.mass_kg * G))
+            ratio = physics_features(derived, recording["t_s"])[k] / (row.mass_kg * G)
+            name = files[row.push_id]
+            if name in NOT_SLIDING_FRICTION:
+                assert ratio > 1.10 * mu_max, (name, ratio)
+                excepted.add(name)
+                continue
+            ratios.append(ratio)
         if not ratios:
             continue
         assert max(ratios) <= 1.10 * mu_max, (surface, max(ratios))
         assert np.median(ratios) > 0  # the rod pushes the plate
+    assert excepted == set(NOT_SLIDING_FRICTION)
 
 
 def test_the_real_samples_store_writes_and_reads_back_with_every_status(sample, tmp_path):

@@ -9,7 +9,9 @@ The physics features, and why each carries information (face frame: x along the 
                        the momentum the pusher gives the object as contact begins, ≈ M
                        (fx_early: the median fx just after, from impulse_s to 5 impulse_s).
     early_fx           that fx_early: sliding friction before the object turns, ≈ μMg.
-    steady_fx          median fx over the last half: sliding friction, ≈ μMg for a centre push.
+    steady_fx          median fx over the steady part (the last half of the pusher's plateau,
+                       signals.steady_part: its ramp and stop left out): sliding friction,
+                       ≈ μMg for a centre push.
     steady_fy, steady_m  median lateral force and moment: how the contact is loaded off-centre.
     fy_over_fx         their ratio: the direction of the contact force, set by the CoM offset.
     m_over_fx          moment over normal force: a lever arm.
@@ -25,9 +27,9 @@ The physics features, and why each carries information (face frame: x along the 
 From the contact kinematics (a sticking contact moves with the object: the tip's velocity is the
 object's plus ω × the lever from the tracked frame to the contact):
 
-    lever_half, lever_last5  median of (uy − upy)/ω over the last half / fifth: the normal lever
+    lever_half, lever_last5  median of (uy − upy)/ω over the steady part / last fifth: the normal lever
                        d from the tracked frame to the pushed face, ≈ a/2 (so Izz ∝ M d², CoM x).
-    lever_ls_half      the least-squares d over the last half, weighted to fast turning.
+    lever_ls_half      the least-squares d over the steady part, weighted to fast turning.
     lever_spread       the interquartile range of that ratio over |d|: a sliding contact's d is
                        unreliable, and this says so.
     offset_ls_<part>   least-squares (ux − upx)/ω over the first tenth, quarter, half and the
@@ -58,7 +60,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .physics import G  # turns a force and a mass into a friction coefficient
-from .signals import SIGNALS, mean, stack_signals
+from .signals import SIGNALS, mean, stack_signals, steady_part
 from .signals import median as _median
 
 FORCE_SIGNALS = ("fx", "fy", "m")
@@ -146,7 +148,8 @@ class Push:
         #: (impulse_s to 5 impulse_s), where fx_early is read
         self.n_impulse = max(np.count_nonzero(self.since < impulse_s), 1)
         early = slice(self.n_impulse, max(np.count_nonzero(self.since < 5 * impulse_s), self.n_impulse + 1))
-        self.late = slice(n // 2, n)  # the last half
+        #: the steady part: the last half of the pusher's plateau (signals.steady_part)
+        self.late = steady_part(np.hypot(*signals[_rows(("upx", "upy"))]))
         self.thirds = _split(n, 3)
         # one median call per set of samples: m/s; N, rad/s, m/s; N, N, N·m
         self.median_ux, self.median_uy, self.speed = _median(signals[_rows(("ux", "uy", "upx"))])

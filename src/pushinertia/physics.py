@@ -39,7 +39,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .signals import derive_signals, median, plateau, pusher_speed_mps
+from .signals import PLATEAU_SHARE, derive_signals, median, pusher_speed_mps, steady_part
 
 G = 9.81  # m/s²
 #: c / ρ of a uniform square, (√2 + asinh 1) / 6 over 1 / √6: the default gyration factor
@@ -51,9 +51,8 @@ class PhysicsSettings:
     """How the physics estimators read a push (no config key: the defaults serve every dataset).
 
     steady_fraction, plateau_share : the steady part is the last `steady_fraction` of the
-        samples in which the pusher runs at its plateau speed (signals.plateau: plateau_share of
-        it or faster). Its ramp accelerates the object (F = μMg + Ma), and in its stop the object
-        slides on, off the pusher (F → 0): at 0.3 m/s a 5 cm push's last half is mostly its stop.
+        samples in which the pusher runs at its plateau speed, plateau_share of it or faster
+        (signals.steady_part: its ramp and its stop left out).
     min_speed_fraction : samples where the object moves slower than this share of the pusher's
         median speed carry no direction of motion; they are left out of the steady force.
     min_fit_r2 : the least-squares ω |f| c² = m |v| must explain at least this share of the
@@ -63,7 +62,7 @@ class PhysicsSettings:
     """
 
     steady_fraction: float = 0.5
-    plateau_share: float = 0.9
+    plateau_share: float = PLATEAU_SHARE
     min_speed_fraction: float = 0.5
     min_fit_r2: float = 0.5
     gyration_factor: float = SQUARE_GYRATION_FACTOR
@@ -108,10 +107,7 @@ class PushPhysics:
             #: the force along the object's direction of motion, N
             self.along = (self.fx * self.ux + self.fy * self.uy) / self.speed
         speed = pusher_speed_mps(self.t, recording["tip_x_m"], recording["tip_y_m"])
-        run = plateau(speed, settings.plateau_share)[1]
-        begin, end = run.start, max(run.stop, run.start + 1)
-        skip = min(int(round((end - begin) * (1 - settings.steady_fraction))), end - begin - 1)
-        self.steady = slice(begin + skip, end)
+        self.steady = steady_part(speed, settings.plateau_share, settings.steady_fraction)
         self.moving = self.speed > settings.min_speed_fraction * self.pusher_speed
 
     def steady_force_n(self) -> float:

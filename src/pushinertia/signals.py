@@ -21,6 +21,8 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
 SIGNALS = ("fx", "fy", "m", "ux", "uy", "omega", "upx", "upy")
+#: the pusher runs at its plateau speed while at least this share of it (`plateau`)
+PLATEAU_SHARE = 0.9
 
 
 def rotate(x, y, angle_rad):
@@ -79,6 +81,18 @@ def plateau(speed: np.ndarray, share: float) -> tuple[float, slice]:
     level = float(np.median(speed[speed > 0.5 * speed.max()]))
     fast = np.flatnonzero(speed >= share * level)
     return level, slice(int(fast[0]), int(fast[-1]))
+
+
+def steady_part(speed: np.ndarray, share: float = PLATEAU_SHARE, fraction: float = 0.5) -> slice:
+    """The steady part of a push: the last `fraction` of the samples in which the pusher runs at
+    its plateau speed (`plateau`, at `share` of it or faster), from its speed per sample.
+
+    Its ramp accelerates the object (F = μMg + Ma) and in its stop the object slides on, off
+    the pusher (F → 0): at 0.3 m/s a 5 cm push's last half is mostly its stop. At least one sample.
+    """
+    run = plateau(speed, share)[1]
+    begin, end = run.start, max(run.stop, run.start + 1)
+    return slice(begin + min(int(round((end - begin) * (1 - fraction))), end - begin - 1), end)
 
 
 def contact_fraction(recording: dict[str, np.ndarray], contact_force_n: float) -> float:
