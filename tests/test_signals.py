@@ -249,3 +249,18 @@ def test_savgol_derivative_equals_scipy_interp_mode(window, polyorder, n):
     values = np.cumsum(np.random.default_rng(window).standard_normal((3, n)), axis=1)
     expected = savgol_filter(values, window, polyorder, deriv=1, delta=0.01, axis=-1, mode="interp")
     assert np.allclose(signals.savgol_derivative(values, window, polyorder, 0.01), expected, atol=1e-9)
+
+
+def test_the_steady_part_is_the_last_half_of_the_pushers_plateau_without_its_ramp_or_stop():
+    # 10 samples of ramp, 40 at 0.1 m/s, 10 of braking
+    speed = np.concatenate([np.linspace(0.0, 0.1, 10), np.full(40, 0.1), np.linspace(0.1, 0.0, 10)])
+    level, run = signals.plateau(speed, 0.9)
+    assert level == pytest.approx(0.1)
+    # from the ramp's last sample (9, at 0.1) to before the last at 0.9 × 0.1 (50: braking begins)
+    assert (run.start, run.stop) == (9, 50)
+    part = signals.steady_part(speed)
+    assert (part.start, part.stop) == (29, 50)
+    assert (speed[part] >= 0.09).all()
+    # a pusher that never moves: the last half of every sample
+    still = signals.steady_part(np.zeros(8))
+    assert (still.start, still.stop) == (4, 8)
