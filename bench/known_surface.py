@@ -202,7 +202,7 @@ def simulated(engines: tuple[str, ...]) -> None:
 
 
 def of_store(path: Path, calibration_object: str) -> None:
-    """The known-surface table of a push store's usable pushes, then pooled per mode and speed."""
+    """The known-surface table of a push store's usable pushes, then μ as listed pooled per speed."""
     pushes = read_store(path)
     estimates = store_estimates(pushes)
     table = known_surface_table(estimates, calibration_object)

@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from ..physics import G
-from ..signals import rotate
+from ..signals import pusher_speed_mps, rotate
 from . import geometry as geo
 from .files import PushFile, find_push_files
 from .ingest import listed_friction
@@ -142,7 +142,7 @@ def speed_onset_s(tip: np.ndarray, speed_mps: float, rate_hz: float) -> float:
     if len(t) < 3:
         return math.nan
     x, y = np.interp(t, tip[:, 0], tip[:, 1]), np.interp(t, tip[:, 0], tip[:, 2])
-    fast = np.flatnonzero(np.hypot(np.gradient(x, t), np.gradient(y, t)) > MOVING_SHARE * speed_mps)
+    fast = np.flatnonzero(pusher_speed_mps(t, x, y) > MOVING_SHARE * speed_mps)
     return float(t[fast[0]]) if len(fast) else math.nan
 
 
