@@ -215,17 +215,23 @@ def of_store(path: Path, calibration_object: str) -> None:
         # μ as listed: a calibration on one speed's few rect1 pushes would add its own noise
         part = known_surface_table(at, calibration_object)
         part = part[part["mode"] == "listed"]
-        n = part["n"].to_numpy(float)
-        rows.append(
-            {"speed_mps": speed, "n": int(n.sum())}
-            | {c: float(np.nansum(part[c] * n) / n.sum()) for c in POOLED}
-        )
-    print("\n## μ as listed, pooled over surfaces and objects (means weighted by pushes), per push speed")
+        row = {"speed_mps": speed, "n": int(part["n"].sum())}
+        for column, served in POOLED.items():
+            k = part[served].to_numpy(float)
+            row[served] = int(k.sum())
+            # a mean over the pushes each estimator served; none served is no figure, not 0
+            row[column] = float(np.nansum(part[column] * k) / k.sum()) if k.sum() else np.nan
+        rows.append(row)
+    print("\n## μ as listed, pooled over surfaces and objects (means over the pushes served), per push speed")
     print(pd.DataFrame(rows).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
 
 
-#: the pooled columns of of_store
-POOLED = ("mass_abs_apd_pct", "limit_surface_mass_abs_apd_pct", "izz_abs_apd_pct")
+#: the pooled columns of of_store, each with the column counting the pushes it is a mean over
+POOLED = {
+    "mass_abs_apd_pct": "n_mass",
+    "limit_surface_mass_abs_apd_pct": "n_limit_surface",
+    "izz_abs_apd_pct": "n_limit_surface",
+}
 
 
 def _groups(text: str) -> list[tuple[str, str]]:

@@ -146,13 +146,18 @@ def _sliding_start(mass_kg: float, mu: float, rate_hz: float = 1000.0, acc_s: fl
     }
 
 
-def _push_with_stop(mass_kg: float, mu: float, speed: float = 0.3, rate_hz: float = 100.0) -> dict:
+def _push_with_stop(
+    mass_kg: float, mu: float, speed: float = 0.3, hold_s: float = 0.3, rate_hz: float = 100.0
+) -> dict:
     """A fast M-Cube-like push along world x at 100 Hz: the rod ramps to `speed` in 50 ms
-    (F = μMg + Ma), holds it for 100 ms (F = μMg), then brakes in 50 ms, harder than μ g, so the
-    object slides on off the rod (F = 0) until friction stops it."""
-    t = np.arange(int(0.3 * rate_hz)) / rate_hz
-    ramp, hold, brake = 0.05, 0.15, speed / 0.05
-    rod_v = np.clip(np.minimum(speed * t / ramp, speed - brake * (t - hold)), 0.0, None)
+    (F = μMg + Ma), holds it for `hold_s` (F = μMg), then brakes in 50 ms, harder than μ g, so
+    the object slides on off the rod (F = 0) until friction stops it, and rests."""
+    ramp, brake = 0.05, speed / 0.05
+    hold = ramp + hold_s
+    t = np.arange(int((2 * hold + 0.1) * rate_hz)) / rate_hz
+    rod_v = np.clip(
+        np.minimum.reduce([speed * t / ramp, np.full_like(t, speed), speed - brake * (t - hold)]), 0.0, None
+    )
     object_v = np.where(t < hold, rod_v, np.clip(speed - mu * G * (t - hold), 0.0, None))
     force = np.where(t < ramp, mu * mass_kg * G + mass_kg * speed / ramp, mu * mass_kg * G)
     force = np.where(t < hold, force, 0.0)
@@ -182,6 +187,17 @@ def test_the_steady_force_is_read_where_the_rod_runs_at_its_speed_not_in_its_ram
     est = physics.estimate(rec, 0.0, 0.25)
     assert est.steady_force_n == pytest.approx(0.25 * 0.8 * G, rel=0.01)
     assert est.mass_kg == pytest.approx(0.8, rel=0.01)
+
+
+@pytest.mark.parametrize("rate_hz", [100.0, 250.0])
+def test_a_plateau_whose_steady_part_is_shorter_than_the_differentiator_is_not_served(rate_hz):
+    # 100 ms at speed: its last half (50 ms) is shorter than the 0.1 s Savitzky–Golay window
+    short = physics.estimate(_push_with_stop(mass_kg=0.8, mu=0.25, hold_s=0.1, rate_hz=rate_hz), 0.0, 0.25)
+    for value in (short.steady_force_n, short.mass_kg, short.momentum_mass_kg, short.limit_surface_c_m):
+        assert math.isnan(value)
+    # 300 ms: its steady part spans the window, served
+    long = physics.estimate(_push_with_stop(mass_kg=0.8, mu=0.25, hold_s=0.3, rate_hz=rate_hz), 0.0, 0.25)
+    assert long.mass_kg == pytest.approx(0.8, rel=0.01)
 
 
 def test_start_impulse_over_the_speed_gained_is_the_mass():

@@ -80,8 +80,13 @@ OUTPUTS = {
 #: the known-surface columns predict adds with --surface or --friction
 SURFACE_OUTPUTS = {
     "surface_friction": "the surface's μ the columns below use (from --surface or --friction)",
-    "surface_steady_force_n": "F_steady: the median force along the object's motion, steady part, N",
-    "surface_mass_kg": "mass from the steady force, F_steady / (μ g), kg (empty: the object lags)",
+    "surface_steady_force_n": (
+        "F_steady: the median force along the object's motion, steady part, N (empty: the steady "
+        "part is shorter than the 0.1 s differentiator window, a push too fast or short to read)"
+    ),
+    "surface_mass_kg": (
+        "mass from the steady force, F_steady / (μ g), kg (empty: no F_steady, or the object lags)"
+    ),
     "surface_limit_mass_kg": (
         "mass from the limit surface, f_max / (μ g): also counts the friction resisting the turn, kg "
         "(empty: no c)"
@@ -96,7 +101,8 @@ SURFACE_OUTPUTS = {
 CALIBRATE_OUTPUTS = {
     "steady_force_n": (
         "F_steady: the median force along the object's motion over the steady part (the last half "
-        "of the pusher's plateau), N"
+        "of the pusher's plateau; empty where that is shorter than the 0.1 s differentiator "
+        "window: a push too fast or too short to read), N"
     ),
     "friction": "μ̂ of the push, F_steady / (M g) with M = --mass (empty: no steady force)",
 }
@@ -300,7 +306,8 @@ def _calibrate_parser(sub, formatter) -> None:
             "Calibrate a surface: from pushes of one object of known mass M on it, each push's "
             "μ̂ = F_steady / (M g) (F_steady: the median force along the object's motion over the "
             "last half of the samples where the pusher runs at its plateau speed, its ramp and stop "
-            "left out, where the object moves at half the pusher's speed or more), and the "
+            "left out, where the object moves at half the pusher's speed or more; none if that part "
+            "is shorter than the 0.1 s differentiator window), and the "
             "surface's μ̂, their median, written to a surface file for `pushinertia predict "
             "--surface`. Inputs as predict reads them; no model is needed."
         ),

@@ -39,7 +39,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .signals import PLATEAU_SHARE, derive_signals, median, pusher_speed_mps, steady_part
+from .signals import PLATEAU_SHARE, derive_signals, median, savgol_samples, steady_part
 
 G = 9.81  # m/s²
 #: c / ρ of a uniform square, (√2 + asinh 1) / 6 over 1 / √6: the default gyration factor
@@ -52,7 +52,10 @@ class PhysicsSettings:
 
     steady_fraction, plateau_share : the steady part is the last `steady_fraction` of the
         samples in which the pusher runs at its plateau speed, plateau_share of it or faster
-        (signals.steady_part: its ramp and its stop left out).
+        (signals.steady_part: its ramp and its stop left out), read from the derived signals'
+        pusher velocity as the physics features read it. A steady part shorter than one
+        differentiator window (savgol_window_s) is not served (NaN): every velocity in it is
+        smoothed across the ramp or the stop (a 5 cm push at 0.4 m/s has 2–3 samples there).
     min_speed_fraction : samples where the object moves slower than this share of the pusher's
         median speed carry no direction of motion; they are left out of the steady force.
     min_fit_r2 : the least-squares ω |f| c² = m |v| must explain at least this share of the
@@ -106,15 +109,22 @@ class PushPhysics:
         with np.errstate(invalid="ignore", divide="ignore"):
             #: the force along the object's direction of motion, N
             self.along = (self.fx * self.ux + self.fy * self.uy) / self.speed
-        speed = pusher_speed_mps(self.t, recording["tip_x_m"], recording["tip_y_m"])
-        self.steady = steady_part(speed, settings.plateau_share, settings.steady_fraction)
+        self.steady = steady_part(
+            np.hypot(sig["upx"], sig["upy"]), settings.plateau_share, settings.steady_fraction
+        )
+        #: whether the steady part spans one differentiator window (PhysicsSettings): if not,
+        #: no estimator that reads it serves the push
+        self.served = self.steady.stop - self.steady.start >= savgol_samples(
+            settings.savgol_window_s, self.dt, settings.savgol_polyorder
+        )
         self.moving = self.speed > settings.min_speed_fraction * self.pusher_speed
 
     def steady_force_n(self) -> float:
         """F_steady: the median force along the object's motion over the steady part, N (NaN if
-        the object never moves at `min_speed_fraction` of the pusher's speed there)."""
+        the object never moves at `min_speed_fraction` of the pusher's speed there, or the
+        steady part is too short to read: `served`)."""
         chosen = self.moving[self.steady]
-        return float(median(self.along[self.steady][chosen])) if chosen.any() else math.nan
+        return float(median(self.along[self.steady][chosen])) if chosen.any() and self.served else math.nan
 
     def steady_speed_mps(self) -> float:
         """The object's median speed over the steady part, m/s."""
@@ -122,7 +132,10 @@ class PushPhysics:
 
     def start_impulse(self, steady_force_n: float) -> tuple[float, float]:
         """(J, Δu) of the start: J = ∫(F − F_steady) dt (N·s) from the first sample to the first
-        at which the object reaches its steady speed, Δu its speed gained by then (m/s)."""
+        at which the object reaches its steady speed, Δu its speed gained by then (m/s); NaN
+        where the push is not `served`."""
+        if not self.served:
+            return math.nan, math.nan
         steady_speed = self.steady_speed_mps()
         reached = np.flatnonzero(self.speed >= steady_speed)
         end = int(reached[0]) if len(reached) else self.n - 1
@@ -133,7 +146,9 @@ class PushPhysics:
 
     def limit_surface_fit(self) -> tuple[float, float]:
         """(c, R²): the least-squares c² of ω |f| c² = m |v| over the steady part, and the share of
-        the variance of m |v| it explains. c in m; NaN where c² ≤ 0."""
+        the variance of m |v| it explains. c in m; NaN where c² ≤ 0 or the push is not `served`."""
+        if not self.served:
+            return math.nan, 0.0
         part = self.steady
         x = self.omega[part] * self.force[part]
         y = self.moment[part] * self.speed[part]
