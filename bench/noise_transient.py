@@ -33,7 +33,7 @@ from pushinertia import evaluation, metrics, store
 from pushinertia.features import FeatureSettings, push_signals, signal_features
 from pushinertia.model_file import MODEL_SUFFIX, load_bundle
 from pushinertia.noise import add_noise_rows, noise_rng
-from pushinertia.signals import SIGNALS
+from pushinertia.signals import SIGNALS, tracked_centre
 
 WRENCH = [SIGNALS.index(s) for s in ("fx", "fy", "m")]
 FX = [SIGNALS.index("fx")]
@@ -71,12 +71,13 @@ def _features(job: tuple) -> list[np.ndarray]:
     for i, recording in zip(rows, _STORE.recordings(rows), strict=True):
         push = pushes.iloc[i]
         signals = push_signals(recording, push.face_angle_rad, settings)
+        centre = tracked_centre(recording, push.face_angle_rad)
         first = range(min(samples, signals.shape[1]))
         for k, (base, level, signal_rows) in enumerate(plan_levels):
             levels = np.full(signals.shape, base)
             levels[np.ix_(signal_rows, first)] = level
             noisy = add_noise_rows(signals, levels, noise_rng(int(push.seed), base))
-            out[k].append(signal_features(noisy, recording["t_s"], settings))
+            out[k].append(signal_features(noisy, recording["t_s"], settings, centre))
     return [np.asarray(part) for part in out]
 
 

@@ -92,15 +92,17 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects, heldout_friction, heldout_mass]
   heldout_folds: 5
-  best: {learner: lightgbm, features: physics_wrench_means, log_targets: true, calibration_folds: 2,
+  # _centre: the tracked centre from the tip as two more features (docs/estimator.md, "The tracked centre")
+  best: {learner: lightgbm, features: physics_wrench_means_centre, log_targets: true, calibration_folds: 2,
          noise_draws: 1, calibration_groups: null,
          # pushes that start in contact at rest (the M-Cube protocol's): no onset scalars, and
          # intervals from folds that hold out an engine and a surface at once (a one-engine set:
          # whole surfaces; docs/estimator.md, "What transfers")
-         from_rest: {features: physics_wrench_means_no_onset, calibration_groups: engine+surface}}
+         from_rest: {features: physics_wrench_means_no_onset_centre, calibration_groups: engine+surface}}
   learners: [random_forest, extra_trees, hist_gradient_boosting, lightgbm]
   ablation: [forces, kinematics, no_window1, paper72, physics, physics_start, physics_wrench_means,
-             physics_wrench_means_no_onset]
+             physics_wrench_means_no_onset, physics_wrench_means_centre,
+             physics_wrench_means_no_onset_centre]
 
 # dataset sim_plates: the M-Cube plates simulated with the dataset's protocol (the stand-in's
 # simulator, its own seed, in the engine sim_plates.engine), read by the M-Cube reader: a

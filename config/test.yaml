@@ -90,12 +90,12 @@ compare:
   noise_levels: [0.05]
   protocols: [paper, heldout_objects]
   heldout_folds: 2
-  best: {learner: lightgbm, features: physics_wrench_means, log_targets: true, calibration_folds: 2,
+  best: {learner: lightgbm, features: physics_wrench_means_centre, log_targets: true, calibration_folds: 2,
          noise_draws: 1, calibration_groups: null,
          # pushes that start in contact at rest (the M-Cube protocol's): no onset scalars, and
          # intervals from folds that hold out an engine and a surface at once (a one-engine set:
          # whole surfaces; docs/estimator.md, "What transfers")
-         from_rest: {features: physics_wrench_means_no_onset, calibration_groups: engine+surface}}
+         from_rest: {features: physics_wrench_means_no_onset_centre, calibration_groups: engine+surface}}
   learners: [random_forest, lightgbm]
   ablation: [paper72, physics]
 

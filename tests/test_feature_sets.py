@@ -7,7 +7,7 @@ import pytest
 from _factories import make_store
 
 from pushinertia import feature_sets, features, signals
-from pushinertia.feature_sets import SCALARS, physics_features, physics_names
+from pushinertia.feature_sets import CENTRE_NAMES, SCALARS, physics_features, physics_names
 
 RATE = 100.0
 G = 9.81
@@ -83,7 +83,7 @@ def test_too_short_a_push_is_refused():
         physics_features(*_push(n=10))
 
 
-NAMES = ["push_id", *features.feature_names(3, ["mean", "std", "rms"]), *physics_names(4)]
+NAMES = ["push_id", *features.feature_names(3, ["mean", "std", "rms"]), *physics_names(4), *CENTRE_NAMES]
 
 
 @pytest.mark.parametrize(
@@ -94,6 +94,8 @@ NAMES = ["push_id", *features.feature_names(3, ["mean", "std", "rms"]), *physics
         ("physics_start", 72 + len(SCALARS) + 32),
         ("physics_wrench_means", 72 - 18 + len(SCALARS)),
         ("physics_wrench_means_no_onset", 72 - 18 + len(SCALARS) - 10),
+        ("physics_wrench_means_centre", 72 - 18 + len(SCALARS) + 2),
+        ("physics_wrench_means_no_onset_centre", 72 - 18 + len(SCALARS) - 10 + 2),
         ("forces", 27),
         ("kinematics", 45),
         ("no_window1", 48),
@@ -121,6 +123,39 @@ def test_feature_set_contents():
     assert [c for c in means if c.startswith("phys_")] == [
         c for c in NAMES if c.startswith("phys_") and "_start_" not in c
     ]
+
+
+def test_only_the_centre_sets_read_the_tracked_centre_and_they_add_only_it():
+    for name in feature_sets.FEATURE_SETS:
+        chosen = feature_sets.select(NAMES, name)
+        assert bool(set(CENTRE_NAMES) & set(chosen)) == name.endswith("_centre"), name
+    for base in ("physics_wrench_means", "physics_wrench_means_no_onset"):
+        with_centre = feature_sets.select(NAMES, f"{base}_centre")
+        assert with_centre == feature_sets.select(NAMES, base) + list(CENTRE_NAMES)
+
+
+def test_the_tracked_centre_is_read_from_the_poses_in_the_face_frame():
+    # a square of half-width 45 mm, turned 30° in the world, pushed on its face whose inward
+    # normal is the tracked frame's −y (face angle π/2 points the normal along +y: the face at
+    # −y); the tip touches that face 12 mm from its centre, 5 mm out (its radius)
+    yaw, face = np.radians(30.0), np.pi / 2
+    along, out = 0.012, 0.045 + 0.005
+    # the tip in the face frame, from the centre: x along the inward normal, y along the face
+    tip_face = np.array([-out, along])
+    c, s = np.cos(yaw + face), np.sin(yaw + face)
+    tip_world = np.array([c * tip_face[0] - s * tip_face[1], s * tip_face[0] + c * tip_face[1]])
+    centre = np.array([0.3, -0.2])
+    recording = {
+        "object_x_m": np.array([centre[0], 9.0]),
+        "object_y_m": np.array([centre[1], 9.0]),
+        "object_yaw_rad": np.array([yaw, 1.0]),
+        "tip_x_m": np.array([centre[0] + tip_world[0], 9.0]),
+        "tip_y_m": np.array([centre[1] + tip_world[1], 9.0]),
+    }
+    x, y = signals.tracked_centre(recording, face)
+    # the centre from the tip: the object's half-width plus the tip's radius along the normal,
+    # minus the tip's offset along the face: r = (a/2, −offset) for a uniform object, plus the radius
+    assert (x, y) == pytest.approx((out, -along), abs=1e-12)
 
 
 def test_the_set_for_pushes_from_rest_leaves_out_exactly_the_onset_scalars():

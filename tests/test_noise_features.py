@@ -10,7 +10,7 @@ import pytest
 from _factories import make_store
 
 from pushinertia import features, noise
-from pushinertia.feature_sets import physics_names
+from pushinertia.feature_sets import CENTRE_NAMES, physics_names
 from pushinertia.signals import SIGNALS
 
 # ---------------------------------------------------------------------------------------------
@@ -169,7 +169,7 @@ def test_store_features_have_one_row_per_ok_push(mixed_store):
     assert frame["push_id"].tolist() == [0, 2, 3, 6]
     assert frame["push_id"].dtype == np.int64
     window_names = features.feature_names(3, ["mean", "std", "rms"])
-    assert list(frame.columns) == ["push_id", *window_names, *physics_names(4)]
+    assert list(frame.columns) == ["push_id", *window_names, *physics_names(4), *CENTRE_NAMES]
     assert np.isfinite(frame.drop(columns="push_id").to_numpy()).all()
     # without physics (start_windows None) exactly the method's 72
     plain = features.store_features(mixed_store, 0.05, features.FeatureSettings(start_windows=None))
@@ -180,7 +180,7 @@ def test_store_features_of_a_store_without_ok_pushes_are_empty():
     only_bad = make_store([0, 1], statuses=["tilted", "no_contact"], lengths=[30, 0])
     frame = features.store_features(only_bad, 0.05)
     assert len(frame) == 0
-    assert frame.shape[1] == 73 + len(physics_names(4))
+    assert frame.shape[1] == 73 + len(physics_names(4)) + len(CENTRE_NAMES)
 
 
 def test_noiseless_features_of_a_constant_velocity_push(mixed_store):

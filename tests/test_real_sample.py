@@ -16,7 +16,7 @@ import pytest
 
 from pushinertia import signals, store
 from pushinertia.feature_sets import physics_features, physics_names
-from pushinertia.mcube import GROUPS, IngestSettings, build_group, ingest, load_surfaces
+from pushinertia.mcube import GROUPS, ROD_RADIUS_M, IngestSettings, build_group, ingest, load_surfaces
 from pushinertia.mcube import evidence as ev
 from pushinertia.mcube import streams as st
 from pushinertia.mcube.files import find_push_files, read_push_file
@@ -140,6 +140,27 @@ def test_the_rod_starts_at_the_named_contact_on_real_files(sample):
     _, checks = sample
     median_gap_mm = 1000 * checks.groupby(["surface", "shape"])["gap_m"].median()
     assert len(median_gap_mm) == 3 and (median_gap_mm < 0.9).all(), median_gap_mm.to_dict()
+
+
+def test_the_tracked_centre_from_the_rod_is_r_plus_its_radius_on_every_usable_real_push(sample):
+    """The learner's geo_centre features (signals.tracked_centre, from the tracked pose and the
+    rod's) and the targets r share one frame: the plates are uniform, so their CoM is the
+    tracked origin and the centre from the rod at the push's first sample is r, plus the rod's
+    radius along the normal. r is the authors' named contact; the rod reaches it within the
+    first contact's gap (measured: along the face 0.08 mm median, 0.75 mm at most; along the
+    normal −0.25 to +1.0 mm). A frame or sign error would be centimetres."""
+    stores, _ = sample
+    n = 0
+    for pushes in stores.values():
+        for i, row in enumerate(pushes.pushes.itertuples()):
+            if row.status != "ok":
+                continue
+            recording = {c: np.asarray(v, float) for c, v in pushes.recording(i).items()}
+            x, y = signals.tracked_centre(recording, row.face_angle_rad)
+            assert abs(y - row.ry_m) < 1.0e-3, (row.push_id, y, row.ry_m)
+            assert abs(x - row.rx_m - ROD_RADIUS_M) < 1.5e-3, (row.push_id, x, row.rx_m)
+            n += 1
+    assert n >= 30
 
 
 def test_a_frozen_ft_stream_holds_a_few_readings_where_a_live_one_holds_one_per_sample(sample):

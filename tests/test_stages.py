@@ -11,7 +11,7 @@ import yaml
 from _factories import make_store
 
 from pushinertia import store
-from pushinertia.feature_sets import physics_names
+from pushinertia.feature_sets import CENTRE_NAMES, physics_names
 from pushinertia.stages import features as features_stages
 from pushinertia.stages import mcube as mcube_stages
 from pushinertia.stages import results as results_stages
@@ -129,7 +129,7 @@ def test_features_stage_writes_one_row_per_ok_push(tiny_store, tmp_path):
         str(tiny_store), str(out), noise_level=0.05, **_feature_args(load_config("config.yaml"))
     )
     frame = store.read_frame(out)
-    assert frame.shape == (32, 73 + len(physics_names(4)))
+    assert frame.shape == (32, 73 + len(physics_names(4)) + len(CENTRE_NAMES))
     assert frame["push_id"].tolist() == list(range(32))
     assert np.isfinite(frame.drop(columns="push_id").to_numpy()).all()
 

@@ -468,19 +468,21 @@ def test_pushes_from_rest_train_the_best_configuration_without_the_onset_on_surf
         return json.loads((tiny_run / f"results/models/{dataset}/best/noise0.05.json").read_text())
 
     cubes, standin = card("sim"), card("mcube")
-    assert cubes["variant"]["feature_set"] == "physics_wrench_means"
+    assert cubes["variant"]["feature_set"] == "physics_wrench_means_centre"
     assert onset <= set(cubes["features"]["columns"])
-    assert standin["variant"]["feature_set"] == "physics_wrench_means_no_onset"
+    assert standin["variant"]["feature_set"] == "physics_wrench_means_no_onset_centre"
     assert not onset & set(standin["features"]["columns"])
+    for card_ in (cubes, standin):  # the tracked centre from the tip, last
+        assert card_["features"]["columns"][-2:] == list(feature_sets.CENTRE_NAMES)
     assert "phys_steady_fx" in standin["features"]["columns"]
     best = pd.read_csv(tiny_run / "results/checks/configurations.csv").set_index("configuration").loc["best"]
     assert (best["feature_set"], best["feature_set_from_rest"]) == (
-        "physics_wrench_means",
-        "physics_wrench_means_no_onset",
+        "physics_wrench_means_centre",
+        "physics_wrench_means_no_onset_centre",
     )
     assert best["calibration_groups_from_rest"] == "engine+surface"
     assert best["description"].endswith(
-        "; on pushes that start in contact at rest, physics_wrench_means_no_onset features and "
+        "; on pushes that start in contact at rest, physics_wrench_means_no_onset_centre features and "
         "intervals from folds that hold out an engine and a surface at once"
     )
     calibrated = (standin["variant"]["calibration_groups"], cubes["variant"]["calibration_groups"])

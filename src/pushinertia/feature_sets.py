@@ -64,6 +64,9 @@ from .signals import SIGNALS, mean, stack_signals, steady_part
 from .signals import median as _median
 
 FORCE_SIGNALS = ("fx", "fy", "m")
+#: the tracked frame's origin from the tip at the first sample, face frame (signals.tracked_centre):
+#: computed with the physics features, read only by the sets that say so (`with_centre`)
+CENTRE_NAMES = ("geo_centre_x_m", "geo_centre_y_m")
 #: the window statistics that measure a signal's fluctuation within its window (features.STATISTICS)
 SPREAD_STATISTICS = ("std", "rms")
 KINEMATIC_SIGNALS = ("ux", "uy", "omega", "upx", "upy")
@@ -294,6 +297,7 @@ class Columns(NamedTuple):
     all: list[str]  # every feature column (push_id left out)
     windowed: list[str]  # the method's window statistics, <signal>_w<k>_<statistic>
     scalars: list[str]  # the physics scalars, phys_<scalar>
+    centre: list[str]  # the tracked centre from the tip, CENTRE_NAMES
 
     def of_signals(self, signals: tuple[str, ...]) -> list[str]:
         """The window statistics of `signals`."""
@@ -329,7 +333,9 @@ class FeatureSet:
 FEATURE_SETS: dict[str, FeatureSet] = {
     "paper72": FeatureSet("the method's window statistics", lambda c: c.windowed),
     "physics": FeatureSet("those plus the physics scalars", lambda c: c.windowed + c.scalars, physics=True),
-    "physics_start": FeatureSet("those plus the start windows", lambda c: c.all, physics=True),
+    "physics_start": FeatureSet(
+        "those plus the start windows", lambda c: [x for x in c.all if x not in c.centre], physics=True
+    ),
     # the wrench's fluctuation within a window is the contact's and the instrument's, not the
     # object's (docs/estimator.md, "What transfers": Bullet's step-to-step force, the real rod's
     # ringing and stick-slip); its level is the object's (μMg, the support's moment)
@@ -342,6 +348,18 @@ FEATURE_SETS: dict[str, FeatureSet] = {
     "physics_wrench_means_no_onset": FeatureSet(
         "those without the scalars read from the start of the push",
         lambda c: c.without_spread(FORCE_SIGNALS) + c.after_onset(),
+        physics=True,
+    ),
+    # the contact's geometry: where the tracked frame's origin (a uniform object's CoM) sits from
+    # the tip, which the poses give directly and the velocities only through the push's turning
+    "physics_wrench_means_centre": FeatureSet(
+        "physics_wrench_means plus the tracked centre from the tip",
+        lambda c: c.without_spread(FORCE_SIGNALS) + c.scalars + c.centre,
+        physics=True,
+    ),
+    "physics_wrench_means_no_onset_centre": FeatureSet(
+        "physics_wrench_means_no_onset plus the tracked centre from the tip",
+        lambda c: c.without_spread(FORCE_SIGNALS) + c.after_onset() + c.centre,
         physics=True,
     ),
     "forces": FeatureSet("the window statistics of the wrench", lambda c: c.of_signals(FORCE_SIGNALS)),
@@ -361,8 +379,9 @@ def select(names: list[str], feature_set: str) -> list[str]:
     chosen = FEATURE_SETS[feature_set]
     columns = Columns(
         all=[c for c in names if c != "push_id"],
-        windowed=[c for c in names if not c.startswith("phys_") and c != "push_id"],
+        windowed=[c for c in names if not c.startswith(("phys_", "geo_")) and c != "push_id"],
         scalars=[c for c in names if c.startswith("phys_") and not c.startswith("phys_start_")],
+        centre=[c for c in names if c in CENTRE_NAMES],
     )
     if chosen.physics and not columns.scalars:
         raise ValueError(f"feature set {feature_set!r} needs the physics features, which were not computed")

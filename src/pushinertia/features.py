@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .feature_sets import physics_features, physics_names, window_slices
+from .feature_sets import CENTRE_NAMES, physics_features, physics_names, window_slices
 from .noise import add_noise_rows, noise_rng
-from .signals import SIGNALS, derive_signals, mean, stack_signals
+from .signals import SIGNALS, derive_signals, mean, stack_signals, tracked_centre
 from .store import PushStore
 
 log = logging.getLogger(__name__)
@@ -87,7 +87,7 @@ class FeatureSettings:
     def names(self) -> list[str]:
         names = feature_names(self.windows, list(self.statistics))
         if self.start_windows is not None:
-            names += physics_names(self.start_windows)
+            names += physics_names(self.start_windows) + list(CENTRE_NAMES)
         return names
 
 
@@ -106,7 +106,8 @@ def push_features(
     training; a real recording already carries its sensors' noise, so it takes noise_level 0.
     """
     signals = push_signals(recording, face_angle_rad, settings)
-    rows = [_features(signals, recording["t_s"], settings, noise_level, seed, draw) for draw in draws]
+    centre = tracked_centre(recording, face_angle_rad)
+    rows = [_features(signals, recording["t_s"], settings, centre, noise_level, seed, draw) for draw in draws]
     return rows[0] if tuple(draws) == (0,) else np.asarray(rows)
 
 
@@ -117,19 +118,26 @@ def push_signals(recording: dict[str, np.ndarray], face_angle_rad: float, settin
     )
 
 
-def _features(signals, t_s, settings: FeatureSettings, noise_level: float, seed: int, draw: int):
+def _features(signals, t_s, settings: FeatureSettings, centre, noise_level: float, seed: int, draw: int):
     if noise_level:
         signals = add_noise_rows(signals, noise_level, noise_rng(int(seed), noise_level, draw))
-    return signal_features(signals, t_s, settings)
+    return signal_features(signals, t_s, settings, centre)
 
 
-def signal_features(signals: np.ndarray, t_s: np.ndarray, settings: FeatureSettings) -> np.ndarray:
+def signal_features(
+    signals: np.ndarray, t_s: np.ndarray, settings: FeatureSettings, centre: tuple[float, float] | None = None
+) -> np.ndarray:
     """The features (settings.names order) of one push's signals, stacked in SIGNALS order, as
-    they are: noise, if any, is already on them."""
+    they are: noise, if any, is already on them. centre: the push's tracked centre from the tip
+    (signals.tracked_centre), which the physics features end with; needed with them. The noise
+    levels are the signals' (the tracker's position noise, a fraction of a millimetre on the real
+    rests, is left as the recording has it)."""
     out = window_features(signals, settings.windows, list(settings.statistics))
     if settings.start_windows is not None:
+        if centre is None:
+            raise ValueError("the physics features need the push's tracked centre (signals.tracked_centre)")
         extra = physics_features(signals, t_s, settings.start_windows, settings.start_s, settings.impulse_s)
-        out = np.concatenate([out, extra])
+        out = np.concatenate([out, extra, np.asarray(centre, dtype=float)])
     return out
 
 

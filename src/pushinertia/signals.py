@@ -160,6 +160,19 @@ def savgol_derivative(values: np.ndarray, window: int, polyorder: int, dt: float
     return out
 
 
+def tracked_centre(recording: dict[str, np.ndarray], face_angle_rad: float) -> tuple[float, float]:
+    """(x, y) of the tracked frame's origin from the pusher's tip at the first sample, in the
+    face frame then, m: for a uniform object, whose CoM is that origin, r plus the tip's radius
+    along x. Poses only (the tracker's and the robot's), no ground truth: where the CoM is off the
+    origin (an insert) this misses it by that offset, which only the push's dynamics can tell.
+    """
+    yaw = float(recording["object_yaw_rad"][0])
+    dx = float(recording["object_x_m"][0]) - float(recording["tip_x_m"][0])
+    dy = float(recording["object_y_m"][0]) - float(recording["tip_y_m"][0])
+    x, y = rotate(dx, dy, -(yaw + face_angle_rad))
+    return float(x), float(y)
+
+
 def derive_signals(
     recording: dict[str, np.ndarray],
     face_angle_rad: float,

@@ -38,7 +38,7 @@ $defs:
   feature_set:
     description: "A named feature set (pushinertia.feature_sets.FEATURE_SETS). Unit: none (name)."
     type: string
-    enum: [paper72, physics, physics_start, physics_wrench_means, physics_wrench_means_no_onset, forces, kinematics, no_window1]
+    enum: [paper72, physics, physics_start, physics_wrench_means, physics_wrench_means_no_onset, physics_wrench_means_centre, physics_wrench_means_no_onset_centre, forces, kinematics, no_window1]
   protocol:
     description: "An evaluation protocol (pushinertia.protocols.PROTOCOLS). Unit: none (name)."
     type: string
@@ -716,7 +716,7 @@ properties:
               Its feature set (as features.set) on datasets whose pushes start with an impact
               (the cubes' protocol: a gap closed at the push speed). Unit: none (name).
             $ref: "#/$defs/feature_set"
-            default: physics_wrench_means
+            default: physics_wrench_means_centre
           from_rest:
             description: >-
               What it changes on datasets whose pushes start in contact at rest (the M-Cube
@@ -725,7 +725,7 @@ properties:
               and keep the keys above. Unit: none (mapping).
             type: object
             additionalProperties: false
-            default: {features: physics_wrench_means_no_onset, calibration_groups: engine+surface}
+            default: {features: physics_wrench_means_no_onset_centre, calibration_groups: engine+surface}
             required: [features, calibration_groups]
             properties:
               features:
@@ -733,7 +733,7 @@ properties:
                   Its feature set there: their start is the robot's acceleration and the
                   contact's onset, not an impact. Unit: none (name).
                 $ref: "#/$defs/feature_set"
-                default: physics_wrench_means_no_onset
+                default: physics_wrench_means_no_onset_centre
               calibration_groups:
                 description: >-
                   What its calibration folds hold out whole there (as model.calibration_groups):
@@ -780,7 +780,7 @@ properties:
         type: array
         uniqueItems: true
         items: {$ref: "#/$defs/feature_set"}
-        default: [forces, kinematics, no_window1, paper72, physics, physics_start, physics_wrench_means, physics_wrench_means_no_onset]
+        default: [forces, kinematics, no_window1, paper72, physics, physics_start, physics_wrench_means, physics_wrench_means_no_onset, physics_wrench_means_centre, physics_wrench_means_no_onset_centre]
 
   sim_plates:
     description: >-
