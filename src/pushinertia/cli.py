@@ -145,7 +145,10 @@ the recording contract (what the training pushes were; `pushinertia check` tests
     (the simulator's {sim.sample_rate_hz:g} Hz; `pushinertia card MODEL` gives a model's rate, pusher
     speeds, durations, forces and sizes; a push outside them is predicted with a warning);
   - --face-angle: the pushed face's inward normal in the tracked object frame, rad (0: the
-    object's +x axis, as in the simulator)."""
+    object's +x axis, as in the simulator);
+  - the tracked frame's origin at the object's geometric centre, as the training objects' was:
+    the best configuration reads where it sits from the tip (a uniform object's CoM), so a frame
+    elsewhere on the object moves the CoM estimate by that offset."""
 
 
 def _columns(table: dict[str, str], width: int = 16) -> str:
