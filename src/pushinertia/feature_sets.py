@@ -65,7 +65,7 @@ from .signals import median as _median
 
 FORCE_SIGNALS = ("fx", "fy", "m")
 #: the tracked frame's origin from the tip at the first sample, face frame (signals.tracked_centre):
-#: computed with the physics features, read only by the sets that say so (`with_centre`)
+#: computed with the physics features, read only by the `_centre` sets
 CENTRE_NAMES = ("geo_centre_x_m", "geo_centre_y_m")
 #: the window statistics that measure a signal's fluctuation within its window (features.STATISTICS)
 SPREAD_STATISTICS = ("std", "rms")
