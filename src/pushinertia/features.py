@@ -130,8 +130,8 @@ def signal_features(
     """The features (settings.names order) of one push's signals, stacked in SIGNALS order, as
     they are: noise, if any, is already on them. centre: the push's tracked centre from the tip
     (signals.tracked_centre), which the physics features end with; needed with them. The noise
-    levels are the signals' (the tracker's position noise, a fraction of a millimetre on the real
-    rests, is left as the recording has it)."""
+    levels are the signals' (the tracker's position noise, 1–3 µm rms over the real rests, is left
+    as the recording has it)."""
     out = window_features(signals, settings.windows, list(settings.statistics))
     if settings.start_windows is not None:
         if centre is None:
