@@ -96,7 +96,8 @@ class PushPhysics:
         self.dt = float(median(np.diff(self.t)))
         self.fx, self.fy, self.ux, self.uy = sig["fx"], sig["fy"], sig["ux"], sig["uy"]
         self.omega = sig["omega"]
-        self.pusher_speed = float(median(np.hypot(sig["upx"], sig["upy"])))
+        pusher_speed = np.hypot(sig["upx"], sig["upy"])
+        self.pusher_speed = float(median(pusher_speed))
         self.speed = np.hypot(self.ux, self.uy)
         self.force = np.hypot(self.fx, self.fy)
         # the moment about the tracked origin: the sensor's moment about the tip's axis moved
@@ -109,9 +110,7 @@ class PushPhysics:
         with np.errstate(invalid="ignore", divide="ignore"):
             #: the force along the object's direction of motion, N
             self.along = (self.fx * self.ux + self.fy * self.uy) / self.speed
-        self.steady = steady_part(
-            np.hypot(sig["upx"], sig["upy"]), settings.plateau_share, settings.steady_fraction
-        )
+        self.steady = steady_part(pusher_speed, settings.plateau_share, settings.steady_fraction)
         #: whether the steady part spans one differentiator window (PhysicsSettings): if not,
         #: no estimator that reads it serves the push
         self.served = self.steady.stop - self.steady.start >= savgol_samples(
