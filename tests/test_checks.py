@@ -443,7 +443,8 @@ def test_the_speed_checks_read_one_benchmark_of_every_job_the_run_plans(tmp_path
     benchmarks = [p.strip() for p in inputs if p.strip().startswith("results/benchmarks/")]
     timed = Counter(speed.benchmark_rule(p) for p in benchmarks)
     report_stage = {"speed_checks", "ingest_summary", "accuracy_targets", "coverage_summary"}
-    report_stage |= {"configurations", "cv_summary", "sim_to_real", "known_surface", "report", "all"}
+    report_stage |= {"configurations", "cv_summary", "sim_to_real", "same_objects", "known_surface"}
+    report_stage |= {"report", "all"}
     assert timed == Counter({rule: n for rule, n in jobs.items() if rule not in report_stage})
     assert len(set(benchmarks)) == len(benchmarks)
 

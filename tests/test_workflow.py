@@ -400,6 +400,26 @@ def test_domain_randomised_plates_hold_out_one_engine_per_fold_against_the_issue
     assert set(real["n_test"]) == {usable}
 
 
+def test_tiny_run_sets_each_real_object_beside_the_same_object_in_simulation(tiny_run):
+    """Rule same_objects: every real cross-test object by object, and the stand-in's own
+    protocols' predictions of those objects; the cubes hold none of them."""
+    from pushinertia.checks.transfer import best_transfer
+
+    table = pd.read_csv(tiny_run / "results/checks/same_objects.csv")
+    check = pd.read_csv(tiny_run / "results/checks/sim_to_real.csv")
+    real = table[(table["pushed"] == "real") & (table["parameter"] == "mass")]
+    per_estimator = real.groupby(["trains_on", "configuration"])["n_test"].sum()
+    usable = check.loc[check["parameter"] == "mass", "n_test"].max()
+    assert len(per_estimator) == 6 and set(per_estimator) == {usable}
+    simulated = table[table["pushed"] == "simulated"]
+    assert set(simulated["trains_on"]) == {"mcube"}
+    assert set(simulated["object"]) <= set(real["object"]) and len(simulated)
+    assert "paper" in set(simulated["protocol"])
+    summary = (tiny_run / "results/report.html").read_text()
+    shown = "The same objects in simulation: mcube_real_sample" in summary
+    assert shown == (best_transfer(check)["trains_on"] == "mcube")
+
+
 def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trains_on_none(tiny_run):
     """Dataset mcube_real_sample: the real recordings are read, never trained on, and every
     training set's configurations and constant guess predict each usable push as recorded."""

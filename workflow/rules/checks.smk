@@ -199,3 +199,31 @@ rule sim_to_real:
         coverage=MODEL["interval_coverage"],
     script:
         "../scripts/sim_to_real.py"
+
+
+rule same_objects:
+    input:
+        real=sim_to_real_predictions(),
+        simulated=[path for path, _ in same_object_entries()],
+    output:
+        report(
+            "results/checks/same_objects.csv",
+            caption="../report/same_objects.rst",
+            category="Checks",
+            labels={"check": "same objects in simulation"},
+        ),
+    log:
+        "results/logs/same_objects/same_objects.log",
+    benchmark:
+        "results/benchmarks/same_objects/same_objects.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    params:
+        labels=sim_to_real_labels(),
+        simulated_labels=[labels for _, labels in same_object_entries()],
+    script:
+        "../scripts/same_objects.py"

@@ -1072,6 +1072,21 @@ def sim_to_real_labels():
     return [labels for _, labels in sim_to_real_entries()]
 
 
+def same_object_entries():
+    """(predictions, labels) of the real cross-tests' training sets on their own pushes, each
+    configuration and noise level of sim_to_real_entries under each protocol of the training
+    set: the same objects pushed in simulation (rule same_objects)."""
+    return [
+        (predictions(trained, variant, noise, protocol), label | {"protocol": protocol})
+        for cross in REAL_CROSS
+        for variant, noise in cross_entries(cross)
+        if noise in COMPARE_NOISE
+        for trained in [sheet(cross, "trains_on")]
+        for protocol in ["paper", *(p for p in protocols_of(trained) if p != "paper")]
+        for label in [sim_to_real_label(cross, variant, noise)]
+    ]
+
+
 def calibration_object(wildcards):
     """The object of known mass a real test set's surfaces are calibrated on (its section's
     calibration_object), for rule known_surface."""
@@ -1091,6 +1106,12 @@ def evidence_files():
 def sim_to_real_check():
     """The sim → real check's table, where the run tests on real recordings."""
     return "results/checks/sim_to_real.csv" if REAL_CROSS else None
+
+
+def same_objects_check():
+    """The real pushes object by object beside the same objects in simulation, where the run
+    tests on real recordings."""
+    return "results/checks/same_objects.csv" if REAL_CROSS else None
 
 
 def check_files():
@@ -1127,6 +1148,7 @@ def report_inputs():
         "extra": extra_tables(),
         "checks": check_files(),
         "sim_to_real": sim_to_real_check(),
+        "same_objects": same_objects_check(),
         "known_surface": known_surface_checks(),
         "evidence": evidence_files(),
         "mcube_self_check": f"results/{mcube}/self_check.csv" if mcube else None,
@@ -1155,7 +1177,13 @@ def report_input_files(wildcards):
     files += inputs["known_surface"] + list(inputs["evidence"].values())
     files += [
         inputs[name]
-        for name in ("sim_to_real", "mcube_self_check", "mcube_ingest", "engine_checks")
+        for name in (
+            "sim_to_real",
+            "same_objects",
+            "mcube_self_check",
+            "mcube_ingest",
+            "engine_checks",
+        )
         if inputs[name]
     ]
     return files

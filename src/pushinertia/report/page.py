@@ -22,7 +22,7 @@ from .run import (
     physics_section,
 )
 from .summary import summary_section
-from .transfer import known_surface_section, transfer_section
+from .transfer import known_surface_section, same_objects_section, transfer_section
 
 #: the check tables build_report renders (inputs["checks"]: name -> CSV), by the rule that writes them
 CHECKS = {
@@ -60,6 +60,8 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
         extra : heading -> CSV shown as is (numbers formatted).
         checks : name -> CSV of the check rules (CHECKS).
         sim_to_real : the sim → real check (real recordings no model trained on), or None.
+        same_objects : its real pushes object by object beside the same objects in
+            simulation (the same_objects check), or None.
         known_surface : each real test set's known-surface table (rule known_surface).
         evidence : each real test set's rejected files with the evidence for each (rule
             mcube_evidence), by dataset.
@@ -118,7 +120,9 @@ def build_report(out_html, inputs: Mapping, config: Mapping) -> None:
     items = "".join(f'<li><a href="#{a}">{esc(t)}</a></li>' for a, t in anchors if a not in absent)
 
     stand_ins = frozenset(facts.get("stand_ins", ()))
-    transfer = transfer_section(_read(inputs.get("sim_to_real")), paper, labels, stand_ins, nominal)
+    check = _read(inputs.get("sim_to_real"))
+    transfer = transfer_section(check, paper, labels, stand_ins, nominal)
+    transfer += same_objects_section(_read(inputs.get("same_objects")), check, labels, stand_ins)
     surfaces = {
         Path(p).name.removesuffix("_known_surface.csv"): pd.read_csv(p)
         for p in inputs.get("known_surface", [])

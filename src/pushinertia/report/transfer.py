@@ -7,6 +7,8 @@ from collections.abc import Mapping
 
 import pandas as pd
 
+from pushinertia.checks.transfer import best_transfer
+
 from .kit import esc, table
 
 #: the table's columns: (parameter, metric of the sim → real check, header)
@@ -164,3 +166,66 @@ def known_surface_section(frames: Mapping[str, pd.DataFrame]) -> str:
 
 def _cell3(value: float) -> str:
     return "–" if pd.isna(value) else f"{value:.3f}"
+
+
+#: the same-objects table's columns: (parameter, metric, header); a mean |APD| shows its bias
+SAME_OBJECT_COLUMNS = [
+    ("mass", "mean_abs_apd_pct", "Mass |APD| (bias) (%)"),
+    ("inertia", "mean_abs_apd_pct", "Izz |APD| (bias) (%)"),
+    ("com_x", "mean_abs_apd_pct", "CoM x |APD| (bias) (%)"),
+    ("com_y", "mae", "CoM y MAE (mm)"),
+    ("mass", "coverage_pct", "interval covers mass (%)"),
+    ("inertia", "coverage_pct", "interval covers Izz (%)"),
+]
+
+
+def _same_object_cell(rows: pd.DataFrame, parameter: str, metric: str) -> str:
+    row = rows[rows["parameter"] == parameter]
+    if not len(row):
+        return "–"
+    value = row[metric].iloc[0]
+    if metric != "mean_abs_apd_pct" or pd.isna(value):
+        return _cell(value)
+    return f"{value:.1f} ({row['bias_apd_pct'].iloc[0]:+.1f})"
+
+
+def same_objects_section(
+    objects: pd.DataFrame | None,
+    check: pd.DataFrame | None,
+    labels: Mapping[str, str],
+    stand_ins: set[str],
+) -> str:
+    """The default predict model's real pushes object by object (the same_objects check), each
+    beside the same estimator's predictions of that object in its own simulation under every
+    protocol of its training set. Empty without real recordings or without the object in
+    the training set's simulation."""
+    if objects is None or check is None or not len(objects) or not len(check):
+        return ""
+
+    pick = best_transfer(check)
+    keys = ["tests_on", "trains_on", "configuration", "noise_level"]
+    mine = objects[(objects[keys] == pd.Series({k: pick[k] for k in keys})).all(axis=1)]
+    if not (mine["pushed"] == "simulated").any():
+        return ""
+    header = ["object", "pushed", "pushes"] + [h for _, _, h in SAME_OBJECT_COLUMNS]
+    body = []
+    real = mine[(mine["pushed"] == "real") & (mine["parameter"] == "mass")]
+    order = real.sort_values(["n_test", "object"], ascending=[False, True], kind="stable")["object"]
+    for obj in order:
+        rows = mine[mine["object"] == obj]
+        for (pushed, protocol), sub in rows.groupby(["pushed", "protocol"], sort=False):
+            where = "real" if pushed == "real" else f"simulated, {protocol}"
+            cells = [_same_object_cell(sub, p, m) for p, m, _ in SAME_OBJECT_COLUMNS]
+            body.append([obj, where, f"{int(sub['n_test'].max())}", *cells])
+    name = _label(pick["trains_on"], pick["configuration"], labels, stand_ins)
+    return (
+        f"<h3>The same objects in simulation: {esc(pick['tests_on'])}</h3><p>The default predict "
+        f"model ({esc(name)}) on the real pushes of each object, beside its predictions of the "
+        "same object in its own training set's simulation, every push tested by a model that "
+        "did not train on it (paper: random folds; heldout_*: folds that hold out an engine, a "
+        "μ, a mass or the object). Where the simulated error is as large as the real one, a "
+        "single push of that object leaves it even with no gap between simulation and the "
+        "real rig; the difference is what the real push adds. Bias: the signed APD, positive "
+        "where the estimate is low. Every estimator's rows are in results/checks/same_objects.csv.</p>"
+        + table(header, body, numeric=[False, False] + [True] * (len(header) - 2))
+    )

@@ -141,3 +141,24 @@ def sim_to_real(
         frames, [dict(label) for label in labels], files, read_csv(targets_csv, "transfer targets"), coverage
     )
     out.to_csv(out_csv, index=False)
+
+
+def same_objects(
+    real_csvs: list[str],
+    labels: list[dict],
+    simulated_csvs: list[str],
+    simulated_labels: list[dict],
+    out_csv: str,
+) -> None:
+    """The real cross-tests object by object beside the same objects in their training sets'
+    own protocols (checks.objects.same_objects); labels as the sim → real check's, and per
+    simulated frame its training set, configuration, noise level and protocol."""
+    from ..checks import objects
+
+    out = objects.same_objects(
+        [read_csv(p, "cross-test predictions") for p in real_csvs],
+        [dict(label) for label in labels],
+        [read_csv(p, "predictions") for p in simulated_csvs],
+        [dict(label) for label in simulated_labels],
+    )
+    out.to_csv(out_csv, index=False)
