@@ -27,7 +27,7 @@ import pandas as pd
 from benchmarks import checked_out_commit
 
 from pushinertia.report.transfer import COLUMNS as TRANSFER_COLUMNS
-from pushinertia.report.transfer import PAPER_SIM_TO_REAL
+from pushinertia.report.transfer import paper_sim_to_real
 
 ROOT = Path(__file__).resolve().parents[1]
 START = "<!-- results-table:start -->"
@@ -145,7 +145,7 @@ def block(results: Path, commit: str) -> list[str]:
             "**Sim → real**: mean |APD| (%) on the usable pushes of real M-Cube recordings no model "
             "trained on, as **configured model / best configuration / constant guess** of each "
             "simulated training set (CoM y as MAE in mm; the 90 % intervals' coverage of mass). "
-            f"The paper reports {PAPER_SIM_TO_REAL} % for its sim → real cross-test, and {trained} % "
+            f"The paper reports {paper_sim_to_real(paper)} % for its sim → real cross-test, and {trained} % "
             "(mass / inertia / CoM x, its Table II) trained and tested on real M-Cube pushes "
             "(`results/checks/sim_to_real.csv`).",
             "",

@@ -87,9 +87,12 @@ def test_comparison_with_paper(table, paper):
     assert com_y["paper_mean_abs_apd_pct"] == pytest.approx(13.32)
 
 
-def test_paper_csv_has_both_tables(paper):
-    assert paper.groupby("table").size().to_dict() == {"table1": 4, "table2": 4}
-    assert set(paper["parameter"]) == set(metrics.METHOD_PARAMETERS)
+def test_paper_csv_has_both_tables_and_its_sim_to_real_range(paper):
+    assert paper.groupby("table").size().to_dict() == {"table1": 4, "table2": 4, "sim_to_real": 1}
+    tables_ = paper[paper["table"] != "sim_to_real"]
+    assert set(tables_["parameter"]) == set(metrics.METHOD_PARAMETERS)
+    assert tables_["mean_abs_apd_pct"].notna().all() and tables_["low_pct"].isna().all()
+    assert paper.loc[paper["table"] == "sim_to_real", ["low_pct", "high_pct"]].values.tolist() == [[40, 60]]
 
 
 def test_small_values_keep_their_digits():

@@ -8,7 +8,7 @@ import pytest
 
 from pushinertia.checks import transfer
 from pushinertia.metrics import METHOD_PARAMETERS, PARAMETERS
-from pushinertia.report.transfer import transfer_section
+from pushinertia.report.transfer import paper_sim_to_real, transfer_section
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 TARGETS = pd.read_csv(ROOT / "resources" / "transfer_targets.csv")
@@ -124,6 +124,18 @@ def test_the_summary_table_orders_by_mass_marks_misses_and_names_the_stand_in():
     best = html[first : html.index("</tr>", first)]
     assert 'class="num">4.9<' in best  # 4.9 % meets it
     assert transfer_section(None, paper, {}, set(), 0.9) == ""
+
+
+def test_the_papers_sim_to_real_range_is_read_from_its_results_file_not_typed():
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    assert paper_sim_to_real(paper) == "40–60"  # section IV.A: "error rates of 40-60%"
+    moved = paper.copy()
+    moved.loc[moved["table"] == "sim_to_real", ["low_pct", "high_pct"]] = [35, 65]
+    check = _check([(_predictions(41, 0.5, cover=False), _label("sim", "model"))])
+    html = transfer_section(check, moved, {}, set(), 0.9)
+    assert html.count(">35–65<") == 3 and "40–60" not in html
+    with pytest.raises(ValueError, match="sim_to_real"):
+        paper_sim_to_real(paper[paper["table"] != "sim_to_real"])
 
 
 def test_the_check_has_a_row_per_method_parameter_and_target():

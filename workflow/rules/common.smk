@@ -1014,8 +1014,8 @@ def report_notes():
     if CROSS:
         notes.append(
             "Cross-tests: the estimators trained on one dataset predict every usable push of "
-            "another (sim → mcube: the paper reports 40–60% error for it and leaves it out of "
-            "its scope)."
+            "another (sim → mcube: the paper gives one error range for it, beside the sim → "
+            "real table, and leaves it out of its scope)."
         )
     return notes
 

@@ -19,8 +19,22 @@ COLUMNS = [
     ("com_y", "mae", "CoM y MAE (mm)"),
     ("mass", "coverage_pct", "interval covers mass (%)"),
 ]
-#: the paper's sim → real cross-test, as its text states it (section V.A): one range for all
-PAPER_SIM_TO_REAL = "40–60"
+#: the row of resources/paper_results.csv that holds the paper's sim → real cross-test, which
+#: its text states as one range for every parameter (section IV.A)
+PAPER_SIM_TO_REAL = "sim_to_real"
+
+
+def paper_sim_to_real(paper: pd.DataFrame) -> str:
+    """The paper's sim → real error range as text ("40–60"), from its row of the paper's
+    results (columns low_pct, high_pct); ValueError naming the file's table if it is missing."""
+    rows = paper[paper["table"] == PAPER_SIM_TO_REAL] if "low_pct" in paper else paper.iloc[:0]
+    if len(rows) != 1:
+        raise ValueError(
+            f"resources/paper_results.csv: needs one row of table {PAPER_SIM_TO_REAL!r} with "
+            "low_pct and high_pct (the paper's sim → real range)"
+        )
+    low, high = rows["low_pct"].iloc[0], rows["high_pct"].iloc[0]
+    return f"{low:g}–{high:g}"
 
 
 def _label(trains_on: str, configuration: str, labels: Mapping[str, str], stand_ins: set[str]) -> str:
@@ -75,8 +89,8 @@ def transfer_section(
             paper2.at[p, "mean_abs_apd_pct"] if p in paper2.index else float("nan") for p, _, _ in COLUMNS[:3]
         ]
         body.append(
-            ["the paper: its sim → real cross-test (text, §V.A)", "–", "–"]
-            + [PAPER_SIM_TO_REAL] * 3
+            ["the paper: its sim → real cross-test (text, §IV.A)", "–", "–"]
+            + [paper_sim_to_real(paper)] * 3
             + ["–", "–"]
         )
         body.append(
