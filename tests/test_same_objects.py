@@ -61,7 +61,18 @@ def test_each_real_object_stands_beside_the_same_object_in_its_training_sets_pro
         ("rect1", "simulated", "paper"),
         ("rect1", "simulated", "heldout_engine"),
     }  # tri1 is no real object; the model's frame matches no real one
-    assert set(plates["parameter"]) == set(METHOD_PARAMETERS)
+    assert set(plates["parameter"]) == set(METHOD_PARAMETERS)  # the frames hold no μ
+    with_mu = _pushes("rect1", 2, 0.0).assign(gt_friction=0.26, pred_friction=0.22)
+    frame, label = _real("plates")
+    mu = objects.same_objects(
+        [frame.assign(gt_friction=0.26, pred_friction=0.26)],
+        [label],
+        [with_mu],
+        [_label("plates", protocol="paper")],
+    )
+    mu = mu[mu["parameter"] == "friction"].set_index("pushed")
+    assert mu.at["simulated", "bias_apd_pct"] == pytest.approx(float(apd(0.26, 0.22)))
+    assert mu.loc["real", "bias_apd_pct"].tolist() == [0.0, 0.0]  # rect1 and hex
     mass = plates[plates["parameter"] == "mass"].set_index(["object", "protocol"])
     assert mass.at[("rect1", "recorded"), "n_test"] == 3 and mass.at[("hex", "recorded"), "n_test"] == 1
     assert mass.at[("rect1", "paper"), "n_test"] == 4 and mass.at[("rect1", "heldout_engine"), "n_test"] == 6

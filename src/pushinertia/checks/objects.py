@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from pushinertia.metrics import METHOD_PARAMETERS, summarize
+from pushinertia.metrics import summarize
 
 #: how a training set's estimator is named in both tables (the sim → real check's labels)
 KEYS = ["trains_on", "configuration", "noise_level"]
@@ -39,8 +39,7 @@ def _by_object(frame: pd.DataFrame, objects) -> pd.DataFrame:
     frame = frame[frame["object"].isin(objects)]
     if not len(frame):
         return pd.DataFrame()
-    table = summarize(frame, by=["object"])
-    return table[table["parameter"].isin(METHOD_PARAMETERS)]
+    return summarize(frame, by=["object"])
 
 
 def _key(label: dict) -> tuple:
@@ -53,8 +52,10 @@ def same_objects(
     simulated: list[pd.DataFrame],
     simulated_labels: list[dict],
 ) -> pd.DataFrame:
-    """Per real cross-test, object and method parameter: its errors on the real pushes, and the
-    same estimator's on its own simulated pushes of that object under each protocol.
+    """Per real cross-test, object and parameter (the method's and μ, where estimated): its
+    errors on the real pushes, and the same estimator's on its own simulated pushes of that
+    object under each protocol. μ shows how the steady force μMg was split: the real pushes'
+    truth is the surface's listed μ.
 
     real : rule cross_test's frames on real recordings; labels : each one's tests_on and KEYS
         (the sim → real check's labels).

@@ -188,6 +188,7 @@ SAME_OBJECT_COLUMNS = [
     ("inertia", "mean_abs_apd_pct", "Izz |APD| (bias) (%)"),
     ("com_x", "mean_abs_apd_pct", "CoM x |APD| (bias) (%)"),
     ("com_y", "mae", "CoM y MAE (mm)"),
+    ("friction", "mean_abs_apd_pct", "μ |APD| (bias) (%)"),
     ("mass", "coverage_pct", "interval covers mass (%)"),
     ("inertia", "coverage_pct", "interval covers Izz (%)"),
 ]
