@@ -57,7 +57,9 @@ stages:
           - seed
           - mcube
           - signals.savgol_window_s
+          - signals.savgol_polyorder
           - signals.contact_force_n
+          - features.windows
           - features.physics.start_windows
     deps:
       - Snakefile
@@ -113,7 +115,9 @@ stages:
           - mcube.rod_friction
           - mcube.max_ft_repeat_fraction
           - signals.savgol_window_s
+          - signals.savgol_polyorder
           - signals.contact_force_n
+          - features.windows
           - features.physics.start_windows
     deps:
       - Snakefile

@@ -908,7 +908,6 @@ def test_a_usable_push_has_the_samples_its_physics_features_need():
     # the 0.1 s smoothing window is 11 samples at 100 Hz, the physics features' 4 start windows
     # need 12: an 11-sample plate push (sim_plates_dr, 0.4 m/s) once passed as ok and stopped
     # rule features
-    from pushinertia.estimator import min_samples
     from pushinertia.feature_sets import min_push_samples, physics_features
     from pushinertia.features import FeatureSettings
 
@@ -916,7 +915,13 @@ def test_a_usable_push_has_the_samples_its_physics_features_need():
     assert settings(savgol_window_s=0.1, rate_hz=100.0).min_samples == min_push_samples(4) == 12
     assert settings(start_windows=6).min_samples == 18
     assert settings(savgol_window_s=0.3, rate_hz=100.0).min_samples == 31  # the window rules
-    assert min_samples(FeatureSettings(), 100.0) >= min_push_samples(FeatureSettings().start_windows)
+    assert settings(windows=7).min_samples == 14  # two samples per feature window
+    # the reader keeps exactly the pushes the features serve (predict's rule too), whatever
+    # the settings: one rule, not two that agree at the defaults
+    for kw in ({}, {"windows": 7}, {"start_windows": 6}, {"savgol_window_s": 0.3}):
+        features = FeatureSettings(**kw).min_samples(250.0)
+        assert settings(rate_hz=250.0, **kw).min_samples == features
+    assert FeatureSettings().min_samples(100.0) >= min_push_samples(FeatureSettings().start_windows)
     n = settings().min_samples
     stacked = np.ones((len(signals.SIGNALS), n))
     assert np.isfinite(physics_features(stacked, np.arange(n) / 100.0)).all()

@@ -545,7 +545,6 @@ def _approach_note(summary: dict) -> str:
 
 
 def check(args) -> int:
-    from .estimator import min_samples
     from .features import FeatureSettings
 
     estimator = None
@@ -556,7 +555,7 @@ def check(args) -> int:
     face_angle = 0.0 if args.face_angle is None else args.face_angle
     if estimator is None:  # the default features at the simulator's rate
         rate = _simulator().sample_rate_hz
-        fewest = min_samples(FeatureSettings(), rate)
+        fewest = FeatureSettings().min_samples(rate)
     else:
         rate, fewest = estimator.sample_rate_hz, estimator.min_samples
     found, failures = read_pushes(args.inputs, face_angle, rate)

@@ -19,28 +19,16 @@ import numpy as np
 import pandas as pd
 
 from . import card as cards
-from .feature_sets import min_push_samples
-from .features import FeatureSettings, push_features
+from .features import push_features
 from .inputs import Failure, InputError, Push, check_recording, read_pushes
 from .metrics import PARAMETERS
 from .model_file import MODEL_SUFFIX, load_bundle
-from .signals import savgol_samples
 
 log = logging.getLogger(__name__)
 
 #: where the workflow writes its best simulated model at noise 0.05 (the command's default)
 #: the workflow's estimator that transfers best to real pushes (rule transfer_model)
 DEFAULT_MODEL = Path(f"results/models/transfer/best{MODEL_SUFFIX}")
-
-
-def min_samples(settings: FeatureSettings, sample_rate_hz: float) -> int:
-    """The fewest samples a push at `sample_rate_hz` (Hz) needs for the features of `settings`:
-    one smoothing window, two samples per feature window, what the physics features need
-    (feature_sets.min_push_samples), and never under 11."""
-    s = settings
-    window = savgol_samples(s.savgol_window_s, 1.0 / sample_rate_hz, s.savgol_polyorder)
-    physics = min_push_samples(s.start_windows) if s.start_windows else 0
-    return max(window, 2 * s.windows, physics, 11)
 
 
 def known_surface_columns(pushes: list[Push], friction: float) -> pd.DataFrame:
@@ -95,7 +83,7 @@ class Estimator:
 
     @property
     def min_samples(self) -> int:
-        return min_samples(self.settings_, self.sample_rate_hz)
+        return self.settings_.min_samples(self.sample_rate_hz)
 
     @property
     def sample_rate_hz(self) -> float:

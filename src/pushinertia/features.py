@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .feature_sets import CENTRE_NAMES, physics_features, physics_names, window_slices
+from .feature_sets import CENTRE_NAMES, min_push_samples, physics_features, physics_names, window_slices
 from .noise import add_noise_rows, noise_rng
-from .signals import SIGNALS, derive_signals, mean, stack_signals, tracked_centre
+from .signals import SIGNALS, derive_signals, mean, savgol_samples, stack_signals, tracked_centre
 from .store import PushStore
 
 log = logging.getLogger(__name__)
@@ -89,6 +89,16 @@ class FeatureSettings:
         if self.start_windows is not None:
             names += physics_names(self.start_windows) + list(CENTRE_NAMES)
         return names
+
+    def min_samples(self, sample_rate_hz: float) -> int:
+        """The fewest samples a push at `sample_rate_hz` (Hz) needs for these features: one
+        smoothing window, two samples per feature window, what the physics features need
+        (feature_sets.min_push_samples), and never under 11. The one rule: the M-Cube reader
+        (mcube.ingest.IngestSettings) refuses a shorter push before the store, and
+        `pushinertia predict` before the features."""
+        window = savgol_samples(self.savgol_window_s, 1.0 / sample_rate_hz, self.savgol_polyorder)
+        physics = min_push_samples(self.start_windows) if self.start_windows else 0
+        return max(window, 2 * self.windows, physics, 11)
 
 
 def push_features(

@@ -400,6 +400,9 @@ def mcube_ingest_settings():
         "max_ft_repeat_fraction": MCUBE["max_ft_repeat_fraction"],
         "tool_mass_kg": MCUBE["tool_mass_kg"],
         "start_windows": config["features"]["physics"]["start_windows"],
+        # with the two above: the features' fewest samples, which a usable push must have
+        "windows": config["features"]["windows"],
+        "savgol_polyorder": config["signals"]["savgol_polyorder"],
     }
 
 

@@ -39,8 +39,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..feature_sets import min_push_samples
-from ..signals import rotate, savgol_samples
+from ..features import FeatureSettings
+from ..signals import rotate
 from ..store import PUSH_COLUMNS, SAMPLE_COLUMNS, PushStore, from_recordings, merge_stores
 from . import geometry as geo
 from .files import PushFile, deduplicate, find_push_files, read_push_file
@@ -122,9 +122,10 @@ class IngestSettings:
 
     rate_hz : common uniform sample rate of the resampled streams, Hz.
     constant_speed_only : skip accelerating pushes (a != 0 or v = -1), counted as "accelerating".
-    savgol_window_s, start_windows : signals.savgol_window_s and features.physics.start_windows;
-        a push phase of fewer samples than that window holds at rate_hz, or than the physics
-        features need (feature_sets.min_push_samples), gets status "too_short" (min_samples).
+    savgol_window_s, savgol_polyorder, windows, start_windows : signals.savgol_window_s and
+        savgol_polyorder, features.windows and features.physics.start_windows; a push phase of
+        fewer samples than the features need at rate_hz (features.FeatureSettings.min_samples)
+        gets status "too_short" (min_samples).
     contact_force_n : the F/T force (N) at or below which a rest reads no force (streams.ft_offset;
         config signals.contact_force_n).
     contact_level_n, contact_noise_factor, stop_speed_share, max_contact_loss_fraction : a push
@@ -165,6 +166,8 @@ class IngestSettings:
     max_ft_repeat_fraction: float = 0.5
     tool_mass_kg: float = 0.0
     start_windows: int = 4
+    windows: int = 3
+    savgol_polyorder: int = 2
 
     def frozen(self, repeat_fraction: float) -> bool:
         """Whether an F/T stream whose samples repeat their predecessor in this share is frozen."""
@@ -173,10 +176,15 @@ class IngestSettings:
     @property
     def min_samples(self) -> int:
         # a store's usable push must also serve the features: an 11-sample push (a 0.4 m/s
-        # pybullet plate in sim_plates_dr) passed the 0.1 s window and stopped rule features
-        return max(
-            savgol_samples(self.savgol_window_s, 1.0 / self.rate_hz), min_push_samples(self.start_windows)
+        # pybullet plate in sim_plates_dr) passed the 0.1 s window and stopped rule features.
+        # The features' own rule, so the two cannot drift apart
+        features = FeatureSettings(
+            windows=self.windows,
+            savgol_window_s=self.savgol_window_s,
+            savgol_polyorder=self.savgol_polyorder,
+            start_windows=self.start_windows,
         )
+        return features.min_samples(self.rate_hz)
 
 
 def load_surfaces(path: str | Path = DEFAULT_SURFACES_CSV) -> dict[str, tuple[float, float]]:
