@@ -200,6 +200,40 @@ def test_each_stage_runs_its_snakemake_target_and_depends_on_files_that_exist():
                     value = value[part]  # KeyError names a key the config does not have
 
 
+def _config_paths(source: str) -> set[str]:
+    """The config keys a piece of common.smk or a rule reads: config["a"]["b"] as a.b, and
+    MCUBE["x"] (config["mcube"]) as mcube.x."""
+    paths = {".".join(re.findall(r'\["(\w+)"\]', m)) for m in re.findall(r'config((?:\["\w+"\])+)', source)}
+    paths |= {f"mcube.{key}" for key in re.findall(r'MCUBE\["(\w+)"\]', source)}
+    return paths
+
+
+def _block(text: str, start: str) -> str:
+    """The lines of text from the one starting with `start` to the next blank line."""
+    lines = text.splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith(start))
+    end = next((i for i in range(first + 1, len(lines)) if not lines[i].strip()), len(lines))
+    return "\n".join(lines[first:end])
+
+
+def test_the_plate_stores_params_cover_every_config_key_their_reader_and_stand_in_read():
+    """A setting of the M-Cube reader or of the stand-in's synthesis that DVC does not list
+    would leave a pulled store stale after it changes: every key mcube_ingest_settings reads,
+    and every key rule mcube_synthesize's params read (beside the dataset's own section), is
+    a param of both plate stores (itself or a section above it)."""
+    common = (ROOT / "workflow/rules/common.smk").read_text()
+    mcube_rules = (ROOT / "workflow/rules/mcube.smk").read_text()
+    read = _config_paths(_block(common, "def mcube_ingest_settings"))
+    synthesize = _block(mcube_rules[mcube_rules.index("rule mcube_synthesize") :], "    params:")
+    read |= _config_paths(synthesize)
+    assert {"mcube.rate_hz", "features.windows", "mcube.tool_mass_kg"} <= read  # the parse works
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    for name in ("mcube_store", "sim_plates_dr_store"):
+        listed = [key for params in stages[name]["params"] for key in params["config/config.yaml"]]
+        uncovered = sorted(k for k in read if not any(k == p or k.startswith(p + ".") for p in listed))
+        assert not uncovered, f"dvc.yaml {name} lacks params {uncovered}"
+
+
 def test_commit_after_a_snakemake_run_leaves_dvc_up_to_date(round_trip):
     assert "Data and pipelines are up to date" in round_trip["status_after_commit"]
 
