@@ -88,15 +88,22 @@ def test_the_speed_checks_read_rates_fit_times_and_a_bound_on_the_run_from_the_b
         benchmark(tmp_path, "train", "sim_mujoco_model_noise0.05", 900.0),
     ]
     statuses = pd.DataFrame({"dataset": "sim", "status": ["ok", "lost_contact"], "n_pushes": [35000, 1000]})
-    checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, cores=2)
+    host = pd.DataFrame([{"engine": "pybullet", "pushes": 200, "seconds": 4.0, "pushes_per_s": 50.0}])
+    jobs = speed.benchmark_jobs(bench)
+    checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), jobs, statuses, cores=2, host=host)
     checks = checks.set_index("check")
     assert "sim_mujoco" not in set(checks["dataset"])  # not simulated in this run: left out
     assert checks["at_scale"].all()  # 36,000 pushes: paper scale
     # 36,000 pushes in 40 s of shard time, on 2 cores
     assert checks.at["simulation_rate", "measured"] == pytest.approx(1800.0)
     assert checks.at["simulation_rate", "met"] and checks.at["simulation_rate", "verdict"] == "yes"
-    # the host's rate: per simulate job, not times the cores
-    assert checks.at["host_rate", "measured"] == pytest.approx(900.0) and checks.at["host_rate", "met"]
+    # the host's rate: rule host_rate's one job alone, not the run's shards (900 per job here)
+    assert checks.at["host_rate", "measured"] == pytest.approx(50.0) and checks.at["host_rate", "met"]
+    slow_host = host.assign(pushes_per_s=31.5)
+    slow = speed.speed_checks(pd.read_csv(SPEED_TARGETS), jobs, statuses, cores=2, host=slow_host)
+    assert slow.set_index("check").at["host_rate", "verdict"] == "no"
+    unmeasured = speed.speed_checks(pd.read_csv(SPEED_TARGETS), jobs, statuses, cores=2)
+    assert "host_rate" not in set(unmeasured["check"])  # no probe, no row
     assert checks.at["cv_final_fit", "measured"] == pytest.approx(70.0)  # the slowest noise level
     assert not checks.at["cv_final_fit", "met"] and checks.at["cv_final_fit", "verdict"] == "no"
     # the files written together: the longest job's 900 s span them, and 1,560 s of jobs fit
@@ -140,9 +147,12 @@ def test_the_whole_run_is_timed_from_its_first_jobs_start_to_its_last_jobs_end(t
 
 def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_targets(tmp_path):
     bench = [benchmark(tmp_path, "simulate/sim", "1-of-1", 10.0), benchmark(tmp_path, "train", "x", 5.0)]
+    host = pd.DataFrame([{"engine": "pybullet", "pushes": 200, "seconds": 4.0, "pushes_per_s": 50.0}])
     for n_pushes, at_scale in ((35999, False), (36000, True)):
         statuses = pd.DataFrame({"dataset": ["sim"], "status": ["ok"], "n_pushes": [n_pushes]})
-        checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, 2)
+        checks = speed.speed_checks(
+            pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, 2, host
+        )
         assert list(checks["check"]) == ["simulation_rate", "host_rate", "whole_run"]
         assert checks["at_scale"].tolist() == [at_scale] * 3, n_pushes
     assert checks["verdict"].tolist() == ["yes", "yes", "yes"]
@@ -154,7 +164,7 @@ def test_a_run_below_paper_scale_is_measured_but_not_checked_against_the_speed_t
         speed.speed_checks(old_form, speed.benchmark_jobs(bench), statuses, 2)
     # the whole run counts every dataset's pushes: 30,000 simulated and 6,000 read are paper scale
     statuses = pd.DataFrame({"dataset": ["sim", "mcube"], "status": "ok", "n_pushes": [30000, 6000]})
-    checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, 2)
+    checks = speed.speed_checks(pd.read_csv(SPEED_TARGETS), speed.benchmark_jobs(bench), statuses, 2, host)
     at_scale = checks.set_index("check")["at_scale"].to_dict()
     assert at_scale == {"simulation_rate": False, "host_rate": False, "whole_run": True}
     # no benchmark: no check, with the columns the report reads

@@ -175,6 +175,7 @@ def render(
     interval_coverage: float = 0.9,
     interval_groups: int = 1,
     extreme_levels: int = 3,
+    host_rate: float | None = 45.0,
     out: Path | None = None,
 ) -> str:
     """The report's page of these inputs: the check tables made as the check rules make them
@@ -183,7 +184,15 @@ def render(
     folder.mkdir(parents=True, exist_ok=True)
     comparisons = comparisons or []
     files = {name: str(folder / f"{name}.csv") for name in report.page.CHECKS}
-    check_stages.speed_checks(benchmarks, status, speed_targets, cores, files["speed"], files["rule_times"])
+    host = None
+    if host_rate is not None:  # rule host_rate's table: one job alone
+        host = str(folder / "host_rate.csv")
+        pd.DataFrame(
+            [{"engine": engine, "pushes": 200, "seconds": 200 / host_rate, "pushes_per_s": host_rate}]
+        ).to_csv(host, index=False)
+    check_stages.speed_checks(
+        benchmarks, status, speed_targets, cores, files["speed"], files["rule_times"], host
+    )
     protocols = [c["path"] for c in comparisons if c["comparison"] == "protocols"]
     if targets and protocols:
         table_paths = [t["path"] for t in tables]

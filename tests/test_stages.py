@@ -79,6 +79,22 @@ def test_simulate_shard_writes_the_engine_into_the_store(tmp_path, engine):
     assert len(written.pushes) == 4 and (written.pushes["status"] == "ok").all()  # 32 pushes / 8
 
 
+def test_host_rate_times_a_sample_of_the_configs_plan_in_one_job(tmp_path):
+    """Rule host_rate: n pushes drawn from the config's plan (no file of the run read), timed
+    over the pushes alone; the rate is pushes over those seconds."""
+    config = load_config("test.yaml")
+    out = tmp_path / "host_rate.csv"
+    args = (config["cube_grid"], config["push_profiles"], config["simulate"], 0.05)
+    simulate_stages.host_rate(str(out), *args, n_pushes=3, seed=1)
+    (row,) = pd.read_csv(out).to_dict("records")
+    assert row["engine"] == "pybullet" and row["pushes"] == 3 and row["seconds"] > 0
+    assert row["pushes_per_s"] == pytest.approx(3 / row["seconds"])
+    simulate_stages.host_rate(str(out), *args, n_pushes=10_000, seed=1)  # at most the plan
+    assert pd.read_csv(out)["pushes"].item() == results_stages.planned_pushes(config) == 32
+    with pytest.raises(ValueError, match="no push"):
+        simulate_stages.host_rate(str(out), *args, n_pushes=0, seed=1)
+
+
 def test_push_status_counts_pushes_per_status(tiny_store, tmp_path):
     out = tmp_path / "status.csv"
     features_stages.push_status(str(tiny_store), str(out))

@@ -400,6 +400,16 @@ def test_domain_randomised_plates_hold_out_one_engine_per_fold_against_the_issue
     assert set(real["n_test"]) == {usable}
 
 
+def test_tiny_run_measures_the_hosts_one_job_rate_for_its_speed_targets(tiny_run):
+    """Rule host_rate: one simulate job alone on the plan's pushes (the tiny plan has 32), the
+    figure the speed target host_rate reads (not the run's shards, which ran side by side)."""
+    (probe,) = pd.read_csv(tiny_run / "results/host_rate.csv").to_dict("records")
+    assert probe["pushes"] == 32 and probe["pushes_per_s"] > 0
+    checks = pd.read_csv(tiny_run / "results/checks/speed_targets.csv").set_index("check")
+    assert checks.at["host_rate", "measured"] == pytest.approx(probe["pushes_per_s"])
+    assert checks.at["host_rate", "verdict"].startswith("not checked")  # far below paper scale
+
+
 def test_tiny_run_sets_each_real_object_beside_the_same_object_in_simulation(tiny_run):
     """Rule same_objects: every real cross-test object by object, and the stand-in's own
     protocols' predictions of those objects; the cubes hold none of them."""

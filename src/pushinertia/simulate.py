@@ -19,7 +19,16 @@ from .engines import ENGINES, Cube, SimParams, World, cube_plan, finish_push, op
 
 log = logging.getLogger(__name__)
 
-__all__ = ["ENGINES", "Cube", "SimParams", "open_world", "push_seed", "simulate_push", "simulate_pushes"]
+__all__ = [
+    "ENGINES",
+    "Cube",
+    "SimParams",
+    "one_job_rate",
+    "open_world",
+    "push_seed",
+    "simulate_push",
+    "simulate_pushes",
+]
 
 
 def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray], dict]:
@@ -37,6 +46,25 @@ def simulate_push(world: World, push: pd.Series) -> tuple[dict[str, np.ndarray],
 def push_seed(seed: int, push_id: int) -> int:
     """A push's own seed, from the run seed and its id only (never its shard)."""
     return int(np.random.SeedSequence([seed, push_id]).generate_state(1)[0])
+
+
+def one_job_rate(plan: pd.DataFrame, params: SimParams) -> dict:
+    """How fast this process simulates the pushes of `plan`, timed over the pushes alone (the
+    world opened first, nothing written): engine, pushes, seconds and pushes_per_s. Run with
+    nothing beside it, it is the host's one-job rate (bench/cores.py's "one job alone")."""
+    if not len(plan):
+        raise ValueError("no push to time the host's rate on")
+    with open_world(params) as world:
+        began = time.perf_counter()
+        for _, push in plan.iterrows():
+            simulate_push(world, push)
+        seconds = time.perf_counter() - began
+    return {
+        "engine": params.engine,
+        "pushes": len(plan),
+        "seconds": seconds,
+        "pushes_per_s": len(plan) / seconds,
+    }
 
 
 def simulate_pushes(plan: pd.DataFrame, params: SimParams, seed: int, dataset: str = "sim"):

@@ -6,9 +6,7 @@
 
 rule speed_checks:
     input:
-        benchmarks=benchmark_files(),
-        status=status_files(),
-        targets="resources/speed_targets.csv",
+        unpack(speed_inputs),
     output:
         checks=report(
             "results/checks/speed_targets.csv",

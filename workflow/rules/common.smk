@@ -370,13 +370,47 @@ def cube_insert(wildcards):
     return None
 
 
-def simulate_settings(wildcards):
+def simulate_settings_of(simset):
     """The simulate config of a simulated dataset, with its engine."""
-    engine = sheet(wildcards.simset, "engine")
+    engine = sheet(simset, "engine")
     settings = dict(config["simulate"])
     if engine != "config":
         settings["engine"] = engine
     return settings
+
+
+def simulate_settings(wildcards):
+    return simulate_settings_of(wildcards.simset)
+
+
+# the probe (host_rate) times one simulate job alone on this many pushes of the cube dataset's plan:
+# bench/cores.py times 150; 200 take about 5 s at 40 pushes/s
+HOST_RATE_PUSHES = 200
+# the dataset whose speed target (resources/speed_targets.csv, host_rate) the probe serves
+HOST_RATE_DATASET = "sim"
+
+
+def host_rate_file():
+    """Rule host_rate's output, where the run simulates the cube dataset, else None."""
+    return "results/host_rate.csv" if HOST_RATE_DATASET in SIMULATED else None
+
+
+def speed_inputs(wildcards):
+    """Rule speed_checks' inputs: every benchmark, the push statuses, the targets and the
+    host's one-job rate where the run measures it."""
+    inputs = {
+        "benchmarks": benchmark_files(),
+        "status": status_files(),
+        "targets": "resources/speed_targets.csv",
+    }
+    return inputs | ({"host": host_rate_file()} if host_rate_file() else {})
+
+
+def host_threads():
+    """Every core of the run, so that the probe runs alone, as bench/cores.py's one job does;
+    one on a cluster, whose run has no cores of its own (its speed targets are not checked).
+    """
+    return run_cores() or 1
 
 
 def dataset_of(column, value):
@@ -797,6 +831,8 @@ def benchmark_files():
     files = []
     if SIMULATED:
         files += _benchmarks("push_profiles") + _benchmarks("engine_checks")
+    if host_rate_file():
+        files += _benchmarks("host_rate")
     for simset in SIMULATED:
         files += _benchmarks("cube_grid", simset=simset)
         files += gather.shard(

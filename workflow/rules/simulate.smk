@@ -114,3 +114,29 @@ rule engine_checks:
         contact_force_n=config["signals"]["contact_force_n"],
     script:
         "../scripts/engine_checks.py"
+
+
+# the host's one-job rate, which the whole run's time is read beside (speed target host_rate):
+# one job with every core reserved, so nothing runs beside it
+rule host_rate:
+    output:
+        "results/host_rate.csv",
+    log:
+        "results/logs/host_rate/host_rate.log",
+    benchmark:
+        "results/benchmarks/host_rate/host_rate.tsv"
+    conda:
+        "../../envs/pushinertia.yaml"
+    threads: host_threads()
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        cube_grid=config["cube_grid"],
+        push_profiles=config["push_profiles"],
+        simulate=simulate_settings_of(HOST_RATE_DATASET),
+        contact_force_n=config["signals"]["contact_force_n"],
+        n_pushes=HOST_RATE_PUSHES,
+        seed=config["seed"],
+    script:
+        "../scripts/host_rate.py"

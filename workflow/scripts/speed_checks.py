@@ -12,4 +12,5 @@ if __name__ == "__main__":
         cores=snakemake.params.cores,
         out_checks=snakemake.output.checks,
         out_times=snakemake.output.times,
+        host_csv=snakemake.input.get("host"),
     )

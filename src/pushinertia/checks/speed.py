@@ -110,15 +110,19 @@ def speed_checks(
     jobs: pd.DataFrame,
     statuses: pd.DataFrame,
     cores: int,
+    host: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """Each speed target (resources/speed_targets.csv) beside what the run's benchmarked jobs
     (benchmark_jobs) measured.
 
     simulation_rate : a simulated dataset's pushes (its status counts) over its shards' summed
         wall time, times `cores`: the rate with every core simulating.
-    host_rate : the same per simulate job (not times `cores`): how fast this host ran one job
-        while the run kept its cores busy, the figure the whole run's time is to be read
-        beside (a slow or shared host stretches every job alike).
+    host_rate : how fast this host simulates in one job alone (`host`: rule host_rate's
+        measurement, simulate.one_job_rate, as bench/cores.py's "one job alone"), the figure
+        the whole run's time is to be read beside (a slow or shared host stretches every job
+        alike). Not the run's simulate jobs: two side by side share the host's memory and
+        caches (bench/cores.py: 1.7 times one job's throughput on 2 cores, not 2), so a job
+        there runs slower than the host's one-job rate. Left out without `host`.
     cv_final_fit : the slowest noise level's train job of the configured model (its benchmark:
         the paper protocol's cross-validation and final fit, with reading and writing).
     whole_run : the span from the first job's start (its benchmark file's time less its wall
@@ -146,11 +150,16 @@ def speed_checks(
     rows = []
     for t in targets.itertuples(index=False):
         met = None
-        if t.check in ("simulation_rate", "host_rate"):
+        if t.check == "simulation_rate":
             seconds = rule_seconds(jobs, "simulate", t.dataset)
             if not seconds > 0 or t.dataset not in counts.index:
                 continue
-            measured = float(counts[t.dataset]) / seconds * (cores if t.check == "simulation_rate" else 1)
+            measured = float(counts[t.dataset]) / seconds * cores
+            met = measured >= t.target
+        elif t.check == "host_rate":
+            if host is None or not len(host) or t.dataset not in counts.index:
+                continue
+            measured = float(host["pushes_per_s"].iloc[0])
             met = measured >= t.target
         elif t.check == "cv_final_fit":
             pattern = rf"^{re.escape(str(t.dataset))}_model_noise[0-9.]+$"

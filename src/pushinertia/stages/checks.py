@@ -20,10 +20,12 @@ def speed_checks(
     cores: int | None,
     out_checks: str,
     out_times: str,
+    host_csv: str | None = None,
 ) -> None:
     """The run's per-rule times (checks.speed.benchmark_summary) and its speed targets' verdicts
-    (checks.speed.speed_checks); no verdicts (an empty table) without `cores`, a cluster run's,
-    whose jobs' times say nothing of one machine's targets."""
+    (checks.speed.speed_checks, the host's one-job rate from rule host_rate's host_csv); no
+    verdicts (an empty table) without `cores`, a cluster run's, whose jobs' times say nothing
+    of one machine's targets."""
     from ..checks import speed
 
     jobs = speed.benchmark_jobs(list(benchmarks))
@@ -32,7 +34,13 @@ def speed_checks(
     if not len(statuses):
         statuses = pd.DataFrame(columns=["dataset", "status", "n_pushes"])
     checks = (
-        speed.speed_checks(read_csv(targets_csv, "speed targets"), jobs, statuses, cores)
+        speed.speed_checks(
+            read_csv(targets_csv, "speed targets"),
+            jobs,
+            statuses,
+            cores,
+            read_csv(host_csv, "host rate") if host_csv else None,
+        )
         if cores
         else pd.DataFrame(columns=speed.CHECK_COLUMNS)
     )

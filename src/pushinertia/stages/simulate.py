@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pandas as pd
+
 from .. import grid, profiles, simulate, store
 from . import log, read_csv
 
@@ -54,3 +56,34 @@ def engine_checks(out_csv: str, simulate_cfg: dict, contact_force_n: float) -> N
     table = measure(simulate.SimParams.from_config(simulate_cfg, contact_force_n))
     table.to_csv(out_csv, index=False)
     log.info("engine checks: %d of %d met", int(table["meets"].sum()), len(table))
+
+
+def host_rate(
+    out_csv: str,
+    cube_grid: dict,
+    push_profiles: dict,
+    simulate_cfg: dict,
+    contact_force_n: float,
+    n_pushes: int,
+    seed: int,
+) -> None:
+    """The host's one-job simulation rate (simulate.one_job_rate) on n_pushes drawn from the
+    config's plan (its cube grid × push profiles, built here from the config: reading the
+    run's cubes.csv would make a pulled store's upstream look newer than it)."""
+    cubes = grid.cube_grid(cube_grid["mass_kg"], cube_grid["friction"], cube_grid["edge_m"])
+    table = profiles.push_profiles(
+        push_profiles["start_fraction"],
+        push_profiles["end_fraction"],
+        push_profiles["speed_mps"],
+        push_profiles["length_m"],
+    )
+    plan = profiles.push_plan(cubes, table)
+    sample = plan.sample(min(int(n_pushes), len(plan)), random_state=seed)
+    row = simulate.one_job_rate(sample, simulate.SimParams.from_config(simulate_cfg, contact_force_n))
+    pd.DataFrame([row]).to_csv(out_csv, index=False)
+    log.info(
+        "one job alone: %d pushes in %.2f s, %.1f pushes/s",
+        row["pushes"],
+        row["seconds"],
+        row["pushes_per_s"],
+    )
