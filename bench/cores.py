@@ -11,7 +11,6 @@ prints pushes per second of each and the ratio: 2.0 if the cores were independen
 from __future__ import annotations
 
 import argparse
-import time
 from concurrent.futures import ProcessPoolExecutor
 
 from _plan import paper_plan
@@ -20,13 +19,9 @@ from pushinertia import simulate
 
 
 def _simulate(n_pushes: int) -> float:
-    """Seconds to simulate n_pushes of the paper plan in this process (pybullet)."""
-    plan = paper_plan(n_pushes)
-    with simulate.open_world(simulate.SimParams()) as world:
-        began = time.perf_counter()
-        for _, push in plan.iterrows():
-            simulate.simulate_push(world, push)
-        return time.perf_counter() - began
+    """Seconds to simulate n_pushes of the paper plan in this process (pybullet), timed as rule
+    host_rate times the host's one-job rate (simulate.one_job_rate)."""
+    return simulate.one_job_rate(paper_plan(n_pushes), simulate.SimParams())["seconds"]
 
 
 def main(n_pushes: int) -> None:
