@@ -135,6 +135,13 @@ def summary_lines(results: Path, cores: int) -> list[str]:
                 f"({r['shards']} jobs): {r['per_job']:.1f} pushes/s per job, about {r['on_cores']:.1f} "
                 f"pushes/s on {cores} cores."
             )
+        host = results / "host_rate.csv"
+        if host.exists():  # rule host_rate: one job alone, every core reserved, at one moment
+            (probe,) = pd.read_csv(host).to_dict("records")
+            lines.append(
+                f"- the host's one-job rate (rule host_rate, {probe['pushes']} pushes timed alone): "
+                f"{probe['pushes_per_s']:.1f} pushes/s, what the shards' per-job rate is read against."
+            )
         lines.append("")
     self_check = results / "mcube" / "self_check.csv"
     if self_check.exists():

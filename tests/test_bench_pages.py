@@ -66,6 +66,15 @@ def test_the_simulation_rate_is_the_stores_pushes_over_the_shards_summed_wall_ti
     assert rate["on_cores"] == pytest.approx(4.0)
 
 
+def test_the_page_states_the_hosts_one_job_rate_where_the_run_measured_it(bench_results):
+    without = "\n".join(benchmarks.summary_lines(bench_results, 2))
+    assert "one-job rate" not in without and "2.0 pushes/s per job" in without
+    row = {"engine": "pybullet", "pushes": 200, "seconds": 5.0, "pushes_per_s": 40.0}
+    pd.DataFrame([row]).to_csv(bench_results / "host_rate.csv", index=False)
+    page = "\n".join(benchmarks.summary_lines(bench_results, 2))
+    assert "the host's one-job rate (rule host_rate, 200 pushes timed alone): 40.0 pushes/s" in page
+
+
 def test_the_rule_table_gives_jobs_summed_and_median_seconds_and_peak_memory(bench_results):
     jobs = benchmarks.benchmark_jobs(sorted(str(p) for p in (bench_results / "benchmarks").glob("**/*.tsv")))
     table = benchmarks.rule_table(jobs).set_index("rule")
