@@ -7,7 +7,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from pushinertia import grid, profiles
+from pushinertia import profiles
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 
@@ -15,7 +15,4 @@ CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 def paper_plan(n_pushes: int, seed: int = 0) -> pd.DataFrame:
     """n_pushes of config/config.yaml's plan (cube grid × push profiles), drawn at random."""
     config = yaml.safe_load(CONFIG.read_text())
-    g, p = config["cube_grid"], config["push_profiles"]
-    cubes = grid.cube_grid(g["mass_kg"], g["friction"], g["edge_m"])
-    prof = profiles.push_profiles(p["start_fraction"], p["end_fraction"], p["speed_mps"], p["length_m"])
-    return profiles.push_plan(cubes, prof).sample(n_pushes, random_state=seed)
+    return profiles.plan_sample(config["cube_grid"], config["push_profiles"], n_pushes, seed)

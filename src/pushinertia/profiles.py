@@ -7,6 +7,8 @@ import itertools
 import numpy as np
 import pandas as pd
 
+from .grid import cube_grid
+
 
 def push_profiles(
     start_fraction: list[float], end_fraction: list[float], speed_mps: list[float], length_m: float
@@ -41,6 +43,16 @@ def push_plan(cubes: pd.DataFrame, profiles: pd.DataFrame) -> pd.DataFrame:
         raise ValueError("push_profiles.length_m must exceed the lateral travel |end - start| of every push")
     plan["push_angle_rad"] = np.arctan2(lateral, np.sqrt(plan["length_m"] ** 2 - lateral**2))
     return plan.sort_values("push_id").reset_index(drop=True)
+
+
+def plan_sample(cube_grid_cfg: dict, push_profiles_cfg: dict, n_pushes: int, seed: int = 0) -> pd.DataFrame:
+    """n_pushes of the plan of a config's cube_grid and push_profiles sections (at most all of
+    it), drawn at random: the pushes the host's rate and the benchmarks are timed on."""
+    g, p = cube_grid_cfg, push_profiles_cfg
+    cubes = cube_grid(g["mass_kg"], g["friction"], g["edge_m"])
+    table = push_profiles(p["start_fraction"], p["end_fraction"], p["speed_mps"], p["length_m"])
+    plan = push_plan(cubes, table)
+    return plan.sample(min(int(n_pushes), len(plan)), random_state=seed)
 
 
 def shard_pushes(plan: pd.DataFrame, shard: int, n_shards: int) -> pd.DataFrame:

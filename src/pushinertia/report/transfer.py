@@ -7,6 +7,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
+from pushinertia.checks.objects import KEYS
 from pushinertia.checks.transfer import best_transfer
 
 from .kit import esc, table
@@ -216,9 +217,8 @@ def same_objects_section(
     the training set's simulation."""
     if objects is None or check is None or not len(objects) or not len(check):
         return ""
-
     pick = best_transfer(check)
-    keys = ["tests_on", "trains_on", "configuration", "noise_level"]
+    keys = ["tests_on", *KEYS]
     mine = objects[(objects[keys] == pd.Series({k: pick[k] for k in keys})).all(axis=1)]
     if not (mine["pushed"] == "simulated").any():
         return ""

@@ -70,15 +70,7 @@ def host_rate(
     """The host's one-job simulation rate (simulate.one_job_rate) on n_pushes drawn from the
     config's plan (its cube grid × push profiles, built here from the config: reading the
     run's cubes.csv would make a pulled store's upstream look newer than it)."""
-    cubes = grid.cube_grid(cube_grid["mass_kg"], cube_grid["friction"], cube_grid["edge_m"])
-    table = profiles.push_profiles(
-        push_profiles["start_fraction"],
-        push_profiles["end_fraction"],
-        push_profiles["speed_mps"],
-        push_profiles["length_m"],
-    )
-    plan = profiles.push_plan(cubes, table)
-    sample = plan.sample(min(int(n_pushes), len(plan)), random_state=seed)
+    sample = profiles.plan_sample(cube_grid, push_profiles, n_pushes, seed)
     row = simulate.one_job_rate(sample, simulate.SimParams.from_config(simulate_cfg, contact_force_n))
     pd.DataFrame([row]).to_csv(out_csv, index=False)
     log.info(
