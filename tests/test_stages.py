@@ -371,3 +371,20 @@ def test_coverage_by_mass_counts_the_paper_splits_pushes_per_mass_level_only(tmp
     assert table["n_test"].to_dict() == {0.5: 3, 2.0: 1, 5.0: 2}
     results_stages.coverage_by([str(path)], labels[:1], str(out), "mass")
     assert not len(pd.read_csv(out))  # no paper protocol in the run: an empty table
+
+
+@pytest.mark.parametrize("stage", ["checks", "features", "mcube", "results", "simulate", "surface"])
+def test_stage_import_leaves_slow_scipy_modules_out(stage):
+    """A rule's job imports its stage module before any work: scipy.stats and scipy.signal
+    (most of a second and over a second to import) load only in the functions that use them,
+    so the run's hundreds of small jobs do not pay for them (the model stage needs
+    scikit-learn, which imports scipy.stats itself)."""
+    import subprocess
+    import sys
+
+    probe = (
+        f"import sys; import pushinertia.stages.{stage}; "
+        "print(sorted(m for m in ('scipy.stats', 'scipy.signal') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"

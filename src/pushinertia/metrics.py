@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 #: parameter -> (push-store column, display unit, factor from SI to the display unit); the
 #: method's four, then the friction coefficient μ, an optional fifth output (model.friction_output)
@@ -68,6 +67,10 @@ def chance_band(n, coverage: float, level: float = 0.95) -> tuple[float, float]:
     """(lo, hi) %: the central `level` range of the share of n exchangeable pushes inside
     intervals of exact coverage `coverage` (binomial quantiles). A coverage measured inside it
     cannot be told from exact coverage on that many pushes."""
+    # imported here: scipy.stats takes most of a second to import, and most jobs that import
+    # this module (every fit, table and check) never call this
+    from scipy import stats
+
     n = int(n)
     if n <= 0:
         return float("nan"), float("nan")

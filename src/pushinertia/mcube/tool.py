@@ -20,7 +20,6 @@ its own clock), smoothed: the tip clock's jitter makes a raw second difference u
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 #: the grid the tip travel is resampled onto before it is differentiated, s
 GRID_S = 0.001
@@ -53,6 +52,10 @@ def rod_acceleration(tip: np.ndarray, t_s: np.ndarray, window_s: float = ACCELER
     window = int(round(window_s / GRID_S)) | 1
     if len(grid) <= window:
         return out
+    # imported here: scipy.signal takes over a second to import, and the reader (every ingest
+    # job) calls this only with mcube.tool_mass_kg set
+    from scipy.signal import savgol_filter
+
     xy = np.c_[np.interp(grid, tip[:, 0], tip[:, 1]), np.interp(grid, tip[:, 0], tip[:, 2])]
     acc = savgol_filter(xy, window, 2, deriv=2, delta=GRID_S, axis=0, mode="interp")
     inside = (t_s >= grid[0]) & (t_s <= grid[-1])
