@@ -444,6 +444,38 @@ def _fit_records(caplog) -> list[str]:
     return [r.getMessage() for r in caplog.records if "fitted on" in r.getMessage()]
 
 
+@pytest.mark.parametrize("learner", ["random_forest", "lightgbm"])
+def test_folds_fitted_side_by_side_give_the_bundle_and_table_of_one_thread(learner, monkeypatch):
+    # a two-thread job fits its folds two at a time, one thread each (evaluation._cross_fit):
+    # the table, the widths and every prediction are those of one thread, bit for bit, and the
+    # fit records stay in fold order
+    pools = []
+
+    class Spy(evaluation.ThreadPoolExecutor):
+        def __init__(self, workers):
+            pools.append(workers)
+            super().__init__(workers)
+
+    monkeypatch.setattr(evaluation, "ThreadPoolExecutor", Spy)
+    feats, pushes, folds = _three_mu_problem()
+    one, cv_one = evaluation.train_bundle(
+        feats, pushes, folds, _variant(learner), 1, 0, 0.9, calibration_groups="friction"
+    )
+    two, cv_two = evaluation.train_bundle(
+        feats, pushes, folds, _variant(learner), 2, 0, 0.9, calibration_groups="friction"
+    )
+    pd.testing.assert_frame_equal(cv_one.drop(columns="fit_s"), cv_two.drop(columns="fit_s"))
+    np.testing.assert_array_equal(one.widths, two.widths)
+    rows = evaluation.feature_rows(feats, pushes["push_id"])
+    np.testing.assert_array_equal(one.predict(rows), two.predict(rows))
+    assert [f["fold"] for f in two.fits] == [f["fold"] for f in one.fits] == [0, 1, 2, -1]
+    assert pools == [2, 2]  # the random folds, then the friction calibration folds
+    preds_one, _ = evaluation.heldout(feats, pushes, folds, _variant(learner), 1, 0, 0.9)
+    preds_two, _ = evaluation.heldout(feats, pushes, folds, _variant(learner), 2, 0, 0.9)
+    pd.testing.assert_frame_equal(preds_one, preds_two)
+    assert pools == [2, 2, 2]
+
+
 def test_the_cv_table_holds_the_methods_random_folds_and_the_widths_the_grouped_residuals(caplog):
     feats, pushes, folds = _three_mu_problem()
     grouped = protocols.group_calibration_folds(folds, pushes, "friction", 0)

@@ -7,10 +7,12 @@ cross-validation and final fit (train_bundle), and the held-out protocols (heldo
 from __future__ import annotations
 
 import logging
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from threadpoolctl import threadpool_limits
 
 from . import feature_sets
 from .domain import DomainScore, calibration_rows, fit_domain, fit_domain_split
@@ -209,24 +211,24 @@ def _fold_rows(role: np.ndarray, fold: np.ndarray, k, apart=None) -> tuple[np.nd
 
 def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None, label="fold", apart=None):
     """Out-of-fold predictions of the "cv" rows in `use_folds` (NaN elsewhere), and fit records;
-    label names the folds in the log; apart as _fold_rows'."""
-    oof = np.full(Y.shape, np.nan)
-    fits = []
-    for k in use_folds:
+    label names the folds in the log; apart as _fold_rows'.
+
+    With n_jobs > 1 the folds fit side by side, n_jobs at a time on one thread each, rather than
+    one after another on n_jobs threads: a forest's trees split unevenly over its threads and its
+    predictions run on one, so a two-thread fit keeps both cores busy only part of the time. A
+    fold's fit and predictions are the same to the last bit either way (a forest's trees draw
+    their seeds before they are fitted; pushinertia.model fixes the predictions' thread), so only
+    the recorded fit seconds differ.
+    """
+    side_by_side = n_jobs > 1 and len(use_folds) > 1
+    threads = 1 if side_by_side else n_jobs
+
+    def fit_fold(k):
         train, held = _fold_rows(role, fold, k, apart)
         if not train.any():
             raise ValueError(f"{label} {k}: no push to train on without those sharing its held-out groups")
         rows, targets = _training(X, Y, train, copies)
-        est = Regressor(variant, n_jobs, seed).fit(rows, targets)
-        oof[held] = est.predict(X[held])
-        fits.append(
-            {
-                "fold": int(k),
-                "n_train": int(train.sum()),
-                "n_predicted": int(held.sum()),
-                "fit_s": est.fit_seconds_,
-            }
-        )
+        est = Regressor(variant, threads, seed).fit(rows, targets)
         log.info(
             "%s %s: fitted on %d pushes (%d rows) in %.1f s",
             label,
@@ -235,7 +237,24 @@ def _cross_fit(X, Y, role, fold, variant, use_folds, n_jobs, seed, copies=None, 
             len(rows),
             est.fit_seconds_,
         )
-    return oof, fits
+        record = {
+            "fold": int(k),
+            "n_train": int(train.sum()),
+            "n_predicted": int(held.sum()),
+            "fit_s": est.fit_seconds_,
+        }
+        return held, est.predict(X[held]), record
+
+    oof = np.full(Y.shape, np.nan)
+    if side_by_side:
+        # the OpenMP cap is process-wide: one for the whole pool, so no fold's exit lifts another's
+        with threadpool_limits(1), ThreadPoolExecutor(n_jobs) as pool:
+            done = list(pool.map(fit_fold, use_folds))
+    else:
+        done = [fit_fold(k) for k in use_folds]
+    for held, predicted, _ in done:
+        oof[held] = predicted
+    return oof, [record for _, _, record in done]
 
 
 def _validated_folds(role, fold, calibration_folds: int | None, min_calibration: int) -> np.ndarray:

@@ -212,9 +212,10 @@ def train_threads(wildcards):
     Two one-thread jobs side by side keep both cores busier than one job on two: a fitting
     job's reading, predicting and writing run on one thread, so a two-thread train or
     evaluate job keeps only 1.0-1.7 of its 2 cores busy. The configured model's 10-fold CV is the step
-    the issue's speed target times, and its forest's trees fit two at a time. A model's
-    predictions do not depend on its job's threads (pushinertia.model: forests predict on one
-    thread, per-output learners fit one thread per output).
+    the issue's speed target times, and its folds fit two at a time, one thread each
+    (evaluation._cross_fit). A model's predictions do not depend on its job's threads
+    (pushinertia.model: forests predict on one thread, per-output learners fit one thread per
+    output).
     """
     return 2 if wildcards.variant == "model" else 1
 
