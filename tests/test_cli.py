@@ -216,6 +216,9 @@ def test_card_prints_what_the_model_was_trained_on(models, capsys):
     for key in DOMAIN:
         if key != "size_m":
             assert key in text
+    card = json.loads(card_path(models["best"]).read_text())
+    lo, hi = card["targets"]["mass"]["range"]
+    assert f"mass            {lo:.4g} .. {hi:.4g} kg" in text  # the true values it trained on
     assert cli.main(["card", str(models["comparison"])]) == 0
     assert "not calibrated" in capsys.readouterr().out
     assert cli.main(["card", str(models["best"]), "--format", "json"]) == 0

@@ -126,6 +126,23 @@ def test_the_card_records_data_settings_learner_scores_and_versions(trained):
     assert card["domain"]["sample_rate_hz"] == pytest.approx([100.0, 100.0], rel=1e-3)
 
 
+def test_the_card_states_the_true_values_its_training_pushes_span(trained):
+    # the split's training pushes, each parameter in its display unit
+    card = json.loads(card_path(trained["model"]).read_text())
+    folds = pd.read_csv(trained["folds"])
+    pushes = store.read_store(trained["store"], samples=False).pushes.set_index("push_id")
+    train = pushes.loc[folds.loc[folds["role"] != "test", "push_id"]]
+    assert set(card["targets"]) == {"mass", "inertia", "com_x", "com_y", "friction"}
+    assert card["targets"]["mass"] == {
+        "range": [train["mass_kg"].min(), train["mass_kg"].max()],
+        "unit": "kg",
+    }
+    assert card["targets"]["com_y"]["range"] == pytest.approx(
+        [1000 * train["ry_m"].min(), 1000 * train["ry_m"].max()]
+    )
+    assert card["targets"]["com_y"]["unit"] == "mm"
+
+
 def test_predictions_of_the_stores_test_pushes_equal_the_workflows(trained):
     bundle = load_bundle(trained["model"])
     folds = pd.read_csv(trained["folds"])

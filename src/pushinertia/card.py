@@ -22,6 +22,7 @@ import pandas as pd
 
 from . import __version__
 from .features import FEATURES_VERSION, FeatureSettings
+from .metrics import PARAMETERS
 from .protocols import GROUP_FEATURE
 
 CARD_VERSION = 1
@@ -80,6 +81,19 @@ def training_domain(values: pd.DataFrame) -> dict[str, list[float]]:
     }
 
 
+def training_targets(meta: pd.DataFrame, parameters) -> dict[str, dict]:
+    """Each estimated parameter's [min, max] true value over the training pushes (push-store
+    rows), in its display unit: the values the model learned from. A user's object outside them
+    is one it never saw (a forest cannot estimate beyond them; a linear base extrapolates)."""
+    out = {}
+    for name in parameters:
+        column, unit, factor = PARAMETERS[name]
+        values = meta[column].to_numpy(dtype=float) * factor
+        if np.isfinite(values).any():
+            out[name] = {"range": [float(np.nanmin(values)), float(np.nanmax(values))], "unit": unit}
+    return out
+
+
 def outside_domain(card: dict, values: dict) -> list[str]:
     """One message per DOMAIN quantity of a push outside the card's training range."""
     messages = []
@@ -134,6 +148,7 @@ def model_card(
     seed: int,
     edges=(),
     out_of_domain: dict | None = None,
+    targets: dict | None = None,
 ) -> dict:
     """The card of a bundle trained on `dataset` under `protocol` at `noise_level`.
 
@@ -141,6 +156,7 @@ def model_card(
         (protocols.GROUP_FEATURE), and the groups' edges on it.
     out_of_domain : the bundle's domain score as domain.DomainScore.describe gives it (method,
         threshold, share, how it was set); None: the card says the model has none.
+    targets : training_targets of the training pushes (None: not recorded).
     """
     scores = {}
     if len(cv) and "parameter" in cv:
@@ -163,6 +179,7 @@ def model_card(
         },
         "cv_mean_abs_apd_pct": scores,
         "domain": domain,
+        "targets": targets or {},
         "out_of_domain": out_of_domain,
         "versions": versions(),
     }

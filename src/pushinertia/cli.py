@@ -650,6 +650,14 @@ def _card_text(card: dict) -> str:
     ]
     for key, (lo, hi) in card.get("domain", {}).items():
         lines.append(f"  {key:<15} {lo:.4g} .. {hi:.4g}   {cards.DOMAIN.get(key, '')}")
+    targets = card.get("targets")
+    if targets:
+        lines.append(
+            "trained on     the true values of its training pushes (an object outside them it never saw):"
+        )
+        for name, row in targets.items():
+            lo, hi = row["range"]
+            lines.append(f"  {name:<15} {lo:.4g} .. {hi:.4g} {row['unit']}".rstrip())
     real = card.get("real_transfer")
     if real:
         lines.append(

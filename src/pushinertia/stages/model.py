@@ -145,6 +145,7 @@ def train(
         n_train=len(trained),
         seed=seed,
         out_of_domain=bundle.domain.describe(),
+        targets=cards.training_targets(meta, bundle.parameters),
     )
     cards.write_card(out_card, card)
     log.info(
