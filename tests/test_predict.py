@@ -181,6 +181,24 @@ def test_a_push_outside_the_training_domain_is_predicted_with_a_warning(trained)
     assert Estimator.load(trained["model"]).predict(slow, face_angle_rad=0.0).iloc[0]["warnings"] == ""
 
 
+def test_an_estimate_outside_the_true_values_the_model_trained_on_is_warned(trained, tmp_path):
+    # the card's targets narrowed below the estimate: the warning names the parameter, its value
+    # in the card's unit and the range, and no other parameter
+    slow = constant_velocity_recording(150, 0.02)
+    estimate = Estimator.load(trained["model"]).predict(slow, face_angle_rad=0.0).iloc[0]
+    model = tmp_path / "narrow.skops"
+    model.write_bytes(trained["model"].read_bytes())
+    card = json.loads(card_path(trained["model"]).read_text())
+    card["targets"]["mass"]["range"] = [10 * estimate["mass_kg"], 20 * estimate["mass_kg"]]
+    card["targets"]["com_y"]["range"] = [1000 * estimate["ry_m"] - 50, 1000 * estimate["ry_m"] + 50]
+    card_path(model).write_text(json.dumps(card))
+    warnings = Estimator.load(model).predict(slow, face_angle_rad=0.0).iloc[0]["warnings"]
+    assert warnings == (
+        f"mass estimate {estimate['mass_kg']:.4g} kg outside the true values it trained on "
+        f"[{10 * estimate['mass_kg']:.4g}, {20 * estimate['mass_kg']:.4g}] kg: extrapolated"
+    )
+
+
 def test_an_mcube_file_round_trips_with_the_objects_truth(trained, tmp_path):
     name = push_name(surface="abs", shape="rect1", speed=20, side=0, s=0.5)
     path = write_push(tmp_path, name, named_streams(name, duration_s=1.5))

@@ -94,6 +94,27 @@ def training_targets(meta: pd.DataFrame, parameters) -> dict[str, dict]:
     return out
 
 
+def outside_targets(card: dict, estimates: dict[str, float]) -> list[str]:
+    """One message per estimate (parameter -> SI value) outside the true values the card's
+    training pushes span, by more than DOMAIN_TOLERANCE of the bound: an extrapolation (a
+    linear base under a forest can read an unseen object far too light), not a measurement."""
+    messages = []
+    for name, row in card.get("targets", {}).items():
+        value = estimates.get(name)
+        if value is None or not np.isfinite(value):
+            continue
+        value *= PARAMETERS[name][2]
+        lo, hi = row["range"]
+        slack = DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
+        if value < lo - slack or value > hi + slack:
+            unit = f" {row['unit']}" if row["unit"] else ""
+            messages.append(
+                f"{name} estimate {value:.4g}{unit} outside the true values it trained on "
+                f"[{lo:.4g}, {hi:.4g}]{unit}: extrapolated"
+            )
+    return messages
+
+
 def outside_domain(card: dict, values: dict) -> list[str]:
     """One message per DOMAIN quantity of a push outside the card's training range."""
     messages = []

@@ -170,7 +170,9 @@ output columns, one row per push:
                     distance; `pushinertia card MODEL` gives the threshold and how it was set)
   out_of_domain     the score above that threshold: the estimate and its interval are not to be
                     trusted (empty for a model saved without the score)
-  warnings          where the push lies outside the model's training domain ('; '-separated)
+  warnings          where the push lies outside the model's training domain, or an estimate
+                    outside the true values the model trained on (`pushinertia card MODEL`,
+                    "trained on"): an extrapolation ('; '-separated)
 
 with --surface FILE or --friction MU, the known-surface estimates (pushinertia.physics: from the
 wrench and the tracked motion with the surface's μ, no model), after the model's:

@@ -122,7 +122,8 @@ class Estimator:
         that speed whose widths the intervals take), <target> and <target>_lo / _hi (the
         card's conformal interval) per parameter in SI units (mass_kg, izz_kgm2,
         rx_m, ry_m, friction), gt_<target> where the truth is known, and warnings (outside
-        the training domain, ';'-separated), beside domain_score and out_of_domain (the
+        the training domain, or an estimate outside the true values the model trained on:
+        card.outside_targets; ';'-separated), beside domain_score and out_of_domain (the
         bundle's feature-space flag: Bundle.out_of_domain; NA for a model saved without it).
 
         friction : the surface's μ, known (given, or `pushinertia calibrate`d): adds the
@@ -154,7 +155,13 @@ class Estimator:
         )
         if friction is not None:
             out = pd.concat([out, known_surface_columns(kept, friction)], axis=1)
-        out["warnings"] = domain["warnings"].to_numpy()
+        beyond = [
+            cards.outside_targets(self.card_, dict(zip(self.parameters_, row, strict=True))) for row in pred
+        ]
+        out["warnings"] = [
+            "; ".join(w for w in (text, *more) if w)
+            for text, more in zip(domain["warnings"], beyond, strict=True)
+        ]
         for push, text in zip(kept, out["warnings"], strict=True):
             if text:
                 log.warning("%s push %s: %s", push.source, push.name, text)
