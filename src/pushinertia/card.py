@@ -81,6 +81,13 @@ def training_domain(values: pd.DataFrame) -> dict[str, list[float]]:
     }
 
 
+def _beyond(value: float, lo: float, hi: float) -> bool:
+    """Whether a finite value lies outside [lo, hi] by more than DOMAIN_TOLERANCE of the larger
+    bound's size: the one rule for a push's domain quantities and its estimates."""
+    slack = DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
+    return bool(np.isfinite(value)) and (value < lo - slack or value > hi + slack)
+
+
 def training_targets(meta: pd.DataFrame, parameters) -> dict[str, dict]:
     """Each estimated parameter's [min, max] true value over the training pushes (push-store
     rows), in its display unit: the values the model learned from. A user's object outside them
@@ -101,12 +108,11 @@ def outside_targets(card: dict, estimates: dict[str, float]) -> list[str]:
     messages = []
     for name, row in card.get("targets", {}).items():
         value = estimates.get(name)
-        if value is None or not np.isfinite(value):
+        if value is None:
             continue
         value *= PARAMETERS[name][2]
         lo, hi = row["range"]
-        slack = DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
-        if value < lo - slack or value > hi + slack:
+        if _beyond(value, lo, hi):
             unit = f" {row['unit']}" if row["unit"] else ""
             messages.append(
                 f"{name} estimate {value:.4g}{unit} outside the true values it trained on "
@@ -120,10 +126,7 @@ def outside_domain(card: dict, values: dict) -> list[str]:
     messages = []
     for key, (lo, hi) in card.get("domain", {}).items():
         value = values.get(key)
-        if value is None or not np.isfinite(value):
-            continue
-        slack = DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
-        if value < lo - slack or value > hi + slack:
+        if value is not None and _beyond(value, lo, hi):
             messages.append(f"{key} {value:.4g} outside the training range [{lo:.4g}, {hi:.4g}]")
     return messages
 
