@@ -219,6 +219,22 @@ def test_card_prints_what_the_model_was_trained_on(models, capsys):
     card = json.loads(card_path(models["best"]).read_text())
     lo, hi = card["targets"]["mass"]["range"]
     assert f"mass            {lo:.4g} .. {hi:.4g} kg" in text  # the true values it trained on
+    assert "real accuracy" not in text  # no real pushes measured it
+    objects = card["objects"]
+    n, engines = objects["n_objects"], ", ".join(objects["engines"])
+    assert f"objects        {n} (cube {n}) in {engines}, on {objects['surfaces'][0]}, " in text
+    # as rule transfer_model adds it: the measured real accuracy, with its extrapolated share
+    real = {"tests_on": "real", "n_usable": 30, "n_files": 58, "chosen_by": "the lowest mean |APD|"}
+    row = {"n_test": 30, "mean_abs_apd_pct": 16.2, "mae": 0.12, "mae_unit": "kg", "coverage_pct": 90.0}
+    real["accuracy"] = {"mass": row | {"extrapolated_pct": 3.33}, "com_y": row | {"extrapolated_pct": None}}
+    model = models["work"] / "measured.skops"
+    model.write_bytes(models["best"].read_bytes())
+    card_path(model).write_text(json.dumps(card | {"real_transfer": real}))
+    assert cli.main(["card", str(model)]) == 0
+    text = capsys.readouterr().out
+    assert "real accuracy  on 30 usable real pushes of real (58 files)" in text
+    assert "interval coverage 90.0 %, extrapolated 3.3 %" in text
+    assert text.count("extrapolated") == 1  # unmeasured: not printed as 0
     assert cli.main(["card", str(models["comparison"])]) == 0
     assert "not calibrated" in capsys.readouterr().out
     assert cli.main(["card", str(models["best"]), "--format", "json"]) == 0

@@ -141,6 +141,30 @@ def test_the_card_states_the_true_values_its_training_pushes_span(trained):
         [1000 * train["ry_m"].min(), 1000 * train["ry_m"].max()]
     )
     assert card["targets"]["com_y"]["unit"] == "mm"
+    # and what pushed them: the training pushes' objects by shape, engines and surfaces
+    assert card["objects"] == {
+        "n_objects": train["object"].nunique(),
+        "shapes": {"cube": train["object"].nunique()},
+        "engines": sorted(train["engine"].unique()),
+        "surfaces": sorted(train["surface"].unique()),
+    }
+
+
+def test_the_training_objects_count_objects_not_pushes():
+    meta = pd.DataFrame(
+        {
+            "object": ["rect1", "rect1", "rect1", "hex", "tri1", "tri2"],
+            "shape": ["rectangle", "rectangle", "rectangle", "hexagon", "triangle", "triangle"],
+            "engine": ["pybullet", "mujoco", "pybullet", "pybullet", "mujoco", "pybullet"],
+            "surface": ["abs", "abs", "plywood", "abs", "pu", "abs"],
+        }
+    )
+    assert cards.training_objects(meta) == {
+        "n_objects": 4,
+        "shapes": {"rectangle": 1, "hexagon": 1, "triangle": 2},
+        "engines": ["mujoco", "pybullet"],
+        "surfaces": ["abs", "plywood", "pu"],
+    }
 
 
 def test_predictions_of_the_stores_test_pushes_equal_the_workflows(trained):
@@ -444,6 +468,34 @@ def test_a_cross_test_carries_each_pushs_domain_score_and_flag(trained, tmp_path
     np.testing.assert_allclose(written["domain_score"], bundle.domain_score(frame))
     assert written["out_of_domain"].dtype == bool
     assert written["out_of_domain"].tolist() == list(bundle.out_of_domain(frame))
+
+
+def test_a_cross_test_marks_each_estimate_outside_the_true_values_its_model_trained_on(trained, tmp_path):
+    # the card's mass range narrowed to the middle of the estimates: those beyond it by more
+    # than the 5 % slack are marked, the rest not; a parameter the card spans is never marked
+    from pushinertia.stages import model as model_stages
+
+    args = (str(trained["model"]), str(trained["features"]), str(trained["store"]))
+    plain = tmp_path / "plain.csv"
+    model_stages.cross_test(*args, str(plain), NOISE, "sim", "best")
+    assert not any(c.startswith("extrapolated_") for c in pd.read_csv(plain))  # no card: no marks
+    mass = pd.read_csv(plain)["pred_mass"].to_numpy()
+    lo, hi = np.quantile(mass, [0.25, 0.75])
+    card = json.loads(card_path(trained["model"]).read_text())
+    card["targets"]["mass"]["range"] = [float(lo), float(hi)]
+    narrowed = tmp_path / "narrow.json"
+    narrowed.write_text(json.dumps(card))
+    out = tmp_path / "cross.csv"
+    model_stages.cross_test(*args, str(out), NOISE, "sim", "best", card_json=str(narrowed))
+    written = pd.read_csv(out)
+    slack = cards.DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
+    expected = (mass < lo - slack) | (mass > hi + slack)
+    assert 0 < expected.sum() < len(mass)
+    assert written["extrapolated_mass"].tolist() == expected.tolist()
+    assert written["extrapolated_com_x"].dtype == bool and not written["extrapolated_com_x"].any()
+    # the one rule: each marked push is one `pushinertia predict` warns of, and only those
+    for row, marked in zip(written.itertuples(), written["extrapolated_mass"], strict=True):
+        assert bool(cards.outside_targets(card, {"mass": row.pred_mass})) == marked
 
 
 def test_a_model_saved_before_the_flag_predicts_with_it_empty_and_says_so(trained, tmp_path, caplog):

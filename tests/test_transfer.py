@@ -197,6 +197,10 @@ def test_the_best_transfer_is_the_lowest_mean_apd_of_mass_izz_com_x_never_the_co
     assert chosen["score"] == pytest.approx(200 * 0.10 / 2.10 / 3, abs=1e-3)
     assert chosen["accuracy"]["mass"]["n_test"] == 41 and chosen["accuracy"]["mass"]["coverage_pct"] == 100.0
     assert set(chosen["accuracy"]) == set(METHOD_PARAMETERS) and chosen["n_files"] == 58
+    assert chosen["accuracy"]["mass"]["extrapolated_pct"] is None  # frames without the marks
+    marked = _predictions(41, 0.10, cover=True).assign(extrapolated_mass=np.arange(41) < 4)
+    again = transfer.best_transfer(_check([(marked, _label("mcube", "best"))]))
+    assert again["accuracy"]["mass"]["extrapolated_pct"] == pytest.approx(100 * 4 / 41, abs=0.01)
     with pytest.raises(ValueError, match="no estimator predicted a real push"):
         transfer.best_transfer(check[check["configuration"] == "baseline"])
 
@@ -263,6 +267,29 @@ def test_each_row_states_its_flagged_share_and_the_coverage_of_the_pushes_left()
     row = html[html.index("best configuration trained on sim") :]
     cells = row[: row.index("</tr>")].split("</td>")
     assert cells[2].endswith('class="num">75.0')  # beside the real pushes' count
+
+
+def test_each_row_states_the_share_of_estimates_beyond_the_true_values_its_model_trained_on():
+    """12 of 40 mass estimates are marked extrapolated (card.mark_extrapolated, as read back
+    from rule cross_test's CSV), no CoM x estimate; a frame without the marks leaves it unknown."""
+    frame = _predictions(40, 0.1, cover=True)
+    frame["extrapolated_mass"] = pd.Series(np.arange(40) < 12).astype(str)
+    frame["extrapolated_com_x"] = False
+    check = _check(
+        [(frame, _label("sim", "best")), (_predictions(40, 0.1, cover=True), _label("sim", "model"))]
+    )
+    best = check[check["configuration"] == "best"].drop_duplicates("parameter").set_index("parameter")
+    assert best.at["mass", "extrapolated_pct"] == 30.0 and best.at["com_x", "extrapolated_pct"] == 0.0
+    assert np.isnan(best.at["inertia", "extrapolated_pct"])  # not marked: unknown, not 0
+    assert check.loc[check["configuration"] == "model", "extrapolated_pct"].isna().all()
+    paper = pd.read_csv(ROOT / "resources" / "paper_results.csv")
+    html = transfer_section(check, paper, {"best": "best configuration"}, set(), 0.9)
+    assert "mass extrapolated (%)" in html
+    row = html[html.index("best configuration trained on sim") :]
+    cells = row[: row.index("</tr>")].split("</td>")
+    assert cells[3].endswith('class="num">30.0')  # beside the flagged share
+    with pytest.raises(ValueError, match="extrapolated_mass"):
+        _check([(frame.assign(extrapolated_mass="maybe"), _label("sim", "best"))])
 
 
 def test_every_push_flagged_leaves_no_unflagged_coverage():

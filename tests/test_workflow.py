@@ -446,6 +446,12 @@ def test_tiny_run_tests_every_simulated_training_set_on_the_real_sample_and_trai
     assert set(rows["n_test"]) == {usable} and set(check["n_files"]) == {58}
     predicted = pd.read_csv(tiny_run / "results/evaluations/sim_to_mcube_real_sample/best/noise0.05.csv")
     assert len(predicted) == usable and set(predicted["dataset"]) == {"sim→mcube_real_sample"}
+    # each estimate marked against the true values its model's card says it trained on
+    mass = check[(check["trains_on"] == "sim") & (check["configuration"] == "best")]
+    mass = mass[mass["parameter"] == "mass"]
+    assert set(mass["extrapolated_pct"]) == {100.0 * predicted["extrapolated_mass"].mean()}
+    guess = rows[rows["configuration"] == "baseline"]
+    assert (guess["extrapolated_pct"] == 0.0).all()  # the training mean lies within them
     for table in ("real_sim", "real_mcube"):
         assert set(pd.read_csv(tiny_run / f"results/tables/{table}.csv")["configuration"]) == {
             "model",

@@ -81,11 +81,12 @@ def training_domain(values: pd.DataFrame) -> dict[str, list[float]]:
     }
 
 
-def _beyond(value: float, lo: float, hi: float) -> bool:
-    """Whether a finite value lies outside [lo, hi] by more than DOMAIN_TOLERANCE of the larger
-    bound's size: the one rule for a push's domain quantities and its estimates."""
+def _beyond(value, lo: float, hi: float) -> np.ndarray:
+    """Whether each finite value lies outside [lo, hi] by more than DOMAIN_TOLERANCE of the
+    larger bound's size: the one rule for a push's domain quantities and its estimates."""
+    value = np.asarray(value, dtype=float)
     slack = DOMAIN_TOLERANCE * max(abs(lo), abs(hi))
-    return bool(np.isfinite(value)) and (value < lo - slack or value > hi + slack)
+    return np.isfinite(value) & ((value < lo - slack) | (value > hi + slack))
 
 
 def training_targets(meta: pd.DataFrame, parameters) -> dict[str, dict]:
@@ -101,6 +102,20 @@ def training_targets(meta: pd.DataFrame, parameters) -> dict[str, dict]:
     return out
 
 
+def training_objects(meta: pd.DataFrame) -> dict:
+    """What the training pushes were pushed with (push-store rows): how many objects of each
+    shape, in which engines and on which surfaces. A user's object of another shape, or a
+    surface it never saw, is outside the domain even where its features are not."""
+    objects = meta.drop_duplicates("object")
+    shapes = objects["shape"].value_counts(sort=False)
+    return {
+        "n_objects": int(len(objects)),
+        "shapes": {str(k): int(v) for k, v in shapes.items()},
+        "engines": sorted(str(e) for e in meta["engine"].unique()),
+        "surfaces": sorted(str(s) for s in meta["surface"].unique()),
+    }
+
+
 def outside_targets(card: dict, estimates: dict[str, float]) -> list[str]:
     """One message per estimate (parameter -> SI value) outside the true values the card's
     training pushes span, by more than DOMAIN_TOLERANCE of the bound: an extrapolation (a
@@ -112,7 +127,7 @@ def outside_targets(card: dict, estimates: dict[str, float]) -> list[str]:
             continue
         value *= PARAMETERS[name][2]
         lo, hi = row["range"]
-        if _beyond(value, lo, hi):
+        if bool(_beyond(value, lo, hi)):
             unit = f" {row['unit']}" if row["unit"] else ""
             messages.append(
                 f"{name} estimate {value:.4g}{unit} outside the true values it trained on "
@@ -121,12 +136,25 @@ def outside_targets(card: dict, estimates: dict[str, float]) -> list[str]:
     return messages
 
 
+def mark_extrapolated(predictions: pd.DataFrame, card: dict) -> pd.DataFrame:
+    """A prediction frame (evaluation.prediction_frame: pred_<parameter>, SI) with, per
+    parameter of the card's targets, extrapolated_<parameter>: the estimate lies outside the
+    true values the model trained on, by outside_targets' rule. The workflow's count of what
+    `pushinertia predict` warns of; a card without targets (saved before them) adds none."""
+    out = predictions.copy()
+    for name, row in card.get("targets", {}).items():
+        if f"pred_{name}" in out:
+            values = out[f"pred_{name}"].to_numpy(dtype=float) * PARAMETERS[name][2]
+            out[f"extrapolated_{name}"] = _beyond(values, *row["range"])
+    return out
+
+
 def outside_domain(card: dict, values: dict) -> list[str]:
     """One message per DOMAIN quantity of a push outside the card's training range."""
     messages = []
     for key, (lo, hi) in card.get("domain", {}).items():
         value = values.get(key)
-        if value is not None and _beyond(value, lo, hi):
+        if value is not None and bool(_beyond(value, lo, hi)):
             messages.append(f"{key} {value:.4g} outside the training range [{lo:.4g}, {hi:.4g}]")
     return messages
 
@@ -173,6 +201,7 @@ def model_card(
     edges=(),
     out_of_domain: dict | None = None,
     targets: dict | None = None,
+    objects: dict | None = None,
 ) -> dict:
     """The card of a bundle trained on `dataset` under `protocol` at `noise_level`.
 
@@ -181,6 +210,7 @@ def model_card(
     out_of_domain : the bundle's domain score as domain.DomainScore.describe gives it (method,
         threshold, share, how it was set); None: the card says the model has none.
     targets : training_targets of the training pushes (None: not recorded).
+    objects : training_objects of the training pushes (None: not recorded).
     """
     scores = {}
     if len(cv) and "parameter" in cv:
@@ -204,6 +234,7 @@ def model_card(
         "cv_mean_abs_apd_pct": scores,
         "domain": domain,
         "targets": targets or {},
+        "objects": objects or {},
         "out_of_domain": out_of_domain,
         "versions": versions(),
     }

@@ -660,6 +660,13 @@ def _card_text(card: dict) -> str:
         for name, row in targets.items():
             lo, hi = row["range"]
             lines.append(f"  {name:<15} {lo:.4g} .. {hi:.4g} {row['unit']}".rstrip())
+    objects = card.get("objects")
+    if objects:
+        shapes = ", ".join(f"{shape} {n}" for shape, n in objects["shapes"].items())
+        lines.append(
+            f"objects        {objects['n_objects']} ({shapes}) in {', '.join(objects['engines'])}, "
+            f"on {', '.join(objects['surfaces'])}"
+        )
     real = card.get("real_transfer")
     if real:
         lines.append(
@@ -668,9 +675,11 @@ def _card_text(card: dict) -> str:
         )
         for name, row in real.get("accuracy", {}).items():
             cover = "–" if row.get("coverage_pct") is None else f"{row['coverage_pct']:.1f} %"
+            beyond = row.get("extrapolated_pct")
             lines.append(
                 f"  {name:<15} mean |APD| {row['mean_abs_apd_pct']:.1f} %, MAE {row['mae']:.4g} "
                 f"{row['mae_unit']}, interval coverage {cover}"
+                + ("" if beyond is None else f", extrapolated {beyond:.1f} %")
             )
     flag = card.get("out_of_domain")
     lines.append(

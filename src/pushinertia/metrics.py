@@ -158,3 +158,18 @@ def flagged_summary(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
     table["flagged_pct"] = 100.0 * (1.0 - table["n_test_unflagged"].fillna(0) / table["n_test"])
     table = table.rename(columns={"coverage_pct": "coverage_unflagged_pct"})
     return table[[*keys, "flagged_pct", "coverage_unflagged_pct"]]
+
+
+def extrapolated_pct(predictions: pd.DataFrame) -> dict[str, float]:
+    """Per parameter with an extrapolated_<parameter> column (card.mark_extrapolated, True/False,
+    also as read back from a CSV), the share (%) of the frame's pushes whose estimate lies
+    outside the true values the model trained on; a parameter without the column is absent."""
+    out = {}
+    for name in PARAMETERS:
+        column = f"extrapolated_{name}"
+        if column in predictions and len(predictions):
+            marked = predictions[column].astype(str).str.lower().map({"true": True, "false": False})
+            if marked.isna().any():
+                raise ValueError(f"{column}: values other than True / False")
+            out[name] = 100.0 * float(marked.astype(bool).mean())
+    return out

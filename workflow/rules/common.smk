@@ -547,6 +547,11 @@ def cross_model(wildcards):
     )
 
 
+def cross_card(wildcards):
+    """The card beside cross_model's bundle: the true values it trained on."""
+    return str(Path(cross_model(wildcards)).with_suffix(".json"))
+
+
 def cross_features(wildcards):
     """The tested pushes' features: at the model's noise level, but real recordings as
     recorded (RECORDED_NOISE: their sensors' own noise, none added)."""

@@ -103,6 +103,7 @@ rule evaluate:
 rule cross_test:
     input:
         model=cross_model,
+        card=cross_card,
         features=cross_features,
         pushes=cross_pushes,
     output:

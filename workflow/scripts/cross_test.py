@@ -7,6 +7,7 @@ if __name__ == "__main__":
         model.cross_test,
         snakemake.log[0],
         model_file=snakemake.input.model,
+        card_json=snakemake.input.card,
         features_h5=snakemake.input.features,
         store_h5=snakemake.input.pushes,
         out_csv=snakemake.output[0],

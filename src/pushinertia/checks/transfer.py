@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from pushinertia.metrics import METHOD_PARAMETERS, chance_band, flagged_summary, summarize
+from pushinertia.metrics import METHOD_PARAMETERS, chance_band, extrapolated_pct, flagged_summary, summarize
 
 #: the columns of the sim → real check, also when no real set was run
 COLUMNS = [
@@ -31,6 +31,7 @@ COLUMNS = [
     "chance_hi",
     "flagged_pct",
     "coverage_unflagged_pct",
+    "extrapolated_pct",
     "metric",
     "target",
     "target_min",
@@ -103,6 +104,9 @@ def sim_to_real(
     flagged_pct is the share of the frame's pushes its model flags out of domain (the
     out_of_domain column; NaN for a model without the flag) and coverage_unflagged_pct the
     coverage over the others; the targets count every usable push, flagged or not.
+    extrapolated_pct is the share of the pushes whose estimate of the row's parameter lies
+    outside the true values its model trained on (metrics.extrapolated_pct; NaN for a frame
+    without the marks).
 
     One row per (frame, parameter), and per target that applies to it (none: NaN target,
     met NaN); the files' target is a row with parameter "files".
@@ -113,11 +117,13 @@ def sim_to_real(
         n_files, n_usable, n_justified = files[label["tests_on"]]
         summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
         domain = flagged_summary(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
+        extrapolated = extrapolated_pct(frame)
         for parameter in METHOD_PARAMETERS:
             base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}
             base["n_justified"] = n_justified
             for column in ("flagged_pct", "coverage_unflagged_pct"):
                 base[column] = domain[column].get(parameter, np.nan) if len(domain) else np.nan
+            base["extrapolated_pct"] = extrapolated.get(parameter, np.nan)
             if parameter in summary.index:
                 stats = summary.loc[parameter]
                 base |= {
@@ -171,12 +177,17 @@ def known_surface_targets(table: pd.DataFrame, targets: pd.DataFrame) -> pd.Data
 RANK_BY = ("mass", "inertia", "com_x")
 
 
+def _rounded(value) -> float | None:
+    return round(float(value), 2) if pd.notna(value) else None
+
+
 def best_transfer(check: pd.DataFrame) -> dict:
     """The estimator that transfers best to real pushes, from the sim → real check: of the
     configured models and best configurations (the constant guess estimates nothing of a push),
     the lowest mean over RANK_BY of the mean |APD| on the first real test set, ties to the
     earlier row. Returns its labels (tests_on, trains_on, configuration, noise_level), `score`,
-    and `accuracy`: per method parameter its n_test, mean |APD|, MAE (unit) and coverage (%).
+    and `accuracy`: per method parameter its n_test, mean |APD|, MAE (unit), coverage (%) and the
+    share of its estimates extrapolated (%; None where unknown or not measured).
 
     Raises ValueError when no candidate predicted a real push.
     """
@@ -197,7 +208,8 @@ def best_transfer(check: pd.DataFrame) -> dict:
             "mean_abs_apd_pct": round(float(r["mean_abs_apd_pct"]), 3),
             "mae": round(float(r["mae"]), 6),
             "mae_unit": r["mae_unit"],
-            "coverage_pct": round(float(r["coverage_pct"]), 2) if pd.notna(r["coverage_pct"]) else None,
+            "coverage_pct": _rounded(r["coverage_pct"]),
+            "extrapolated_pct": _rounded(r.get("extrapolated_pct")),
         }
         for r in mine.to_dict("records")
     }

@@ -7,6 +7,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
+from pushinertia.card import DOMAIN_TOLERANCE
 from pushinertia.checks.objects import KEYS
 from pushinertia.checks.transfer import best_transfer
 
@@ -62,7 +63,7 @@ def transfer_section(
         return ""
     parts = []
     paper2 = paper[paper["table"] == "table2"].set_index("parameter")
-    header = ["estimator", "real pushes", "flagged (%)"] + [h for _, _, h in COLUMNS]
+    header = ["estimator", "real pushes", "flagged (%)", "mass extrapolated (%)"] + [h for _, _, h in COLUMNS]
     header[-1] = f"{nominal:.0%} interval covers mass (%)"
     for tests_on, sub in check.groupby("tests_on", sort=False):
         files = sub[sub["parameter"] == "files"]
@@ -76,7 +77,10 @@ def transfer_section(
             row, marks = [_label(key[0], key[1], labels, stand_ins), f"{int(mine['n_test'].max())}"], ["", ""]
             # the share of the pushes the model flags out of domain (counted in every target)
             row.append(_cell(mine["flagged_pct"].max() if "flagged_pct" in mine else float("nan")))
-            marks.append("")
+            # its mass estimates outside the masses it trained on (what `predict` warns of)
+            mass = mine[mine["parameter"] == "mass"]
+            row.append(_cell(mass["extrapolated_pct"].max() if "extrapolated_pct" in mass else float("nan")))
+            marks += ["", ""]
             for parameter, metric, _ in COLUMNS:
                 cell = mine[(mine["parameter"] == parameter)]
                 judged = cell[cell["metric"] == metric]
@@ -90,12 +94,12 @@ def transfer_section(
             paper2.at[p, "mean_abs_apd_pct"] if p in paper2.index else float("nan") for p, _, _ in COLUMNS[:3]
         ]
         body.append(
-            ["the paper: its sim → real cross-test (text, §IV.A)", "–", "–"]
+            ["the paper: its sim → real cross-test (text, §IV.A)", "–", "–", "–"]
             + [paper_sim_to_real(paper)] * 3
             + ["–", "–"]
         )
         body.append(
-            ["the paper: Table II, trained and tested on real M-Cube", "–", "–"]
+            ["the paper: Table II, trained and tested on real M-Cube", "–", "–", "–"]
             + [_cell(v) for v in ref]
             + ["–", "–"]
         )
@@ -115,7 +119,9 @@ def transfer_section(
             f"<h3>Sim → real: {esc(tests_on)}</h3><p>Every estimator trained on simulated pushes predicts "
             f"each usable push of real recordings no model trained on.{esc(usable)} Flagged: the share "
             "of those pushes the model flags out of domain (its features far from the training "
-            "pushes'); every figure counts them. Marked: a figure "
+            "pushes'); every figure counts them. Mass extrapolated: the share whose mass estimate "
+            f"lies outside the true masses the model trained on (by more than {DOMAIN_TOLERANCE:.0%}), "
+            "which only a linear base can give and `pushinertia predict` warns of. Marked: a figure "
             "that misses its target (resources/transfer_targets.csv). The paper's CoM y is an APD, "
             "not comparable to a MAE.</p>"
         )

@@ -146,6 +146,7 @@ def train(
         seed=seed,
         out_of_domain=bundle.domain.describe(),
         targets=cards.training_targets(meta, bundle.parameters),
+        objects=cards.training_objects(meta),
     )
     cards.write_card(out_card, card)
     log.info(
@@ -211,13 +212,18 @@ def cross_test(
     noise_level: float,
     train_dataset: str,
     name: str,
+    card_json: str | None = None,
 ) -> None:
-    """Predict every usable push of one dataset with a model trained on another (sim → real)."""
+    """Predict every usable push of one dataset with a model trained on another (sim → real).
+    With the model's card, each estimate outside the true values it trained on is marked
+    (card.mark_extrapolated), as `pushinertia predict` warns of it."""
     frame = store.read_frame(features_h5)
     feats.check_finite(frame)
     pushes = store.read_store(store_h5, samples=False).pushes
     bundle = load_model(model_file)
     preds = evaluation.predict_test(bundle, frame, pushes, frame["push_id"].to_numpy())
+    if card_json is not None:
+        preds = cards.mark_extrapolated(preds, cards.read_card(card_json))
     preds["dataset"] = f"{train_dataset}→{pushes['dataset'].iat[0]}"
     preds = _label(preds, fold=-1, protocol="transfer", variant=name, noise_level=noise_level)
     preds.to_csv(out_csv, index=False)
