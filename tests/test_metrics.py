@@ -78,6 +78,7 @@ def test_summarize_matches_hand_computed_values():
         "offcentre_abs_apd_pct",
         "coverage_pct",
         "mean_width",
+        "extrapolated_pct",
     ]
     sim = table[table["dataset"] == "sim"].set_index("parameter")
     assert sim.index.tolist() == ["mass", "inertia", "com_x", "com_y"]
@@ -115,6 +116,22 @@ def test_com_y_is_also_scored_over_the_pushes_at_least_1_mm_off_centre():
         table.loc[("sim", "mass"), "offcentre_abs_apd_pct"] == table.loc[("sim", "mass"), "mean_abs_apd_pct"]
     )
     assert np.isnan(table.loc[("real", "com_y"), "offcentre_abs_apd_pct"])  # no push off-centre
+
+
+def test_the_extrapolated_share_comes_from_each_parameters_marks_and_is_unknown_without():
+    preds = _hand_predictions()
+    assert summarize(preds, by=[])["extrapolated_pct"].isna().all()  # no marks: unknown, not 0
+    # as card.mark_extrapolated writes them, and as a CSV reads them back
+    preds["extrapolated_mass"] = [True, False, False]
+    preds["extrapolated_com_x"] = ["False", "True", "True"]
+    table = summarize(preds, by=["dataset"]).set_index(["dataset", "parameter"])
+    assert table.at[("sim", "mass"), "extrapolated_pct"] == 50.0
+    assert table.at[("real", "mass"), "extrapolated_pct"] == 0.0
+    assert table.at[("sim", "com_x"), "extrapolated_pct"] == 50.0
+    assert table.at[("real", "com_x"), "extrapolated_pct"] == 100.0
+    assert np.isnan(table.at[("sim", "inertia"), "extrapolated_pct"])
+    with pytest.raises(ValueError, match="extrapolated_mass: values other than True / False"):
+        summarize(preds.assign(extrapolated_mass=[True, None, False]), by=[])
 
 
 def test_coverage_and_width_come_from_the_interval_columns():

@@ -144,6 +144,42 @@ def test_heldout_predicts_every_push_once_with_intervals_from_the_other_folds(sp
         assert w[0] == pytest.approx(expected)
 
 
+def test_heldout_marks_each_estimate_beyond_the_true_values_its_folds_model_trained_on(split, pushes):
+    # μ held out one level a fold; the features carry μ·M and M, each within its seen range at
+    # an unseen μ: a forest cannot leave the μ range its fold saw ([0.4, 0.6] for the 0.2
+    # level), a linear base under the trees can, and the marks say which estimates did,
+    # against each fold's own range
+    rng = np.random.default_rng(3)
+    noise = rng.uniform(0.98, 1.02, (2, 240))
+    feats = pd.DataFrame(
+        {
+            "push_id": pushes["push_id"],
+            "f_force": pushes["friction"] * pushes["mass_kg"] * noise[0],
+            "f_mass": pushes["mass_kg"] * noise[1],
+        }
+    )
+    folds = _folds(split, pushes, "heldout_friction")
+    forest = Variant("random_forest", {"n_estimators": 5})
+    linear = Variant(
+        "lightgbm", {"n_estimators": 20, "num_leaves": 4, "min_child_samples": 5, "linear_base_alpha": 1e-3}
+    )
+    marked = {}
+    for name, variant in (("forest", forest), ("linear", linear)):
+        preds, _ = evaluation.heldout(feats, pushes, folds, variant, 1, 0, 0.9)
+        assert {f"extrapolated_{p}" for p in variant.parameters} <= set(preds)
+        marked[name] = preds.groupby("friction")["extrapolated_friction"].mean()
+        # each fold against the μ its model trained on: the others', with a 5 % slack of 0.6
+        for level, part in preds.groupby("friction"):
+            seen = pushes.loc[pushes["friction"] != level, "friction"]
+            slack = 0.05 * seen.abs().max()
+            beyond = (part["pred_friction"] < seen.min() - slack) | (
+                part["pred_friction"] > seen.max() + slack
+            )
+            assert part["extrapolated_friction"].tolist() == beyond.tolist()
+    assert (marked["forest"] == 0).all()
+    assert marked["linear"][0.2] > 0.5 and marked["linear"][0.6] > 0.5 and marked["linear"][0.4] == 0
+
+
 def _heteroscedastic(n: int = 6000, seed: int = 4) -> pd.DataFrame:
     """Out-of-fold predictions in 5 folds whose error is 4 times larger at the slow speed."""
     rng = np.random.default_rng(seed)

@@ -645,6 +645,34 @@ def test_the_coverage_per_held_out_level_names_its_extremes(tmp_path, inputs):
     assert report.coverage.level_coverage(pd.DataFrame()) == ""
 
 
+def test_each_held_out_level_states_the_share_of_its_own_quantity_estimated_beyond_training():
+    # μ levels: the column is μ's extrapolated share (the 0.2 level read below the μ its fold
+    # trained on), not mass's; mass levels: mass's; a run without the marks leaves it empty
+    from pushinertia.checks.coverage import level_summary
+
+    rows = [
+        ("heldout_friction", 0.2, "mass", 47.2, 0.0),
+        ("heldout_friction", 0.2, "friction", 51.0, 88.9),
+        ("heldout_friction", 0.36, "mass", 90.0, 0.0),
+        ("heldout_friction", 0.36, "friction", 91.0, 0.0),
+        ("heldout_mass", 0.74, "mass", 72.7, 12.5),
+        ("heldout_mass", 0.74, "friction", 90.0, 0.0),
+    ]
+    frame = pd.DataFrame(
+        rows, columns=["protocol", "held_out", "parameter", "coverage_pct", "extrapolated_pct"]
+    )
+    frame = frame.assign(dataset="sim", configuration="best", noise_level=0.05, n_test=500, flagged_pct=0.0)
+    html = report.coverage.level_coverage(level_summary(frame))
+    start = "per held-out level, sim, heldout_"
+    friction = html[html.index(start + "friction") : html.index(start + "mass")]
+    assert "<th>Friction μ extrapolated (%)</th>" in friction
+    assert '<td class="num">0.0</td><td class="num">88.9</td><td class="num">47.2</td>' in friction
+    mass = html[html.index(start + "mass") :]
+    assert "<th>Mass extrapolated (%)</th>" in mass and '<td class="num">12.5</td>' in mass
+    bare = report.coverage.level_coverage(level_summary(frame.drop(columns="extrapolated_pct")))
+    assert '<td class="num">0.0</td><td class="num"></td><td class="num">47.2</td>' in bare
+
+
 def test_the_report_shows_each_held_out_levels_flagged_share_verdict_and_counts_them(tmp_path, inputs):
     """The shipped 80 % per-level target: μ 0.2 covered 53.6 %, its misses flagged (unflagged
     pushes covered 91.2 %), passes by its flags; μ 0.6 covered 54.0 % with 5 % flagged fails;

@@ -136,16 +136,25 @@ def outside_targets(card: dict, estimates: dict[str, float]) -> list[str]:
     return messages
 
 
-def mark_extrapolated(predictions: pd.DataFrame, card: dict) -> pd.DataFrame:
-    """A prediction frame (evaluation.prediction_frame: pred_<parameter>, SI) with, per
-    parameter of the card's targets, extrapolated_<parameter>: the estimate lies outside the
-    true values the model trained on, by outside_targets' rule. The workflow's count of what
-    `pushinertia predict` warns of; a card without targets (saved before them) adds none."""
+def extrapolated(predictions: pd.DataFrame, targets: dict) -> dict[str, np.ndarray]:
+    """Per parameter of `targets` (a card's: training_targets) that the frame predicts
+    (pred_<parameter>, SI), whether each estimate lies outside the true values the model trained
+    on, by outside_targets' rule: what `pushinertia predict` warns of, for a whole frame."""
+    out = {}
+    for name, row in targets.items():
+        if f"pred_{name}" in predictions:
+            values = predictions[f"pred_{name}"].to_numpy(dtype=float) * PARAMETERS[name][2]
+            out[name] = _beyond(values, *row["range"])
+    return out
+
+
+def mark_extrapolated(predictions: pd.DataFrame, targets: dict) -> pd.DataFrame:
+    """A prediction frame (evaluation.prediction_frame) with extrapolated_<parameter> for each
+    parameter of `targets` it predicts (extrapolated); no targets (a card saved before them)
+    add none."""
     out = predictions.copy()
-    for name, row in card.get("targets", {}).items():
-        if f"pred_{name}" in out:
-            values = out[f"pred_{name}"].to_numpy(dtype=float) * PARAMETERS[name][2]
-            out[f"extrapolated_{name}"] = _beyond(values, *row["range"])
+    for name, marks in extrapolated(predictions, targets).items():
+        out[f"extrapolated_{name}"] = marks
     return out
 
 

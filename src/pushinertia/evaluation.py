@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 from threadpoolctl import threadpool_limits
 
+from . import card as cards
 from . import feature_sets
 from .domain import DomainScore, calibration_rows, fit_domain, fit_domain_split
 from .metrics import PARAMETERS, summarize
@@ -415,7 +416,21 @@ def heldout(
         ids[tested], variant.parameters, Y[tested], oof[tested], lo, hi, pushes, groups, domain
     )
     out.insert(1, "fold", fold[tested])
-    return out, fits
+    return _fold_extrapolated(out, pushes, ids, role, fold, cv_folds, variant.parameters), fits
+
+
+def _fold_extrapolated(out, pushes, ids, role, fold, cv_folds, parameters) -> pd.DataFrame:
+    """The held-out predictions `out` with extrapolated_<parameter>: each estimate outside the
+    true values its fold's model trained on (card.extrapolated), as `predict` would warn."""
+    meta = pushes.set_index("push_id")
+    marks = {}
+    for k in cv_folds:
+        train, _ = _fold_rows(role, fold, k)
+        rows = (out["fold"] == k).to_numpy()
+        targets = cards.training_targets(meta.loc[ids[train]], parameters)
+        for name, beyond in cards.extrapolated(out[rows], targets).items():
+            marks.setdefault(name, np.zeros(len(out), bool))[rows] = beyond
+    return out.assign(**{f"extrapolated_{name}": m for name, m in marks.items()})
 
 
 def fold_domains(X, role, fold, cv_folds, seed: int) -> tuple[np.ndarray, np.ndarray, dict]:

@@ -79,10 +79,25 @@ def chance_band(n, coverage: float, level: float = 0.95) -> tuple[float, float]:
     return 100 * float(lo) / n, 100 * float(hi) / n
 
 
+def _marks(predictions: pd.DataFrame, column: str) -> np.ndarray:
+    """A True/False column of a prediction frame (also as read back from a CSV) as 1.0 / 0.0;
+    NaN throughout where the frame has no such column."""
+    if column not in predictions:
+        return np.full(len(predictions), np.nan)
+    marks = predictions[column].astype(str).str.lower().map({"true": 1.0, "false": 0.0})
+    if marks.isna().any():
+        raise ValueError(f"{column}: values other than True / False")
+    return marks.to_numpy(dtype=float)
+
+
 def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
-    """Long frame, one row per push and parameter: apd_pct, abs_apd_pct, abs_error (display unit)."""
+    """Long frame, one row per push and parameter: apd_pct, abs_apd_pct, abs_error (display
+    unit), covered and width (NaN without an interval), extrapolated (1 / 0 from its
+    extrapolated_<parameter> mark, card.extrapolated; NaN without)."""
     rows = []
-    keep = [c for c in predictions.columns if not c.startswith(("gt_", "pred_", "lo_", "hi_"))]
+    keep = [
+        c for c in predictions.columns if not c.startswith(("gt_", "pred_", "lo_", "hi_", "extrapolated_"))
+    ]
     for name in predicted_parameters(predictions):
         _, unit, factor = PARAMETERS[name]
         part = predictions[keep].copy()
@@ -98,6 +113,7 @@ def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
             part["width"] = (hi - lo) * factor
         else:
             part["covered"] = part["width"] = np.nan
+        part["extrapolated"] = _marks(predictions, f"extrapolated_{name}")
         # CoM y's APD is also scored away from ry = 0, where it says little (see COM_Y_MIN_M)
         offcentre = (name != "com_y") | (predictions[f"gt_{name}"].abs() >= COM_Y_MIN_M)
         part["abs_apd_offcentre_pct"] = part["abs_apd_pct"].where(offcentre)
@@ -107,8 +123,10 @@ def error_frame(predictions: pd.DataFrame) -> pd.DataFrame:
 
 def summarize(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
     """Mean and std of |APD|, the signed mean (bias) and the mean absolute error, grouped by `by`;
-    with intervals (lo_/hi_ columns) their coverage (%) and mean width (display unit); and the
-    mean |APD| over the pushes with |ry| >= COM_Y_MIN_M (equal to the mean |APD| but for CoM y).
+    with intervals (lo_/hi_ columns) their coverage (%) and mean width (display unit); the
+    mean |APD| over the pushes with |ry| >= COM_Y_MIN_M (equal to the mean |APD| but for CoM y);
+    and extrapolated_pct, the share (%) of estimates outside the true values their model trained
+    on (extrapolated_<parameter> marks; NaN for a frame without them).
 
     Parameters
     ----------
@@ -127,6 +145,7 @@ def summarize(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
         offcentre_abs_apd_pct=("abs_apd_offcentre_pct", "mean"),
         coverage_pct=("covered", lambda s: 100.0 * s.mean()),
         mean_width=("width", "mean"),
+        extrapolated_pct=("extrapolated", lambda s: 100.0 * s.mean()),
     ).reset_index()
     return table
 
@@ -158,18 +177,3 @@ def flagged_summary(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:
     table["flagged_pct"] = 100.0 * (1.0 - table["n_test_unflagged"].fillna(0) / table["n_test"])
     table = table.rename(columns={"coverage_pct": "coverage_unflagged_pct"})
     return table[[*keys, "flagged_pct", "coverage_unflagged_pct"]]
-
-
-def extrapolated_pct(predictions: pd.DataFrame) -> dict[str, float]:
-    """Per parameter with an extrapolated_<parameter> column (card.mark_extrapolated, True/False,
-    also as read back from a CSV), the share (%) of the frame's pushes whose estimate lies
-    outside the true values the model trained on; a parameter without the column is absent."""
-    out = {}
-    for name in PARAMETERS:
-        column = f"extrapolated_{name}"
-        if column in predictions and len(predictions):
-            marked = predictions[column].astype(str).str.lower().map({"true": True, "false": False})
-            if marked.isna().any():
-                raise ValueError(f"{column}: values other than True / False")
-            out[name] = 100.0 * float(marked.astype(bool).mean())
-    return out

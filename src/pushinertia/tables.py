@@ -41,6 +41,7 @@ HEADERS = {
     "offcentre_abs_apd_pct": "Mean |APD|, |ry| ≥ 1 mm (%)",
     "coverage_pct": "Interval coverage (%)",
     "mean_width": "Mean interval width",
+    "extrapolated_pct": "Extrapolated (%)",
     "fit_s": "Fit time (s)",
     # the M-Cube ingest's self-check (mcube.ingest.check_summary)
     "shape": "Shape",

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from pushinertia.metrics import METHOD_PARAMETERS, chance_band, extrapolated_pct, flagged_summary, summarize
+from pushinertia.metrics import METHOD_PARAMETERS, chance_band, flagged_summary, summarize
 
 #: the columns of the sim → real check, also when no real set was run
 COLUMNS = [
@@ -105,8 +105,8 @@ def sim_to_real(
     out_of_domain column; NaN for a model without the flag) and coverage_unflagged_pct the
     coverage over the others; the targets count every usable push, flagged or not.
     extrapolated_pct is the share of the pushes whose estimate of the row's parameter lies
-    outside the true values its model trained on (metrics.extrapolated_pct; NaN for a frame
-    without the marks).
+    outside the true values its model trained on (metrics.summarize; NaN for a frame without
+    the marks).
 
     One row per (frame, parameter), and per target that applies to it (none: NaN target,
     met NaN); the files' target is a row with parameter "files".
@@ -117,13 +117,11 @@ def sim_to_real(
         n_files, n_usable, n_justified = files[label["tests_on"]]
         summary = summarize(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
         domain = flagged_summary(frame, by=[]).set_index("parameter") if len(frame) else pd.DataFrame()
-        extrapolated = extrapolated_pct(frame)
         for parameter in METHOD_PARAMETERS:
             base = {**label, "parameter": parameter, "n_files": n_files, "n_usable": n_usable}
             base["n_justified"] = n_justified
             for column in ("flagged_pct", "coverage_unflagged_pct"):
                 base[column] = domain[column].get(parameter, np.nan) if len(domain) else np.nan
-            base["extrapolated_pct"] = extrapolated.get(parameter, np.nan)
             if parameter in summary.index:
                 stats = summary.loc[parameter]
                 base |= {
@@ -133,6 +131,7 @@ def sim_to_real(
                     "mae": stats["mae"],
                     "mae_unit": stats["mae_unit"],
                     "coverage_pct": stats["coverage_pct"],
+                    "extrapolated_pct": stats["extrapolated_pct"],
                 }
                 base["chance_lo"], base["chance_hi"] = chance_band(stats["n_test"], coverage)
             else:

@@ -13,6 +13,13 @@ from .kit import esc, noise, table
 
 #: what a held-out protocol's level is called, and its unit, by protocol (the registry's)
 LEVEL_NAMES = {name: (p.level_name, p.level_unit) for name, p in PROTOCOLS.items() if p.held_out}
+#: the estimated parameter whose true value a held-out protocol's levels are (mass, μ)
+LEVEL_PARAMETER = {
+    name: k
+    for name, p in PROTOCOLS.items()
+    for k, (column, _, _) in PARAMETERS.items()
+    if column == p.held_out
+}
 
 
 def split_coverage(checks: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -212,26 +219,33 @@ def level_coverage(frame: pd.DataFrame) -> str:
             by = rows.set_index("parameter")
             cells = [_level_cell(by.loc[p]) if p in by.index else ("", "") for p in parameters]
             flagged = rows["flagged_pct"].iloc[0] if "flagged_pct" in rows else float("nan")
+            held = LEVEL_PARAMETER.get(protocol)
+            beyond = (
+                by.at[held, "extrapolated_pct"] if held in by.index and "extrapolated_pct" in by else None
+            )
             verdict = _verdict(judged.get((dataset, protocol, level)))
             body.append(
                 [
                     f"{level:.3g}{unit}",
                     f"{int(rows['n_test'].max())}",
                     "" if pd.isna(flagged) else f"{flagged:.1f}",
+                    "" if beyond is None or pd.isna(beyond) else f"{beyond:.1f}",
                     *[c[0] for c in cells],
                     verdict,
                 ]
             )
             classes.append(
-                ["", "", "", *[c[1] for c in cells], "worse" if verdict.startswith("missed") else ""]
+                ["", "", "", "", *[c[1] for c in cells], "worse" if verdict.startswith("missed") else ""]
             )
+        held = LEVEL_PARAMETER.get(protocol)
         header = [f"Held-out {name}", "Pushes", "Flagged (%)"]
+        header += [f"{LABELS[held]} extrapolated (%)" if held else "Extrapolated (%)"]
         header += [f"{LABELS[p]} (%)" for p in parameters] + ["Verdict"]
         blocks.append(
             f"<details><summary>Coverage (%) per held-out level, {esc(dataset)}, {esc(protocol)}, "
             "best configuration</summary>"
             + table(
-                header, body, numeric=[False] + [True] * (2 + len(parameters)) + [False], cell_classes=classes
+                header, body, numeric=[False] + [True] * (3 + len(parameters)) + [False], cell_classes=classes
             )
             + "</details>"
         )
@@ -278,7 +292,9 @@ def level_targets_text(frame: pd.DataFrame, levels: pd.DataFrame) -> str:
         f"A level meets its target (resources/accuracy_targets.csv, {LEVEL_METRIC}) where every "
         f"output's intervals cover at least {floors}% of its pushes, or of those its fold's model "
         "does not flag out of domain (the flagged share and, in brackets, the coverage of the "
-        "others stand in the tables; the domain score is fitted on the fold's training pushes): "
+        "others stand in the tables; the domain score is fitted on the fold's training pushes; "
+        "the extrapolated share is of the level's own quantity, estimated outside the true values "
+        "its fold's model trained on, which `pushinertia predict` warns of, not a flag): "
         f"{int(levels['met'].sum())} of {len(levels)} levels met, "
         f"{int(levels['by_flags'].sum())} of them by their flags."
     )

@@ -112,8 +112,11 @@ def train(
     cv.insert(0, "variant", name)
     cv.insert(0, "dataset", pushes["dataset"].iat[0] if len(pushes) else "")
     cv.to_csv(out_cv_csv, index=False)
+    trained = folds.loc[folds["role"] != "test", "push_id"]
+    meta = pushes.set_index("push_id").loc[trained]
+    targets = cards.training_targets(meta, bundle.parameters)
     _write_predictions(
-        _test_predictions(bundle, frame, pushes, folds),
+        _test_predictions(bundle, frame, pushes, folds, targets),
         bundle.fits,
         out_csv,
         out_fits_csv,
@@ -121,8 +124,6 @@ def train(
         variant=name,
         noise_level=noise_level,
     )
-    trained = folds.loc[folds["role"] != "test", "push_id"]
-    meta = pushes.set_index("push_id").loc[trained]
     values = cards.domain_values(
         frame.set_index("push_id").loc[trained], meta["n_samples"].to_numpy(), meta["size_m"].to_numpy()
     )
@@ -145,7 +146,7 @@ def train(
         n_train=len(trained),
         seed=seed,
         out_of_domain=bundle.domain.describe(),
-        targets=cards.training_targets(meta, bundle.parameters),
+        targets=targets,
         objects=cards.training_objects(meta),
     )
     cards.write_card(out_card, card)
@@ -189,9 +190,11 @@ def evaluate(
     )
 
 
-def _test_predictions(bundle, frame: pd.DataFrame, pushes: pd.DataFrame, folds: pd.DataFrame) -> pd.DataFrame:
+def _test_predictions(
+    bundle, frame: pd.DataFrame, pushes: pd.DataFrame, folds: pd.DataFrame, targets: dict
+) -> pd.DataFrame:
     test = folds.loc[folds["role"] == "test", "push_id"].to_numpy()
-    preds = evaluation.predict_test(bundle, frame, pushes, test)
+    preds = cards.mark_extrapolated(evaluation.predict_test(bundle, frame, pushes, test), targets)
     preds.insert(1, "fold", -1)
     return preds
 
@@ -223,7 +226,7 @@ def cross_test(
     bundle = load_model(model_file)
     preds = evaluation.predict_test(bundle, frame, pushes, frame["push_id"].to_numpy())
     if card_json is not None:
-        preds = cards.mark_extrapolated(preds, cards.read_card(card_json))
+        preds = cards.mark_extrapolated(preds, cards.read_card(card_json).get("targets", {}))
     preds["dataset"] = f"{train_dataset}→{pushes['dataset'].iat[0]}"
     preds = _label(preds, fold=-1, protocol="transfer", variant=name, noise_level=noise_level)
     preds.to_csv(out_csv, index=False)

@@ -55,7 +55,9 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
     (by "mass": split.split_pushes over-represents the extreme levels in them, while the
     calibration pushes hold the levels as the data do, less the test set). With each group's
     flagged_pct and coverage_unflagged_pct (metrics.flagged_summary: the pushes its model flags
-    out of domain, the coverage of the others; NaN for predictions without the flag)."""
+    out of domain, the coverage of the others; NaN for predictions without the flag) and
+    extrapolated_pct (metrics.summarize: its estimates outside the true values their model
+    trained on)."""
     if by not in COVERAGE_BY:
         raise ValueError(f"coverage by {by!r}: known {sorted(COVERAGE_BY)}")
     parts, keys = [], set()
@@ -73,6 +75,7 @@ def coverage_by(prediction_csvs: list[str], labels: list[dict], out_csv: str, by
     columns = [k for k in ("protocol", "configuration") if k in keys]
     columns += ["dataset", "noise_level", COVERAGE_BY[by]]
     columns += ["parameter", "n_test", "coverage_pct", "mean_width", "flagged_pct", "coverage_unflagged_pct"]
+    columns += ["extrapolated_pct"]
     if not parts:  # no held-out level (or no paper protocol) among this run's protocols
         pd.DataFrame(columns=columns).to_csv(out_csv, index=False)
         return
