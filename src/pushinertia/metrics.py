@@ -79,12 +79,18 @@ def chance_band(n, coverage: float, level: float = 0.95) -> tuple[float, float]:
     return 100 * float(lo) / n, 100 * float(hi) / n
 
 
+def _true_false(values: pd.Series) -> pd.Series:
+    """A True/False column of a prediction frame, also as read back from a CSV, as 1.0 / 0.0;
+    NaN where a value is neither (a missing flag)."""
+    return values.astype(str).str.lower().map({"true": 1.0, "false": 0.0})
+
+
 def _marks(predictions: pd.DataFrame, column: str) -> np.ndarray:
-    """A True/False column of a prediction frame (also as read back from a CSV) as 1.0 / 0.0;
-    NaN throughout where the frame has no such column."""
+    """A True/False column of a prediction frame as 1.0 / 0.0 (_true_false); NaN throughout
+    where the frame has no such column."""
     if column not in predictions:
         return np.full(len(predictions), np.nan)
-    marks = predictions[column].astype(str).str.lower().map({"true": 1.0, "false": 0.0})
+    marks = _true_false(predictions[column])
     if marks.isna().any():
         raise ValueError(f"{column}: values other than True / False")
     return marks.to_numpy(dtype=float)
@@ -156,8 +162,7 @@ def domain_flags(predictions: pd.DataFrame) -> pd.Series | None:
     the flag) or a push lacks it."""
     if "out_of_domain" not in predictions or predictions["out_of_domain"].isna().any():
         return None
-    flags = predictions["out_of_domain"].astype(str).str.lower().map({"true": True, "false": False})
-    return flags.astype(bool)
+    return _true_false(predictions["out_of_domain"]).astype(bool)
 
 
 def flagged_summary(predictions: pd.DataFrame, by: list[str]) -> pd.DataFrame:

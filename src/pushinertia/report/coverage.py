@@ -214,12 +214,12 @@ def level_coverage(frame: pd.DataFrame) -> str:
     for (dataset, protocol), part in frame.groupby(["dataset", "protocol"], sort=False):
         name, unit = LEVEL_NAMES.get(protocol, ("level", ""))
         parameters = list(dict.fromkeys(part["parameter"]))
+        held = LEVEL_PARAMETER.get(protocol)
         body, classes = [], []
         for level, rows in part.groupby("held_out", sort=True):
             by = rows.set_index("parameter")
             cells = [_level_cell(by.loc[p]) if p in by.index else ("", "") for p in parameters]
             flagged = rows["flagged_pct"].iloc[0] if "flagged_pct" in rows else float("nan")
-            held = LEVEL_PARAMETER.get(protocol)
             beyond = (
                 by.at[held, "extrapolated_pct"] if held in by.index and "extrapolated_pct" in by else None
             )
@@ -237,7 +237,6 @@ def level_coverage(frame: pd.DataFrame) -> str:
             classes.append(
                 ["", "", "", "", *[c[1] for c in cells], "worse" if verdict.startswith("missed") else ""]
             )
-        held = LEVEL_PARAMETER.get(protocol)
         header = [f"Held-out {name}", "Pushes", "Flagged (%)"]
         header += [f"{LABELS[held]} extrapolated (%)" if held else "Extrapolated (%)"]
         header += [f"{LABELS[p]} (%)" for p in parameters] + ["Verdict"]
